@@ -1,0 +1,4 @@
+# tess_design: spaces with constraints, designs, coverage and shift diagnosis (no other module).
+file(GLOB sources CONFIGURE_DEPENDS *.cpp)
+add_library(tess_design STATIC ${sources})
+target_include_directories(tess_design PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include)
