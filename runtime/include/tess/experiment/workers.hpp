@@ -1,0 +1,22 @@
+// Parallel work in forked worker processes (ODE's random seed is process-global, so worlds in
+// separate processes keep results bit-exact whatever the number of workers).
+// CONTRACT (see dataset.hpp's note).
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tess::experiment {
+
+// Runs work(i) for i in [0, items) in `jobs` forked processes (jobs <= 1: in this process) and
+// returns the results in item order. Each result is a byte string the work function serialised.
+// on_done(done) is called in the parent as results arrive. An exception in a worker is rethrown
+// in the parent as std::runtime_error with the item and the worker's message; a worker that dies
+// (signal, exit) is reported naming the item.
+std::vector<std::string> parallel_map(int jobs, int items,
+                                      const std::function<std::string(int item)>& work,
+                                      const std::function<void(int done)>& on_done = {});
+
+int default_jobs();  // the number of cores
+
+}  // namespace tess::experiment
