@@ -1,5 +1,6 @@
 // Tasks in the language: the stage primitives pick / place / press, `task(...)` binding a space
 // to stages and an instruction, and `rollout` / `render` running the simulator on one tuple.
+#include <algorithm>
 #include <filesystem>
 
 #include "tess/runtime/task_value.hpp"
@@ -19,62 +20,38 @@ using lang::Interpreter;
 using lang::Type;
 using lang::Value;
 
-namespace {
-
-class StageValue : public lang::NativeObject {
- public:
-  explicit StageValue(sim::Stage s) : stage(std::move(s)) {}
-  std::string type_name() const override { return "stage"; }
-  std::string repr() const override { return sim::describe(stage); }
-  bool equals(const NativeObject& other) const override {
-    auto* o = dynamic_cast<const StageValue*>(&other);
-    return o && sim::describe(o->stage) == sim::describe(stage);
-  }
-  sim::Stage stage;
-};
-
-class TaskValue : public lang::NativeObject {
- public:
-  std::string type_name() const override { return "task"; }
-  std::string repr() const override {
-    std::string out = "task " + name + " over space " + space->name + " (";
-    for (size_t i = 0; i < space->factors.size(); ++i) out += (i ? " x " : "") + std::to_string(space->factors[i].levels.size());
-    return out + ")";
-  }
-  std::vector<std::string> field_names() const override { return {"name", "space", "stages", "instruction"}; }
-  bool get_field(const std::string& field, Value& out) const override {
-    if (field == "name") { out = lang::make_string(name); return true; }
-    if (field == "space") { out = lang::make_native<SpaceValue>(space); return true; }
-    if (field == "stages") { out = stages; return true; }
-    if (field == "instruction") { out = instruction; return true; }
-    return false;
-  }
-  void clear_children() override {
-    stages = Value();
-    instruction = Value();
-  }
-
-  std::string name;
-  std::shared_ptr<const design::Space> space;
-  Value stages, instruction;  // functions of a tuple record
-  sim::SceneSpec scene;
-};
-
-const TaskValue& task_arg(const CallArgs& a, size_t i) {
-  const Value& v = a.get(i, "T");
-  if (v.type() == Type::Native)
-    if (auto* t = dynamic_cast<TaskValue*>(v.as<lang::NativeObject>())) return *t;
-  a.type_error("T", "a task", v);
+bool StageValue::equals(const NativeObject& other) const {
+  auto* o = dynamic_cast<const StageValue*>(&other);
+  return o && sim::describe(o->stage) == sim::describe(stage);
 }
 
-const std::string& name_arg(const CallArgs& a, size_t i, std::string_view what) {
-  const Value& v = a.get(i, what);
-  if (v.type() != Type::String) a.type_error(what, "a level name", v);
-  return v.as<lang::StringObj>()->text;
+std::vector<int> InstructionVocab::sizes() const {
+  std::vector<int> out;
+  for (const auto& s : slots) out.push_back(static_cast<int>(s.size()));
+  return out;
 }
 
-sim::Task stages_of(Interpreter& in, const TaskValue& t, const Value& tuple_record, const std::string& fn) {
-  Value list = in.call(t.stages, {tuple_record});
+std::string TaskValue::repr() const {
+  std::string out = "task " + name + " over space " + space->name + " (";
+  for (size_t i = 0; i < space->factors.size(); ++i) out += (i ? " x " : "") + std::to_string(space->factors[i].levels.size());
+  return out + ")";
+}
+
+bool TaskValue::get_field(const std::string& field, Value& out) const {
+  if (field == "name") { out = lang::make_string(name); return true; }
+  if (field == "space") { out = lang::make_native<SpaceValue>(space); return true; }
+  if (field == "stages") { out = stages_fn; return true; }
+  if (field == "instruction") { out = instruction_fn; return true; }
+  return false;
+}
+
+void TaskValue::clear_children() {
+  stages_fn = Value();
+  instruction_fn = Value();
+}
+
+sim::Task TaskValue::stages(Interpreter& in, const design::Tuple& t, const std::string& fn) const {
+  Value list = in.call(stages_fn, {tuple_value(*space, t)});
   if (list.type() != Type::List)
     throw lang::Error(fn + "(): the task's stages function must return a list of stages, got " + lang::type_name(list));
   sim::Task task;
@@ -86,6 +63,63 @@ sim::Task stages_of(Interpreter& in, const TaskValue& t, const Value& tuple_reco
   if (task.empty()) throw lang::Error(fn + "(): the task has no stages");
   return task;
 }
+
+std::vector<std::string> TaskValue::instruction_names(Interpreter& in, const design::Tuple& t,
+                                                      const std::string& fn) const {
+  Value list = in.call(instruction_fn, {tuple_value(*space, t)});
+  if (list.type() != Type::List || list.as<lang::ListObj>()->items.empty())
+    throw lang::Error(fn + "(): the task's instruction function must return a non-empty list of levels, got " +
+                      lang::type_name(list));
+  std::vector<std::string> names;
+  for (const Value& v : list.as<lang::ListObj>()->items)
+    names.push_back(v.type() == Type::String ? v.as<lang::StringObj>()->text : lang::repr(v));
+  return names;
+}
+
+const InstructionVocab& TaskValue::vocab(Interpreter& in) const {
+  if (vocab_) return *vocab_;
+  auto vocab = std::make_unique<InstructionVocab>();
+  for (const design::Tuple& t : design::full(*space, 100000).rows) {
+    std::vector<std::string> names = instruction_names(in, t, "task");
+    if (vocab->slots.empty()) vocab->slots.resize(names.size());
+    if (names.size() != vocab->slots.size())
+      throw lang::Error("task(): the instruction function gave " + std::to_string(names.size()) + " levels for " +
+                        space->tuple_text(t) + " but " + std::to_string(vocab->slots.size()) + " for another tuple");
+    for (size_t i = 0; i < names.size(); ++i) {
+      auto& slot = vocab->slots[i];
+      if (std::find(slot.begin(), slot.end(), names[i]) == slot.end()) slot.push_back(names[i]);
+    }
+  }
+  vocab_ = std::move(vocab);
+  return *vocab_;
+}
+
+std::vector<int> TaskValue::instruction_levels(Interpreter& in, const design::Tuple& t, const std::string& fn) const {
+  const InstructionVocab& v = vocab(in);
+  std::vector<std::string> names = instruction_names(in, t, fn);
+  std::vector<int> levels;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto& slot = v.slots[i];
+    levels.push_back(static_cast<int>(std::find(slot.begin(), slot.end(), names[i]) - slot.begin()));
+  }
+  return levels;
+}
+
+const TaskValue& task_arg(const CallArgs& a, size_t i) {
+  const Value& v = a.get(i, "T");
+  if (v.type() == Type::Native)
+    if (auto* t = dynamic_cast<TaskValue*>(v.as<lang::NativeObject>())) return *t;
+  a.type_error("T", "a task", v);
+}
+
+namespace {
+
+const std::string& name_arg(const CallArgs& a, size_t i, std::string_view what) {
+  const Value& v = a.get(i, what);
+  if (v.type() != Type::String) a.type_error(what, "a level name", v);
+  return v.as<lang::StringObj>()->text;
+}
+
 
 std::vector<std::string> string_items(const CallArgs& a, const Value& v, const std::string& what) {
   std::vector<std::string> out;
@@ -131,6 +165,12 @@ sim::SceneSpec scene_arg(const CallArgs& a) {
   return spec;
 }
 
+void def(Interpreter& in, const char* signature, const char* doc, lang::NativeFn fn) {
+  in.define("tasks", signature, doc, std::move(fn));
+}
+
+}  // namespace
+
 Value outcome_value(const sim::Task& task, const sim::Outcome& o) {
   Value rec = lang::make_record();
   auto* r = rec.as<lang::RecordObj>();
@@ -149,32 +189,11 @@ Value outcome_value(const sim::Task& task, const sim::Outcome& o) {
   return rec;
 }
 
-// Runs simulator code, turning its errors into script errors naming the builtin.
-template <class F>
-auto simulate(const std::string& fn, F&& f) {
-  try {
-    return f();
-  } catch (const sim::PhysicsError& e) {
-    throw lang::Error(fn + "(): physics failed: " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw lang::Error(fn + "(): " + e.what());
-  } catch (const std::runtime_error& e) {
-    if (dynamic_cast<const lang::Error*>(&e) || dynamic_cast<const lang::ScriptError*>(&e)) throw;
-    throw lang::Error(fn + "(): " + e.what());
-  }
-}
-
 uint64_t seed_of(Interpreter& in, const CallArgs& a) {
   int64_t seed = a.get_int(CallArgs::keyword_only, "seed", in.options().seed);
   if (seed < 0) throw lang::Error(a.function() + "(): seed must be 0 or more");
   return static_cast<uint64_t>(seed);
 }
-
-void def(Interpreter& in, const char* signature, const char* doc, lang::NativeFn fn) {
-  in.define("tasks", signature, doc, std::move(fn));
-}
-
-}  // namespace
 
 void define_task_builtins(Interpreter& in) {
   def(in, "pick(object)", "The stage of grasping an object and lifting it.", [](Interpreter&, CallArgs& a) {
@@ -198,19 +217,20 @@ void define_task_builtins(Interpreter& in) {
         Value result(t);
         t->name = a.get_string(CallArgs::keyword_only, "name", "task");
         t->space = space_arg(a, CallArgs::keyword_only, "space");
-        t->stages = a.get_function(CallArgs::keyword_only, "stages");
-        t->instruction = a.get_function(CallArgs::keyword_only, "instruction");
+        t->stages_fn = a.get_function(CallArgs::keyword_only, "stages");
+        t->instruction_fn = a.get_function(CallArgs::keyword_only, "instruction");
         t->scene = scene_arg(a);
         // Every tuple's stages must name things the scene has: check them all now.
         design::Design all = design::full(*t->space, 100000);
         for (const design::Tuple& tuple : all.rows) {
-          sim::Task stages = stages_of(in, *t, tuple_value(*t->space, tuple), "task");
+          sim::Task stages = t->stages(in, tuple, "task");
           try {
             sim::StageTracker(t->scene, stages);
           } catch (const std::invalid_argument& e) {
             throw lang::Error("task(): tuple " + t->space->tuple_text(tuple) + ": " + e.what());
           }
         }
+        t->vocab(in);  // the instruction function gives the same number of levels for every tuple
         return result;
       });
   def(in, "rollout(T, tuple, policy: \"oracle\", seed: nil, video: nil, horizon: 500, perform: nil)",
@@ -221,7 +241,7 @@ void define_task_builtins(Interpreter& in) {
         design::Tuple tuple = to_tuple(*t.space, a.get(1, "tuple"), "rollout");
         if (!t.space->valid(tuple))
           throw lang::Error("rollout(): " + t.space->tuple_text(tuple) + " violates the constraints of space " + t.space->name);
-        sim::Task judged = stages_of(in, t, tuple_value(*t.space, tuple), "rollout");
+        sim::Task judged = t.stages(in, tuple, "rollout");
         std::string policy = a.get_string(CallArgs::keyword_only, "policy", "oracle");
         if (policy != "oracle")
           throw lang::Error("rollout(): policy \"" + policy + "\" is not available (this build has \"oracle\"; "
@@ -242,7 +262,7 @@ void define_task_builtins(Interpreter& in) {
         if (options.horizon < 1 || options.horizon > 100000) throw lang::Error("rollout(): horizon must be 1 to 100000");
         options.video_path = a.get_string(CallArgs::keyword_only, "video", "");
         uint64_t seed = seed_of(in, a);
-        return simulate("rollout", [&] {
+        return guarded("rollout", [&] {
           std::unique_ptr<sim::Renderer> renderer;
           if (!options.video_path.empty())
             renderer = std::make_unique<sim::Renderer>(t.scene.video.width, t.scene.video.height);
@@ -258,7 +278,7 @@ void define_task_builtins(Interpreter& in) {
         to_tuple(*t.space, a.get(1, "tuple"), "render");  // checked; the layout comes from the seed
         std::string path = a.get_string(CallArgs::keyword_only, "path", "render.png");
         uint64_t seed = seed_of(in, a);
-        return simulate("render", [&] {
+        return guarded("render", [&] {
           sim::World world(t.scene, seed);
           sim::Renderer renderer(t.scene.video.width, t.scene.video.height);
           sim::save_png(world, renderer, path);
