@@ -37,6 +37,7 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(Threads REQUIRED)
 find_package(OpenMP)
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
 
 foreach(folder interpreter sim policy runtime)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)

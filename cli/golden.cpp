@@ -170,8 +170,15 @@ int run_golden(const std::string& tessera, const std::vector<std::string>& paths
     fs::path input;
     if (command == "repl") input = abs;
     else if (command != "-e") argv.push_back(abs.filename().string());
+    // Experiments write under --out: each run case gets a fresh folder, so no case sees another's cache.
+    fs::path out_dir;
+    if (command == "run") {
+      out_dir = fs::temp_directory_path() / ("tessera-golden-" + std::to_string(::getpid()) + "-" + std::to_string(passed + failed));
+      argv.insert(argv.end(), {"--out", out_dir.string()});
+    }
     argv.insert(argv.end(), extra.begin(), extra.end());
     Outcome o = spawn(argv, abs.parent_path(), input);
+    if (!out_dir.empty()) fs::remove_all(out_dir);
     fs::path expect_path = abs;
     expect_path.replace_extension(".expect");
     std::string actual = render(o);

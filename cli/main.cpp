@@ -25,7 +25,8 @@ const char* kUsage =
     "usage: tessera [command] [options]\n"
     "\n"
     "commands:\n"
-    "  run FILE [--seed N] [--out DIR] [--jobs N]   run a script\n"
+    "  run FILE [--seed N] [--out DIR] [--jobs N] [--set NAME=VALUE]...\n"
+    "                                               run a script (param(NAME, default) reads --set)\n"
     "  -e CODE                                      run CODE as a script\n"
     "  repl                                         interactive session (the default on a terminal)\n"
     "  check FILE...                                parse and check names without running\n"
@@ -90,7 +91,12 @@ int run_command(const std::vector<std::string>& args) {
       if (a == "--seed") o.seed = std::stoll(value("--seed"));
       else if (a == "--out") o.out_dir = value("--out");
       else if (a == "--jobs") o.jobs = std::stoi(value("--jobs"));
-      else if (!a.empty() && a[0] == '-') return usage_error("unknown option '" + a + "' for run");
+      else if (a == "--set") {
+        const std::string& kv = value("--set");
+        size_t eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) return usage_error("--set needs NAME=VALUE, got '" + kv + "'");
+        o.params[kv.substr(0, eq)] = kv.substr(eq + 1);
+      } else if (!a.empty() && a[0] == '-') return usage_error("unknown option '" + a + "' for run");
       else if (file.empty()) file = a;
       else return usage_error("run takes one script, got '" + file + "' and '" + a + "'");
     } catch (const std::invalid_argument& e) {

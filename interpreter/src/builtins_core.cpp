@@ -568,6 +568,34 @@ void define_files(Interpreter& in) {
     std::error_code ec;
     return Value::boolean(std::filesystem::exists(a.get_string(0, "path"), ec));
   });
+  def(in, "files", "param(name, default)",
+      "The value given by `tessera run --set name=value`, read as the type of default; else default.",
+      [](Interpreter& in, CallArgs& a) {
+        a.expect_count(2, 2);
+        const std::string& name = a.get_string(0, "name");
+        const Value& fallback = a[1];
+        auto it = in.options().params.find(name);
+        if (it == in.options().params.end()) return fallback;
+        const std::string& text = it->second;
+        auto bad = [&](const char* what) -> Value {
+          throw Error("param(): --set " + name + "=" + text + " is not " + what + " (the default is " + repr(fallback) + ")");
+        };
+        try {
+          size_t used = 0;
+          if (fallback.is_int()) {
+            int64_t v = std::stoll(text, &used);
+            return used == text.size() ? Value::integer(v) : bad("an int");
+          }
+          if (fallback.type() == Type::Float) {
+            double v = std::stod(text, &used);
+            return used == text.size() ? Value::number(v) : bad("a number");
+          }
+        } catch (const std::logic_error&) {
+          return bad(fallback.is_int() ? "an int" : "a number");
+        }
+        if (fallback.type() == Type::Bool) return text == "true" || text == "false" ? Value::boolean(text == "true") : bad("true or false");
+        return make_string(text);
+      });
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 // Everything the runtime adds to an interpreter.
 #include "tess/runtime/install.hpp"
 
+#include "tess/runtime/dataset_value.hpp"
 #include "tess/runtime/design_value.hpp"
+#include "tess/runtime/policy_value.hpp"
+#include "tess/runtime/result_value.hpp"
 #include "tess/runtime/space_value.hpp"
 #include "tess/runtime/task_value.hpp"
 
@@ -12,6 +15,11 @@ void install(lang::Interpreter& in) {
   define_space_builtins(in);
   define_design_builtins(in);
   define_task_builtins(in);
+  define_dataset_builtins(in);
+  define_policy_builtins(in);
+  define_result_builtins(in);
+  define_save_load_builtins(in);
+  define_report_builtins(in);
 }
 
 }  // namespace tess::runtime

@@ -5,7 +5,10 @@
 
 #include "tess/runtime/task_value.hpp"
 
+#include "tess/experiment/evaluate.hpp"
+#include "tess/planner/planner.hpp"
 #include "tess/runtime/design_value.hpp"
+#include "tess/runtime/policy_value.hpp"
 #include "tess/runtime/space_value.hpp"
 #include "tess/sim/episode.hpp"
 #include "tess/sim/oracle.hpp"
@@ -242,13 +245,21 @@ void define_task_builtins(Interpreter& in) {
         if (!t.space->valid(tuple))
           throw lang::Error("rollout(): " + t.space->tuple_text(tuple) + " violates the constraints of space " + t.space->name);
         sim::Task judged = t.stages(in, tuple, "rollout");
-        std::string policy = a.get_string(CallArgs::keyword_only, "policy", "oracle");
-        if (policy != "oracle")
-          throw lang::Error("rollout(): policy \"" + policy + "\" is not available (this build has \"oracle\"; "
-                            "the Ipopt planner and trained policies come with their modules)");
+        // policy: "oracle" (scripted waypoints), "planner" (Ipopt) or a trained policy.
+        const Value* pv = a.keyword("policy");
+        const PolicyValue* trained = nullptr;
+        std::string policy = "oracle";
+        if (pv && pv->type() == Type::String) policy = pv->as<lang::StringObj>()->text;
+        else if (pv && !pv->is_nil()) trained = &policy_arg(a, CallArgs::keyword_only, "policy");
+        if (!trained && policy != "oracle" && policy != "planner")
+          throw lang::Error("rollout(): policy must be \"oracle\", \"planner\" or a trained policy, not \"" + policy + "\"" +
+                            lang::suggest(policy, {"oracle", "planner"}));
+        if (trained && trained->vocab != t.vocab(in).slots)
+          throw lang::Error("rollout(): the policy was trained with other instruction levels than task " + t.name + " gives");
         sim::Task performed = judged;
         // perform: a deliberately wrong oracle does these stages while the task's are judged.
         if (const Value* p = a.keyword("perform"); p && !p->is_nil()) {
+          if (trained || policy != "oracle") throw lang::Error("rollout(): perform: works with policy: \"oracle\" only");
           if (p->type() != Type::List) a.type_error("perform", "a list of stages", *p);
           performed.clear();
           for (const Value& v : p->as<lang::ListObj>()->items) {
@@ -264,9 +275,25 @@ void define_task_builtins(Interpreter& in) {
         uint64_t seed = seed_of(in, a);
         return guarded("rollout", [&] {
           std::unique_ptr<sim::Renderer> renderer;
-          if (!options.video_path.empty())
-            renderer = std::make_unique<sim::Renderer>(t.scene.video.width, t.scene.video.height);
-          sim::Outcome o = sim::run_oracle_episode(t.scene, seed, judged, performed, options, renderer.get());
+          std::unique_ptr<experiment::Agent> agent;
+          if (trained) {
+            agent = experiment::policy_agent(*trained->policy);
+            agent->reset(0, t.instruction_levels(in, tuple, "rollout"), seed);
+            options.render = agent->needs_images();
+          }
+          if (!options.video_path.empty() || options.render)
+            renderer = std::make_unique<sim::Renderer>(std::max(t.scene.video.width, t.scene.camera.width),
+                                                       std::max(t.scene.video.height, t.scene.camera.height));
+          sim::Outcome o;
+          if (agent) {
+            sim::World world(t.scene, seed);
+            sim::Controller act = [&](const sim::Observation& obs) { return agent->act({0}, {&obs}).at(0); };
+            o = sim::run_episode(world, judged, act, options, renderer.get());
+          } else if (policy == "planner") {
+            o = planner::run_planned_episode(t.scene, seed, judged, planner::PlannerSettings{}, options, renderer.get());
+          } else {
+            o = sim::run_oracle_episode(t.scene, seed, judged, performed, options, renderer.get());
+          }
           return outcome_value(judged, o);
         });
       });

@@ -77,6 +77,7 @@ struct Options {
   int64_t seed = 0;
   std::string out_dir = "out";  // where experiments write their files
   int jobs = 0;                 // worker processes; 0 = one per core
+  std::map<std::string, std::string> params;  // --set NAME=VALUE, read by param(NAME, default)
 };
 
 class Interpreter {

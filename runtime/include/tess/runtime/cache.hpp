@@ -1,0 +1,29 @@
+// The on-disk cache every experiment stage writes into: a key made of everything that
+// determines a result, and derived seeds, so a rerun finds finished work under the same name.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+
+#include "tess/lang/interpreter.hpp"
+
+namespace tess::runtime {
+
+// Bumped whenever a change to the code changes what a cached stage would contain.
+inline constexpr const char* kCacheVersion = "tessera-cache-1";
+
+// 16 hex digits of a 64-bit FNV-1a hash of kCacheVersion and `description`.
+std::string cache_key(const std::string& description);
+
+// <out>/cache, created on first use.
+std::filesystem::path cache_dir(const lang::Interpreter& in);
+
+// A well-mixed seed from a base seed and indices (SplitMix64 steps), so that episode (i, k)
+// gets the same seed whatever else the run does.
+std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_t> indices);
+
+// Worker processes for this run: --jobs, or one per core.
+int jobs_of(const lang::Interpreter& in);
+
+}  // namespace tess::runtime

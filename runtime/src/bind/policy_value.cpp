@@ -1,0 +1,347 @@
+// train_policy and finetune in the language: a dataset's demos become the network's tokens
+// (frame features computed once per dataset by the frozen encoder), training shows a progress
+// line, and the trained policy is cached under a key of everything that made it.
+#include "tess/runtime/policy_value.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tess/design/output.hpp"
+#include "tess/experiment/evaluate.hpp"
+#include "tess/experiment/progress.hpp"
+#include "tess/nn/checkpoint.hpp"
+#include "tess/nn/observation.hpp"
+#include "tess/nn/train.hpp"
+#include "tess/runtime/cache.hpp"
+#include "tess/runtime/dataset_value.hpp"
+#include "tess/runtime/task_value.hpp"
+
+namespace tess::runtime {
+
+using lang::CallArgs;
+using lang::Interpreter;
+using lang::Type;
+using lang::Value;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The instruction vocabulary and each tuple's instruction, as `demos` stored them.
+struct Instructions {
+  std::vector<std::vector<std::string>> vocab;
+  std::map<std::string, std::vector<std::string>> of_tuple;  // "cube|mug|red" -> names
+};
+
+Instructions instructions_of(const data::Dataset& d) {
+  const auto& attrs = d.info().attributes;
+  auto vocab = attrs.find("instruction_vocab"), table = attrs.find("instructions");
+  if (vocab == attrs.end() || table == attrs.end())
+    throw data::DataError(d.path() + ": data: no instruction attributes (not made by demos())");
+  Instructions out;
+  try {
+    out.vocab = json::parse(vocab->second).get<std::vector<std::vector<std::string>>>();
+    out.of_tuple = json::parse(table->second).get<std::map<std::string, std::vector<std::string>>>();
+  } catch (const json::exception& e) {
+    throw data::DataError(d.path() + ": data: malformed instruction attributes: " + e.what());
+  }
+  return out;
+}
+
+std::vector<int> levels_of(const Instructions& ins, const data::DemoRecord& demo, const std::string& path, int i) {
+  std::string key;
+  for (const auto& n : demo.tuple) key += (key.empty() ? "" : "|") + n;
+  auto it = ins.of_tuple.find(key);
+  if (it == ins.of_tuple.end() || it->second.size() != ins.vocab.size())
+    throw data::DataError(path + ": data/demo_" + std::to_string(i) + ": tuple " + key + " has no instruction");
+  std::vector<int> levels;
+  for (size_t s = 0; s < ins.vocab.size(); ++s) {
+    const auto& slot = ins.vocab[s];
+    auto pos = std::find(slot.begin(), slot.end(), it->second[s]);
+    if (pos == slot.end())
+      throw data::DataError(path + ": data/demo_" + std::to_string(i) + ": level " + it->second[s] + " not in slot " +
+                            std::to_string(s));
+    levels.push_back(static_cast<int>(pos - slot.begin()));
+  }
+  return levels;
+}
+
+// One demo in the network's layout (column per step), observations in the policy's mode.
+nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs, const nn::FrozenEncoder* encoder,
+                    int entities) {
+  nn::Demo out;
+  const int T = d.steps;
+  if (obs == "rgb") {
+    out.obs = experiment::rgb_tokens(*encoder, d.agentview_image.data(), d.robot0_eye_in_hand_image.data(), T);
+  } else {
+    out.obs = experiment::state_tokens(d.object.data(), T, d.object_dim(), entities);
+  }
+  out.proprio = experiment::proprio_tokens(d.robot0_eef_pos.data(), d.robot0_eef_quat.data(),
+                                           d.robot0_gripper_qpos.data(), T);
+  out.actions = Eigen::Map<const Eigen::MatrixXf>(d.actions.data(), 7, T);
+  return out;
+}
+
+struct TrainingData {
+  nn::Dataset data;
+  Instructions instructions;
+};
+
+// Converted datasets of this process, keyed by dataset key and observation mode: the frozen
+// encoder's features of a dataset are computed once.
+std::map<std::string, std::shared_ptr<const TrainingData>>& converted() {
+  static std::map<std::string, std::shared_ptr<const TrainingData>> cache;
+  return cache;
+}
+
+int entities_of(const data::Dataset& d) {
+  json env = json::parse(d.info().env_args);
+  const json& scene = env.at("env_kwargs").at("scene");
+  return static_cast<int>(scene.at("objects").size() + scene.at("receptacles").size() + scene.at("buttons").size());
+}
+
+nn::EncoderConfig encoder_for(const data::Dataset& d) {
+  json env = json::parse(d.info().env_args);
+  nn::EncoderConfig cfg;
+  cfg.height = env.at("env_kwargs").at("camera_height").get<int>();
+  cfg.width = env.at("env_kwargs").at("camera_width").get<int>();
+  cfg.patch = cfg.height % 14 == 0 ? 14 : (cfg.height % 8 == 0 ? 8 : cfg.height);
+  return cfg;
+}
+
+std::shared_ptr<const TrainingData> training_data(const data::Dataset& d, const std::string& obs) {
+  const std::string key = d.info().key + "/" + obs;
+  auto& cache = converted();
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  auto td = std::make_shared<TrainingData>();
+  td->instructions = instructions_of(d);
+  std::unique_ptr<nn::FrozenEncoder> encoder;
+  if (obs == "rgb") encoder = std::make_unique<nn::FrozenEncoder>(encoder_for(d));
+  const int entities = entities_of(d);
+  experiment::Progress progress(obs == "rgb" ? "encode frames" : "load demos", d.size(), "demos");
+  for (int i = 0; i < d.size(); ++i) {
+    data::DemoRecord demo = d.read(i, obs == "rgb");
+    if (obs == "rgb" && demo.image_height == 0)
+      throw data::DataError(d.path() + ": made with images: false, so obs: \"rgb\" cannot train on it");
+    nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), entities);
+    nd.instruction = levels_of(td->instructions, demo, d.path(), i);
+    td->data.demos.push_back(std::move(nd));
+    progress.update(i + 1);
+  }
+  progress.finish();
+  cache[key] = td;
+  return td;
+}
+
+const std::vector<std::string> kModelKeys = {"width", "heads", "qformer_layers", "head_layers", "mlp_ratio", "chunk"};
+
+void apply_model(const CallArgs& a, nn::PolicyConfig& cfg) {
+  const Value* v = a.keyword("model");
+  if (!v || v->is_nil()) return;
+  if (v->type() != Type::Record) a.type_error("model", "a record like {width: 128, head_layers: 4}", *v);
+  for (const auto& [k, value] : v->as<lang::RecordObj>()->fields) {
+    if (!value.is_int()) a.type_error("model." + k, "an int", value);
+    int x = static_cast<int>(value.as_int());
+    if (k == "width") cfg.width = x;
+    else if (k == "heads") cfg.heads = x;
+    else if (k == "qformer_layers") cfg.qformer_layers = x;
+    else if (k == "head_layers") cfg.head_layers = x;
+    else if (k == "mlp_ratio") cfg.mlp_ratio = x;
+    else if (k == "chunk") cfg.chunk = x;
+    else throw lang::Error(a.function() + "(): model has no setting '" + k + "'" + lang::suggest(k, kModelKeys));
+  }
+  try {
+    cfg.validate();
+  } catch (const std::invalid_argument& e) {
+    throw lang::Error(a.function() + "(): model: " + e.what());
+  }
+}
+
+// The schedule keywords train_policy and finetune share; `describe` collects them for the key.
+nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describe, int default_steps, double default_lr) {
+  nn::TrainOptions o;
+  o.steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "steps", default_steps));
+  o.batch = static_cast<int>(a.get_int(CallArgs::keyword_only, "batch", 64));
+  o.lr = a.get_number(CallArgs::keyword_only, "lr", default_lr);
+  o.warmup = static_cast<int>(a.get_int(CallArgs::keyword_only, "warmup", std::min(100, o.steps / 10)));
+  o.ema = a.get_number(CallArgs::keyword_only, "ema", 0.0);
+  o.threads = static_cast<int>(a.get_int(CallArgs::keyword_only, "threads", 1));
+  o.seed = seed_of(in, a);
+  std::string time = a.get_string(CallArgs::keyword_only, "time", "uniform");
+  if (time == "beta") o.time = nn::TimeSampling::Beta;
+  else if (time != "uniform") throw lang::Error(a.function() + "(): time must be \"uniform\" or \"beta\"");
+  if (o.steps < 1 || o.batch < 1 || o.threads < 1 || o.warmup < 0 || !(o.lr > 0) || o.ema < 0 || o.ema >= 1)
+    throw lang::Error(a.function() + "(): steps, batch and threads must be 1 or more, lr above 0, ema in [0, 1)");
+  describe["steps"] = o.steps;
+  describe["batch"] = o.batch;
+  describe["lr"] = o.lr;
+  describe["warmup"] = o.warmup;
+  describe["ema"] = o.ema;
+  describe["threads"] = o.threads;
+  describe["seed"] = o.seed;
+  describe["time"] = time;
+  return o;
+}
+
+// Training progress on the terminal: steps done, rate, time left and the running loss.
+void show_progress(nn::TrainOptions& o, experiment::Progress& progress) {
+  o.progress_every = std::max(1, std::min(50, o.steps / 100));
+  o.progress = [&progress](const nn::TrainProgress& p) {
+    char loss[32];
+    std::snprintf(loss, sizeof loss, "loss %.4f", p.loss);
+    progress.update(p.step, loss);
+  };
+}
+
+Value cached_or_train(Interpreter& in, const std::string& kind, const json& describe,
+                      const std::function<PolicyValue*()>& train) {
+  const std::string key = cache_key(describe.dump());
+  const fs::path path = cache_dir(in) / (kind + "-" + key + ".tpol");
+  if (fs::exists(path) && fs::exists(path.string() + ".json")) return load_policy_value(path.string());
+  PolicyValue* p = train();
+  Value result(p);
+  p->key = key;
+  save_policy_value(*p, path.string());
+  return result;
+}
+
+}  // namespace
+
+std::string PolicyValue::repr() const {
+  std::ostringstream out;
+  out << "policy (" << obs << " observations, " << policy->model->params().size() << " parameters, "
+      << policy->losses.size() << " training steps";
+  if (!policy->losses.empty()) out << ", last loss " << lang::format_float(policy->losses.back());
+  out << ")";
+  return out.str();
+}
+
+std::vector<std::string> PolicyValue::field_names() const { return {"obs", "losses", "steps", "parameters", "key"}; }
+
+bool PolicyValue::get_field(const std::string& name, Value& out) const {
+  if (name == "obs") out = lang::make_string(obs);
+  else if (name == "steps") out = Value::integer(static_cast<int64_t>(policy->losses.size()));
+  else if (name == "parameters") out = Value::integer(static_cast<int64_t>(policy->model->params().size()));
+  else if (name == "key") out = lang::make_string(key);
+  else if (name == "losses") {
+    std::vector<Value> xs;
+    for (float l : policy->losses) xs.push_back(Value::number(l));
+    out = lang::make_list(std::move(xs));
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const PolicyValue& policy_arg(const CallArgs& a, size_t i, std::string_view name) {
+  const Value& v = a.get(i, name);
+  if (v.type() == Type::Native)
+    if (auto* p = dynamic_cast<PolicyValue*>(v.as<lang::NativeObject>())) return *p;
+  a.type_error(name, "a policy", v);
+}
+
+void save_policy_value(const PolicyValue& p, const std::string& path) {
+  nn::save_policy(*p.policy, path);
+  design::write_text_file(path + ".json", json{{"obs", p.obs}, {"vocab", p.vocab}, {"key", p.key}}.dump(1) + "\n");
+}
+
+Value load_policy_value(const std::string& path) {
+  return guarded("load", [&] {
+    auto p = new PolicyValue();
+    Value result(p);
+    p->policy = std::make_shared<const nn::Policy>(nn::load_policy(path));
+    std::ifstream in(path + ".json");
+    if (!in) throw std::runtime_error("policy '" + path + "': its description '" + path + ".json' is missing");
+    try {
+      json j = json::parse(in);
+      p->obs = j.at("obs").get<std::string>();
+      p->vocab = j.at("vocab").get<std::vector<std::vector<std::string>>>();
+      p->key = j.at("key").get<std::string>();
+    } catch (const json::exception& e) {
+      throw std::runtime_error("policy '" + path + ".json': " + e.what());
+    }
+    return result;
+  });
+}
+
+void define_policy_builtins(Interpreter& in) {
+  in.define("experiments",
+            "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
+            "time: \"uniform\", threads: 1, seed: nil, model: nil)",
+            "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss curve.",
+            [](Interpreter& in, CallArgs& a) {
+              a.expect_count(1, 1);
+              const DatasetValue& d = dataset_arg(a, 0, "data");
+              std::string obs = a.get_string(CallArgs::keyword_only, "obs", "state");
+              if (obs != "state" && obs != "rgb") throw lang::Error("train_policy(): obs must be \"state\" or \"rgb\"");
+              json describe{{"data", d.data->info().key}, {"obs", obs}};
+              nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
+              return guarded("train_policy", [&] {
+                auto td = training_data(*d.data, obs);
+                std::vector<int> levels;
+                for (const auto& slot : td->instructions.vocab) levels.push_back(static_cast<int>(slot.size()));
+                nn::PolicyConfig cfg = obs == "rgb" ? nn::rgb_config(nn::FrozenEncoder(encoder_for(*d.data)), levels)
+                                                    : nn::state_config(entities_of(*d.data), levels);
+                apply_model(a, cfg);
+                describe["model"] = cfg.describe();
+                return cached_or_train(in, "policy", describe, [&] {
+                  experiment::Progress progress("train", opts.steps, "steps");
+                  show_progress(opts, progress);
+                  auto p = new PolicyValue();
+                  auto trained = std::make_shared<nn::Policy>(nn::train_policy(td->data, cfg, opts));
+                  if (obs == "rgb") trained->encoder = encoder_for(*d.data);
+                  p->policy = trained;
+                  p->obs = obs;
+                  p->vocab = td->instructions.vocab;
+                  return p;
+                });
+              });
+            });
+  in.define("experiments",
+            "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: \"uniform\", "
+            "threads: 1, freeze: [], seed: nil)",
+            "Continues training a policy on new data from its weights, optimizer and normalisation (cached).",
+            [](Interpreter& in, CallArgs& a) {
+              a.expect_count(2, 2);
+              const PolicyValue& base = policy_arg(a, 0, "policy");
+              const DatasetValue& d = dataset_arg(a, 1, "data");
+              json describe{{"policy", base.key}, {"data", d.data->info().key}};
+              nn::TrainOptions opts = train_options(in, a, describe, 1000, 1e-3);
+              if (const Value* f = a.keyword("freeze"); f && !f->is_nil()) {
+                if (f->type() != Type::List) a.type_error("freeze", "a list of parameter-name prefixes", *f);
+                for (const Value& v : f->as<lang::ListObj>()->items) {
+                  if (v.type() != Type::String) a.type_error("freeze", "a list of parameter-name prefixes", v);
+                  opts.freeze.push_back(v.as<lang::StringObj>()->text);
+                }
+              }
+              describe["freeze"] = opts.freeze;
+              return guarded("finetune", [&] {
+                auto td = training_data(*d.data, base.obs);
+                if (td->instructions.vocab != base.vocab)
+                  throw lang::Error("finetune(): the dataset's instruction levels differ from the policy's");
+                return cached_or_train(in, "finetune", describe, [&] {
+                  experiment::Progress progress("finetune", opts.steps, "steps");
+                  show_progress(opts, progress);
+                  const nn::Policy& src = *base.policy;
+                  auto copy = std::make_shared<nn::Policy>(src.config);
+                  copy->model->params().value = src.model->params().value;
+                  copy->norm = src.norm;
+                  copy->optimizer = src.optimizer;
+                  copy->ema = src.ema;
+                  copy->losses = src.losses;
+                  copy->encoder = src.encoder;
+                  nn::finetune(*copy, td->data, opts);
+                  auto p = new PolicyValue();
+                  p->policy = copy;
+                  p->obs = base.obs;
+                  p->vocab = base.vocab;
+                  return p;
+                });
+              });
+            });
+}
+
+}  // namespace tess::runtime
