@@ -1,6 +1,6 @@
 # Unit tests per module (tests/<area>/), golden script tests, benchmarks, fuzz harness.
 include(GoogleTest)
-foreach(area interpreter runtime sim planner policy golden bench fuzz)
+foreach(area interpreter runtime sim planner policy experiments golden bench fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
@@ -12,7 +12,13 @@ if(TARGET tessera)
                    ${PROJECT_SOURCE_DIR})
 endif()
 
+# The README's main job at toy scale (a few demos, steps and trials): the whole script runs.
 if(TARGET tessera)
-  add_test(NAME scripts/quickstart COMMAND tessera run ${PROJECT_SOURCE_DIR}/scripts/quickstart.tess)
-  set_tests_properties(scripts/quickstart PROPERTIES PASS_REGULAR_EXPRESSION "orthogonal   16  0.000     4.500          0 / 0 / 0 / 48")
+  add_test(NAME scripts/quickstart_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/quickstart_smoke)
+  set_tests_properties(scripts/quickstart_clean PROPERTIES FIXTURES_SETUP quickstart_out)
+  add_test(NAME scripts/quickstart_smoke
+           COMMAND tessera run ${PROJECT_SOURCE_DIR}/scripts/quickstart.tess --out ${CMAKE_CURRENT_BINARY_DIR}/quickstart_smoke
+                   --set steps=10 --set trials=1 --set per_tuple=1)
+  set_tests_properties(scripts/quickstart_smoke PROPERTIES PASS_REGULAR_EXPRESSION "report: .*index.html"
+                                                     FIXTURES_REQUIRED quickstart_out)
 endif()

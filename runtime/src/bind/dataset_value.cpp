@@ -237,6 +237,8 @@ std::shared_ptr<const data::Dataset> make_demos(Interpreter& in, const DemosRequ
     for (int s : missing) m += std::min(kShardDemos, n - s * kShardDemos);
     return m;
   }();
+  if (already > 0)
+    std::fprintf(stderr, "demos %s: %d of %d demos found from an interrupted run\n", r.task.c_str(), already, n);
   progress.update(already);
   experiment::parallel_map(
       jobs_of(in), static_cast<int>(missing.size()),
@@ -277,6 +279,24 @@ void write_demo_video(const data::DemoRecord& d, const std::string& path) {
   }
   video.release();
   fs::rename(tmp, path);
+}
+
+// FNV-1a over a demo's actions, states and low-dimensional observations: equal demos, equal text.
+std::string demo_checksum(const data::DemoRecord& d) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const auto& v) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
+    for (size_t i = 0; i < v.size() * sizeof(v[0]); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+  };
+  mix(d.actions);
+  mix(d.states);
+  mix(d.robot0_eef_pos);
+  mix(d.robot0_eef_quat);
+  mix(d.robot0_gripper_qpos);
+  mix(d.object);
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
 }
 
 }  // namespace
@@ -330,6 +350,7 @@ bool DatasetValue::index(Interpreter&, const Value& key, Value& out) const {
   r->set("seed", Value::integer(static_cast<int64_t>(d.seed)));
   r->set("steps", Value::integer(d.steps));
   r->set("attempts", Value::integer(d.attempts));
+  r->set("checksum", lang::make_string(demo_checksum(d)));
   out = rec;
   return true;
 }

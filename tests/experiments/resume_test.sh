@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# A run killed with SIGKILL during demo generation and during training resumes: finished demo
+# shards are reused, the results equal an uninterrupted run's, and no half-written file remains.
+# usage: resume_test.sh TESSERA
+set -euo pipefail
+tessera="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+# Reference: an uninterrupted run.
+"$tessera" run "$here/kill_demos.tess" --out "$work/ref" --jobs 2 > "$work/ref.txt"
+
+# Kill demo generation once some shards are complete, then rerun.
+"$tessera" run "$here/kill_demos.tess" --out "$work/run" --jobs 2 > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do
+  if ls "$work"/run/cache/*.parts/shard-*.hdf5 > /dev/null 2>&1; then break; fi
+  sleep 0.05
+done
+kill -9 "$pid" 2>/dev/null || { echo "FAIL: generation finished before it could be killed"; exit 1; }
+wait "$pid" 2>/dev/null || true
+pkill -9 -P "$pid" 2>/dev/null || true
+sleep 0.2
+if ls "$work"/run/cache/demos-*.hdf5 > /dev/null 2>&1; then echo "FAIL: a dataset appeared though generation was killed"; exit 1; fi
+"$tessera" run "$here/kill_demos.tess" --out "$work/run" --jobs 2 > "$work/run.txt" 2> "$work/run.err"
+grep -q "demos found from an interrupted run" "$work/run.err" || { echo "FAIL: the rerun did not reuse finished shards"; cat "$work/run.err"; exit 1; }
+cmp "$work/ref.txt" "$work/run.txt" || { echo "FAIL: the resumed dataset differs from an uninterrupted run's"; exit 1; }
+
+# Kill training part way, then rerun: the dataset is reused, the policy completes and loads.
+"$tessera" run "$here/kill_train.tess" --out "$work/train" --set steps=20 > /dev/null
+dataset="$(ls "$work"/train/cache/demos-*.hdf5)"
+before="$(stat -c %Y.%i "$dataset")"
+"$tessera" run "$here/kill_train.tess" --out "$work/train" > /dev/null 2>&1 &
+pid=$!
+sleep 1.5
+kill -9 "$pid" 2>/dev/null || { echo "FAIL: training finished before it could be killed"; exit 1; }
+wait "$pid" 2>/dev/null || true
+for f in "$work"/train/cache/policy-*.tpol; do
+  [ -e "$f" ] || continue
+  "$tessera" -e "print(load(\"$f\").steps)" | grep -qx 20 || { echo "FAIL: a policy file other than the finished 20-step one exists: $f"; exit 1; }
+done
+out="$("$tessera" run "$here/kill_train.tess" --out "$work/train")"
+[ "$out" = "400" ] || { echo "FAIL: the rerun printed '$out', not 400"; exit 1; }
+[ "$(stat -c %Y.%i "$dataset")" = "$before" ] || { echo "FAIL: the dataset was made again"; exit 1; }
+echo "PASS"
