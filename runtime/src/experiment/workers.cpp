@@ -196,7 +196,7 @@ bool send_item(Worker& w, int item) {
 
 std::vector<std::string> run_forked(int jobs, int items,
                                     const std::function<std::string(int)>& work,
-                                    const std::function<void(int)>& on_done) {
+                                    const std::function<void(int, int)>& on_result) {
   std::vector<std::string> out(static_cast<std::size_t>(items));
   // Buffered output would otherwise be written again by every child that flushes.
   std::fflush(nullptr);
@@ -240,9 +240,10 @@ std::vector<std::string> run_forked(int jobs, int items,
         if (!read_all(w.fd, body.data(), body.size())) throw died(w);
         if (h.status != 0) throw std::runtime_error(item_error(w.item, body));
         out[static_cast<std::size_t>(w.item)] = std::move(body);
+        const int item = w.item;
         w.item = -1;
         ++done;
-        if (on_done) on_done(done);
+        if (on_result) on_result(item, done);
         if (next < items) {
           if (!send_item(w, next++)) throw died(w);
         } else {
@@ -271,9 +272,17 @@ std::vector<std::string> run_forked(int jobs, int items,
 std::vector<std::string> parallel_map(int jobs, int items,
                                       const std::function<std::string(int item)>& work,
                                       const std::function<void(int done)>& on_done) {
+  std::function<void(int, int)> on_result;
+  if (on_done) on_result = [&](int, int done) { on_done(done); };
+  return parallel_map_items(jobs, items, work, on_result);
+}
+
+std::vector<std::string> parallel_map_items(int jobs, int items,
+                                            const std::function<std::string(int item)>& work,
+                                            const std::function<void(int item, int done)>& on_result) {
   if (items < 0) throw std::invalid_argument("parallel_map: items must be >= 0, got " + std::to_string(items));
   const int workers = std::min(jobs, items);
-  if (workers > 1) return run_forked(workers, items, work, on_done);
+  if (workers > 1) return run_forked(workers, items, work, on_result);
   std::vector<std::string> out(static_cast<std::size_t>(items));
   for (int i = 0; i < items; ++i) {
     try {
@@ -281,7 +290,7 @@ std::vector<std::string> parallel_map(int jobs, int items,
     } catch (const std::exception& e) {
       throw std::runtime_error(item_error(i, e.what()));
     }
-    if (on_done) on_done(i + 1);
+    if (on_result) on_result(i, i + 1);
   }
   return out;
 }

@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "tess/experiment/tokens.hpp"
 #include "tess/nn/policy.hpp"
+#include "tess/nn/sampler.hpp"
 #include "tess/sim/episode.hpp"
 
 namespace tess::experiment {
@@ -28,12 +30,15 @@ class Agent {
 
 // The policy as an agent: rgb (frozen encoder features) or state tokens from the observation,
 // a chunk sampled for every episode whose queue is empty, the first `execute` actions run before
-// re-planning. Made in each worker from the policy.
+// re-planning. Made in each worker from the policy (it keeps its own copy of the weights, the
+// EMA ones when the policy has them and sample.use_ema). Each episode's flow noise comes from
+// its own Rng seeded by reset()'s seed, so an episode's actions do not depend on the episodes
+// sharing its batch. `threads` > 1 splits a batch over that many model replicas (OpenMP).
 std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute = 8, int threads = 1);
+std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute, const nn::SampleOptions& sample);
 
-// The nn observation column of one step (rgb: encoder tokens of both cameras; state: entity
-// pose tokens), the same function training data goes through.
-Eigen::VectorXf observation_tokens(const nn::Policy& policy, const sim::Observation& obs);
+// observation_tokens (the nn observation column of one step, the same function training data
+// goes through) is declared in tokens.hpp.
 
 struct EvalTuple {
   std::vector<std::string> levels;  // the tuple, level names (for tables)
@@ -52,6 +57,9 @@ struct EvalSpec {
   int videos = 0;           // recorded episodes per tuple (the first `videos` trials)
   std::string video_dir;    // where "<tuple>_<trial>.mp4" go
   bool progress = true;
+  // Episodes run in lockstep in one worker (one batched inference call per step); episodes that
+  // record a video run alone. The grouping never depends on jobs.
+  int batch = 16;
 };
 
 struct Episode {
@@ -65,6 +73,10 @@ struct TupleResult {
   int episodes = 0, successes = 0;
   std::vector<int> stage_reached;  // per stage, episodes that reached it
   std::vector<int> failures;       // per sim::Failure value, episodes that ended that way
+  // Episodes whose first object came to rest in a receptacle after its pick (into the right
+  // one, stage 1 reached, or a wrong one: Failure::wrong_receptacle or same_receptacle), in a
+  // task with two placements; the denominator of the same-receptacle rate.
+  int first_placements = 0;
 };
 
 struct EvalResult {
@@ -72,10 +84,24 @@ struct EvalResult {
   std::vector<TupleResult> tuples;   // parallel to EvalSpec::tuples
   double total = 0, id = 0, ood = 0; // success percent over all / train / held-out tuples
                                      // (NaN when the set is empty)
-  // Two-stage task: of the episodes whose first placement happened (stage 1 reached), the
-  // percent whose first object ended where the second belongs (Failure::same_receptacle).
+  // Two-stage task (the paper's same-container violation: o1 put into c2, given a first
+  // placement): of the episodes whose first object was placed into some receptacle
+  // (TupleResult::first_placements), the percent whose first object ended where the second
+  // belongs (Failure::same_receptacle). Over all, train and held-out tuples; NaN when no
+  // episode had a first placement (or no task has two placements).
   double same_receptacle_rate = 0;
+  double same_receptacle_id = 0, same_receptacle_ood = 0;
 };
+
+// "cube_mug_red": a tuple's levels joined, the stem of its video files.
+std::string tuple_name(const EvalTuple& t);
+
+// The seed of episode `trial` of tuple `tuple` (splitmix64 mixing of the three numbers).
+std::uint64_t episode_seed(std::uint64_t seed, int tuple, int trial);
+
+// The per-tuple counts and the percentages from finished episodes (tuple-major, trial-minor),
+// e.g. episodes read back from a cache.
+EvalResult summarize(const EvalSpec& spec, std::vector<Episode> episodes);
 
 // `make_agent` is called once in each worker process.
 EvalResult evaluate(const std::function<std::unique_ptr<Agent>()>& make_agent, const EvalSpec& spec);

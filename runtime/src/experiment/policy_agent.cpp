@@ -1,0 +1,200 @@
+// The policy as an agent: per-episode action queues, one batched flow integration for every
+// episode whose queue ran out, per-episode noise streams so the batch never changes an episode.
+#include <algorithm>
+#include <deque>
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+#include "tess/experiment/evaluate.hpp"
+#include "tess/nn/batch.hpp"
+#include "tess/nn/sharded.hpp"
+
+namespace tess::experiment {
+
+namespace {
+
+void check_normalizer(const nn::Normalizer& n, int dim, const char* what) {
+  if (n.dim() != dim || n.scale.size() != dim)
+    throw std::invalid_argument(std::string("policy agent: the policy's ") + what + " normalisation has " +
+                                std::to_string(n.dim()) + " dims, its config " + std::to_string(dim) +
+                                " (an untrained policy?)");
+}
+
+// Integrates x (A, B*Hc) from noise at t = 0 to t = 1 with m's velocity field for c.
+void integrate(nn::Model<float>& m, const nn::Condition<float>& c, Eigen::MatrixXf& x,
+               const nn::SampleOptions& opts) {
+  m.condition(c);
+  Eigen::MatrixXf v, v2;
+  const float dt = 1.0f / static_cast<float>(opts.steps);
+  Eigen::VectorXf t(c.B);
+  for (int k = 0; k < opts.steps; ++k) {
+    t.setConstant(static_cast<float>(k) * dt);
+    m.velocity(x, t, v);
+    if (!opts.heun) {
+      x += dt * v;
+      continue;
+    }
+    const Eigen::MatrixXf xp = x + dt * v;
+    t.setConstant(static_cast<float>(k + 1) * dt);
+    m.velocity(xp, t, v2);
+    x += (0.5f * dt) * (v + v2);
+  }
+}
+
+class PolicyAgent final : public Agent {
+ public:
+  PolicyAgent(const nn::Policy& p, int execute, const nn::SampleOptions& opts)
+      : policy_(p.config), execute_(execute), opts_(opts) {
+    const nn::PolicyConfig& cfg = p.config;
+    if (execute < 1 || execute > cfg.chunk)
+      throw std::invalid_argument("policy agent: execute must be in [1, " + std::to_string(cfg.chunk) + "], got " +
+                                  std::to_string(execute));
+    if (opts.steps < 1 || opts.threads < 1)
+      throw std::invalid_argument("policy agent: sampling steps and threads must be >= 1");
+    check_normalizer(p.norm.obs, cfg.obs_dim, "observation");
+    check_normalizer(p.norm.proprio, cfg.proprio_dim, "proprio");
+    check_normalizer(p.norm.action, cfg.action_dim, "action");
+    if (cfg.proprio_dim != 9 || cfg.action_dim != 7)
+      throw std::invalid_argument("policy agent: the simulator gives 9 proprio numbers and takes 7-number actions; "
+                                  "the policy has " + std::to_string(cfg.proprio_dim) + " and " +
+                                  std::to_string(cfg.action_dim));
+    const bool ema = opts.use_ema && p.ema.size() == p.model->params().value.size();
+    policy_.model->params().value = ema ? p.ema : p.model->params().value;
+    policy_.norm = p.norm;
+    policy_.encoder = p.encoder;
+    if (p.encoder) encoder_ = std::make_unique<nn::FrozenEncoder>(*p.encoder);
+    for (int s = 1; s < opts.threads; ++s) {
+      replicas_.push_back(std::make_unique<nn::Model<float>>(cfg));
+      replicas_.back()->params().value = policy_.model->params().value;
+    }
+  }
+
+  bool needs_images() const override { return encoder_ != nullptr; }
+
+  void reset(int slot, const std::vector<int>& instruction, std::uint64_t seed) override {
+    const nn::PolicyConfig& cfg = policy_.config;
+    if (slot < 0) throw std::invalid_argument("policy agent: negative slot " + std::to_string(slot));
+    if (static_cast<int>(instruction.size()) != cfg.slots())
+      throw std::invalid_argument("policy agent: the instruction has " + std::to_string(instruction.size()) +
+                                  " levels, the policy takes " + std::to_string(cfg.slots()));
+    for (int k = 0; k < cfg.slots(); ++k)
+      if (instruction[k] < 0 || instruction[k] >= cfg.levels[k])
+        throw std::invalid_argument("policy agent: instruction slot " + std::to_string(k) + " has level " +
+                                    std::to_string(instruction[k]) + ", the policy knows " +
+                                    std::to_string(cfg.levels[k]));
+    if (slot >= static_cast<int>(episodes_.size())) episodes_.resize(static_cast<std::size_t>(slot) + 1);
+    episodes_[static_cast<std::size_t>(slot)] = Episode{instruction, nn::Rng(seed), {}, true};
+  }
+
+  std::vector<sim::Action> act(const std::vector<int>& slots,
+                               const std::vector<const sim::Observation*>& obs) override {
+    if (slots.size() != obs.size())
+      throw std::invalid_argument("policy agent: " + std::to_string(slots.size()) + " slots but " +
+                                  std::to_string(obs.size()) + " observations");
+    std::vector<int> need;  // positions in `slots` whose queue is empty
+    for (std::size_t k = 0; k < slots.size(); ++k) {
+      if (slots[k] < 0 || slots[k] >= static_cast<int>(episodes_.size()) ||
+          !episodes_[static_cast<std::size_t>(slots[k])].started)
+        throw std::invalid_argument("policy agent: slot " + std::to_string(slots[k]) + " was never reset");
+      if (episodes_[static_cast<std::size_t>(slots[k])].queue.empty()) need.push_back(static_cast<int>(k));
+    }
+    if (!need.empty()) plan(slots, obs, need);
+    std::vector<sim::Action> out;
+    out.reserve(slots.size());
+    for (int s : slots) {
+      std::deque<sim::Action>& q = episodes_[static_cast<std::size_t>(s)].queue;
+      out.push_back(q.front());
+      q.pop_front();
+    }
+    return out;
+  }
+
+ private:
+  struct Episode {
+    std::vector<int> instruction;
+    nn::Rng rng{0};
+    std::deque<sim::Action> queue;
+    bool started = false;
+  };
+
+  // One chunk for each episode in `need`, the first execute_ actions of each queued.
+  void plan(const std::vector<int>& slots, const std::vector<const sim::Observation*>& obs,
+            const std::vector<int>& need) {
+    const nn::PolicyConfig& cfg = policy_.config;
+    const int B = static_cast<int>(need.size()), Hc = cfg.chunk, A = cfg.action_dim;
+    Eigen::MatrixXf o(static_cast<Eigen::Index>(cfg.obs_tokens) * cfg.obs_dim, B), pr(cfg.proprio_dim, B);
+    std::vector<int> instruction;
+    Eigen::MatrixXf x(A, static_cast<Eigen::Index>(B) * Hc);
+    for (int b = 0; b < B; ++b) {
+      const int k = need[static_cast<std::size_t>(b)];
+      Episode& e = episodes_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])];
+      o.col(b) = observation_tokens(policy_, encoder_.get(), *obs[static_cast<std::size_t>(k)]);
+      pr.col(b) = proprio_tokens(*obs[static_cast<std::size_t>(k)]);
+      instruction.insert(instruction.end(), e.instruction.begin(), e.instruction.end());
+      // The episode's own noise stream: its chunk is the same whatever shares the batch.
+      float* xb = x.data() + static_cast<Eigen::Index>(b) * A * Hc;
+      for (int i = 0; i < A * Hc; ++i) xb[i] = static_cast<float>(e.rng.normal());
+    }
+    nn::Condition<float> c;
+    nn::make_condition(cfg, policy_.norm, o, pr, instruction, c);
+    sample(c, x);
+    if (!x.allFinite()) throw nn::NonFiniteError("policy agent: the sampled action chunk is not finite");
+    policy_.norm.action.invert(x);
+    x = x.cwiseMax(-1.0f).cwiseMin(1.0f);
+    for (int b = 0; b < B; ++b) {
+      Episode& e = episodes_[static_cast<std::size_t>(slots[static_cast<std::size_t>(need[static_cast<std::size_t>(b)])])];
+      for (int j = 0; j < execute_; ++j) {
+        sim::Action a;
+        for (int d = 0; d < A; ++d) a[static_cast<std::size_t>(d)] = x(d, static_cast<Eigen::Index>(b) * Hc + j);
+        e.queue.push_back(a);
+      }
+    }
+  }
+
+  // The batch split over the model and its replicas, contiguous shards, one OpenMP thread each.
+  void sample(const nn::Condition<float>& c, Eigen::MatrixXf& x) {
+    const nn::PolicyConfig& cfg = policy_.config;
+    const int B = c.B, T = std::min(B, static_cast<int>(replicas_.size()) + 1), Hc = cfg.chunk;
+    if (T == 1) return integrate(*policy_.model, c, x, opts_);
+    std::vector<std::exception_ptr> error(static_cast<std::size_t>(T));
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+    for (int s = 0; s < T; ++s) {
+      try {
+        const int b0 = s * B / T, n = (s + 1) * B / T - b0;
+        nn::Model<float>& m = s == 0 ? *policy_.model : *replicas_[static_cast<std::size_t>(s - 1)];
+        const Eigen::Index c0 = static_cast<Eigen::Index>(b0) * Hc, cn = static_cast<Eigen::Index>(n) * Hc;
+        Eigen::MatrixXf xs = x.middleCols(c0, cn);
+        nn::Condition<float> cs;
+        nn::slice_condition(c, cfg, b0, n, cs);
+        integrate(m, cs, xs, opts_);
+        x.middleCols(c0, cn) = xs;
+      } catch (...) {
+        error[static_cast<std::size_t>(s)] = std::current_exception();
+      }
+    }
+    for (const auto& e : error)
+      if (e) std::rethrow_exception(e);
+  }
+
+  nn::Policy policy_;
+  std::unique_ptr<nn::FrozenEncoder> encoder_;
+  std::vector<std::unique_ptr<nn::Model<float>>> replicas_;
+  int execute_;
+  nn::SampleOptions opts_;
+  std::vector<Episode> episodes_;  // by slot
+};
+
+}  // namespace
+
+std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute, int threads) {
+  nn::SampleOptions opts;
+  opts.threads = threads;
+  return policy_agent(policy, execute, opts);
+}
+
+std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute, const nn::SampleOptions& sample) {
+  return std::make_unique<PolicyAgent>(policy, execute, sample);
+}
+
+}  // namespace tess::experiment
