@@ -1,0 +1,5 @@
+# tess_report: PNG plots drawn with OpenCV, HTML pages and CSV tables (depends on OpenCV only).
+file(GLOB sources CONFIGURE_DEPENDS *.cpp)
+add_library(tess_report STATIC ${sources})
+target_include_directories(tess_report PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include)
+target_link_libraries(tess_report PUBLIC ${OpenCV_LIBS})

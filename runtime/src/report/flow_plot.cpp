@@ -1,0 +1,261 @@
+// Sankey-style flows: nodes stacked in columns with heights proportional to their counts, and
+// links drawn as bands between cubic Bezier edges, thickness proportional to their counts.
+#include "tess/report/flow_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "canvas.hpp"
+#include "io.hpp"
+
+namespace tess::report {
+namespace {
+
+using detail::Align;
+using detail::fail;
+using detail::P;
+using detail::VAlign;
+
+constexpr double kNodeWidth = 14, kGap = 24, kBandAlpha = 0.42;
+
+void check(const FlowPlot& plot) {
+  const std::string where = "flow_plot";
+  detail::check_size(where, plot.width, plot.height);
+  if (plot.nodes.empty()) fail(where, "no nodes");
+  const int n = static_cast<int>(plot.nodes.size());
+  int columns = 0;
+  for (int i = 0; i < n; ++i) {
+    if (plot.nodes[i].column < 0) {
+      fail(where, "node " + std::to_string(i) + " ('" + plot.nodes[i].label +
+                      "') has a negative column");
+    }
+    columns = std::max(columns, plot.nodes[i].column + 1);
+  }
+  if (!plot.column_labels.empty() && int(plot.column_labels.size()) != columns) {
+    fail(where, "column_labels has " + std::to_string(plot.column_labels.size()) +
+                    " labels but there are " + std::to_string(columns) + " columns");
+  }
+  double total = 0;
+  for (size_t l = 0; l < plot.links.size(); ++l) {
+    const FlowLink& k = plot.links[l];
+    const std::string w = where + ": link " + std::to_string(l);
+    for (int end : {k.from, k.to}) {
+      if (end < 0 || end >= n) {
+        fail(w, (end == k.from ? "from = " : "to = ") + std::to_string(end) +
+                    " is not a node index (0.." + std::to_string(n - 1) + ")");
+      }
+    }
+    const FlowNode &a = plot.nodes[k.from], &b = plot.nodes[k.to];
+    if (b.column <= a.column) {
+      fail(w, "goes from '" + a.label + "' (column " + std::to_string(a.column) + ") to '" +
+                  b.label + "' (column " + std::to_string(b.column) + "); links must go right");
+    }
+    if (std::isnan(k.count)) fail(w, "count is NaN");
+    if (!std::isfinite(k.count) || k.count < 0) {
+      fail(w, "count " + std::to_string(k.count) + " must be finite and >= 0");
+    }
+    total += k.count;
+  }
+  if (!(total > 0)) fail(where, "nothing flows: no link has a positive count");
+}
+
+std::string count_text(double v) {
+  char buf[48];
+  if (v == std::round(v)) std::snprintf(buf, sizeof buf, "%.0f", v);
+  else std::snprintf(buf, sizeof buf, "%.1f", v);
+  return buf;
+}
+
+// Horizontal position of the band edge at parameter t (control points at the middle x).
+double bezier_x(const FlowLayout::Band& b, double t) {
+  const double xm = (b.x0 + b.x1) / 2, u = 1 - t;
+  return u * u * u * b.x0 + 3 * u * u * t * xm + 3 * u * t * t * xm + t * t * t * b.x1;
+}
+double bezier_y(const FlowLayout::Band& b, double t) {
+  return b.y0 + (b.y1 - b.y0) * t * t * (3 - 2 * t);
+}
+
+}  // namespace
+
+double FlowLayout::band_top(int l, double x) const {
+  const Band& b = bands.at(l);
+  double lo = 0, hi = 1;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = (lo + hi) / 2;
+    (bezier_x(b, mid) < x ? lo : hi) = mid;
+  }
+  return bezier_y(b, (lo + hi) / 2);
+}
+
+FlowLayout flow_plot(const FlowPlot& plot, const std::string& path) {
+  check(plot);
+  detail::Canvas cv(plot.width, plot.height);
+  using detail::kLabelFont;
+  using detail::kTickFont;
+  const int n = static_cast<int>(plot.nodes.size());
+  int columns = 0;
+  for (const FlowNode& f : plot.nodes) columns = std::max(columns, f.column + 1);
+
+  // A node's value is the larger of what flows in and what flows out.
+  std::vector<double> in(n, 0), out(n, 0), value(n, 0);
+  for (const FlowLink& k : plot.links) {
+    out[k.from] += k.count;
+    in[k.to] += k.count;
+  }
+  for (int i = 0; i < n; ++i) value[i] = std::max(in[i], out[i]);
+  double first_total = 0;
+  for (int i = 0; i < n; ++i) {
+    if (plot.nodes[i].column == 0) first_total += value[i];
+  }
+
+  // Label texts: the name, then the count and its share of the first column.
+  std::vector<std::string> name(n), count(n);
+  for (int i = 0; i < n; ++i) {
+    name[i] = plot.nodes[i].label;
+    count[i] = count_text(value[i]);
+    if (plot.percent && first_total > 0) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, " (%.1f%%)", 100 * value[i] / first_total);
+      count[i] += buf;
+    }
+  }
+  const double lh = cv.text_height(kLabelFont), th = cv.text_height(kTickFont);
+  auto label_w = [&](int i) {
+    return std::max(cv.text_width(name[i], kLabelFont, true), cv.text_width(count[i], kTickFont));
+  };
+  double left_w = 0, right_w = 0;
+  for (int i = 0; i < n; ++i) {
+    if (plot.nodes[i].column == 0) left_w = std::max(left_w, label_w(i));
+    if (plot.nodes[i].column == columns - 1 && columns > 1) right_w = std::max(right_w, label_w(i));
+  }
+  const double left = 16 + left_w + 10, right = plot.width - (16 + right_w + 10);
+  double top = plot.title.empty() ? 16 : 16 + cv.text_height(detail::kTitleFont) + 18;
+  if (!plot.column_labels.empty()) top += th + 14;
+  const double bottom = plot.height - 16.0;
+  if (right - left < kNodeWidth * columns + 40 || bottom - top < 60) {
+    fail("flow_plot", "image " + std::to_string(plot.width) + "x" + std::to_string(plot.height) +
+                          " is too small for its labels");
+  }
+
+  // Scale: the fullest column fills the height, gaps and zero-count nodes included.
+  FlowLayout lay;
+  lay.scale = INFINITY;
+  std::vector<std::vector<int>> col(columns);
+  for (int i = 0; i < n; ++i) col[plot.nodes[i].column].push_back(i);
+  constexpr double kZero = 2;  // height of a node nothing flows through
+  for (const auto& c : col) {
+    double total = 0, fixed = kGap * (std::max<size_t>(c.size(), 1) - 1);
+    for (int i : c) {
+      total += value[i];
+      if (value[i] == 0) fixed += kZero;
+    }
+    if (total > 0) lay.scale = std::min(lay.scale, (bottom - top - fixed) / total);
+  }
+  std::vector<double> node_x(n), node_y(n), node_h(n);
+  for (int c = 0; c < columns; ++c) {
+    double h = kGap * (std::max<size_t>(col[c].size(), 1) - 1);
+    for (int i : col[c]) h += std::max(value[i] * lay.scale, value[i] == 0 ? kZero : 0.0);
+    double y = top + (bottom - top - h) / 2;
+    const double x = columns == 1 ? left : left + c * (right - left - kNodeWidth) / (columns - 1);
+    for (int i : col[c]) {
+      node_x[i] = std::round(x);
+      node_y[i] = y;
+      node_h[i] = value[i] == 0 ? kZero : value[i] * lay.scale;
+      y += node_h[i] + kGap;
+    }
+  }
+  lay.nodes.resize(n);
+  for (int i = 0; i < n; ++i) {
+    lay.nodes[i] = Rect{int(node_x[i]), int(std::lround(node_y[i])), int(kNodeWidth),
+                        std::max(1, int(std::lround(node_y[i] + node_h[i]) - std::lround(node_y[i])))};
+  }
+
+  // Bands leave a node in the order of their targets' heights and enter in their sources'.
+  const size_t L = plot.links.size();
+  lay.bands.resize(L);
+  std::vector<int> order(L);
+  std::iota(order.begin(), order.end(), 0);
+  auto stack = [&](bool at_source) {
+    std::vector<int> o = order;
+    std::stable_sort(o.begin(), o.end(), [&](int a, int b) {
+      const int ea = at_source ? plot.links[a].to : plot.links[a].from;
+      const int eb = at_source ? plot.links[b].to : plot.links[b].from;
+      return node_y[ea] < node_y[eb];
+    });
+    std::vector<double> offset(n, 0);
+    for (int l : o) {
+      const FlowLink& k = plot.links[l];
+      const int node = at_source ? k.from : k.to;
+      FlowLayout::Band& b = lay.bands[l];
+      b.thickness = k.count * lay.scale;
+      (at_source ? b.y0 : b.y1) = node_y[node] + offset[node];
+      offset[node] += b.thickness;
+    }
+  };
+  stack(true);
+  stack(false);
+  auto node_color = [&](int i) { return plot.nodes[i].color.value_or(palette(i)); };
+  for (size_t l = 0; l < L; ++l) {
+    FlowLayout::Band& b = lay.bands[l];
+    b.x0 = node_x[plot.links[l].from] + kNodeWidth;
+    b.x1 = node_x[plot.links[l].to];
+    if (b.thickness <= 0) continue;
+    constexpr int kSteps = 48;
+    std::vector<P> poly;
+    for (int s = 0; s <= kSteps; ++s) {
+      const double t = double(s) / kSteps;
+      poly.push_back({bezier_x(b, t), bezier_y(b, t)});
+    }
+    for (int s = kSteps; s >= 0; --s) {
+      const double t = double(s) / kSteps;
+      poly.push_back({bezier_x(b, t), bezier_y(b, t) + b.thickness});
+    }
+    cv.fill(poly, node_color(plot.links[l].to), kBandAlpha);
+  }
+  for (int i = 0; i < n; ++i) {
+    cv.rect(node_x[i], node_y[i], node_x[i] + kNodeWidth, node_y[i] + node_h[i], node_color(i));
+  }
+
+  // Labels: left of the first column, right of the others; pushed apart where they would meet.
+  const double block = lh + 6 + th;
+  for (int c = 0; c < columns; ++c) {
+    std::vector<double> y0;
+    for (int i : col[c]) y0.push_back(node_y[i] + node_h[i] / 2 - block / 2);
+    for (size_t k = 1; k < y0.size(); ++k) y0[k] = std::max(y0[k], y0[k - 1] + block + 6);
+    if (!y0.empty() && y0.back() + block > bottom) {
+      const double shift = y0.back() + block - bottom;
+      for (double& v : y0) v -= shift;
+    }
+    for (size_t k = 0; k < col[c].size(); ++k) {
+      const int i = col[c][k];
+      const bool leftside = c == 0 && columns > 1;
+      const double x = leftside ? node_x[i] - 8 : node_x[i] + kNodeWidth + 8;
+      const double w = label_w(i);
+      const double tx = leftside ? x - w : x;
+      if (c > 0 && c < columns - 1) {
+        cv.rect(tx - 3, y0[k] - 3, tx + w + 3, y0[k] + block + 4, colors::white, 0.78);
+      }
+      cv.text(name[i], {tx, y0[k]}, kLabelFont, colors::text, Align::left, VAlign::top, true);
+      cv.text(count[i], {tx, y0[k] + lh + 6}, kTickFont, Color{90, 90, 90}, Align::left,
+              VAlign::top);
+    }
+  }
+  if (!plot.column_labels.empty()) {
+    const double y = top - th - 12;
+    for (int c = 0; c < columns; ++c) {
+      if (col[c].empty()) continue;
+      cv.text(plot.column_labels[c], {node_x[col[c][0]] + kNodeWidth / 2, y}, kTickFont,
+              Color{110, 110, 110}, Align::center, VAlign::top);
+    }
+  }
+  if (!plot.title.empty()) {
+    cv.text(plot.title, {plot.width / 2.0, 16}, detail::kTitleFont, colors::text, Align::center,
+            VAlign::top, true);
+  }
+  cv.save_png(path);
+  return lay;
+}
+
+}  // namespace tess::report

@@ -1,0 +1,61 @@
+// Atomic writes (temporary file + rename) and shared input checks.
+#include "io.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+namespace tess::report::detail {
+
+void write_file_atomic(const std::string& path, const std::string& bytes) {
+  if (path.empty()) throw std::invalid_argument("report: empty output path");
+  // The pid keeps two processes writing the same file from sharing a temporary.
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+    }
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw std::runtime_error("cannot write '" + path + "': write failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+  }
+}
+
+void fail(const std::string& where, const std::string& message) {
+  throw std::invalid_argument(where + ": " + message);
+}
+
+void check_finite(const std::string& where, const std::string& what,
+                  const std::vector<double>& values, bool allow_nan) {
+  for (size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i];
+    if (std::isnan(v) && !allow_nan) {
+      fail(where, what + "[" + std::to_string(i) + "] is NaN");
+    }
+    if (std::isinf(v)) fail(where, what + "[" + std::to_string(i) + "] is infinite");
+  }
+}
+
+void check_size(const std::string& where, int width, int height) {
+  if (width < 200 || height < 150 || width > 8000 || height > 8000) {
+    fail(where, "image size " + std::to_string(width) + "x" + std::to_string(height) +
+                    " is outside 200x150 .. 8000x8000");
+  }
+}
+
+}  // namespace tess::report::detail
