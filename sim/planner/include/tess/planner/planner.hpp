@@ -20,6 +20,7 @@ struct PlannerSettings {
   double clearance = 0.02;       // m from walls, other objects and the button panel
   double jitter = 0.01;          // m, per-demo waypoint jitter
   double approach_height = 0.10; // m above the grasp / place / press point (jittered)
+  double max_yaw_rate = 1.5;     // rad/s
   int max_attempts = 5;          // plan_demo retries a failed episode with a fresh sub-seed
   bool derivative_test = false;  // run Ipopt's derivative checker on every solve (tests)
   bool operator==(const PlannerSettings&) const = default;
@@ -29,9 +30,11 @@ std::string describe(const PlannerSettings& s);
 
 struct SolveStats {
   int stage = 0;
+  sim::StageKind kind = sim::StageKind::pick;
+  int solves = 1;           // Ipopt runs for the stage (legs lengthened after a failure)
   int status = 0;           // Ipopt's ApplicationReturnStatus
   int iterations = 0;
-  double seconds = 0;
+  double seconds = 0;       // all of the stage's Ipopt runs
 };
 
 // A sim::Controller (like sim::Oracle) that plans each stage with Ipopt from the observation
@@ -44,6 +47,7 @@ class Planner {
   Planner(Planner&&) noexcept;
   sim::Action act(const sim::Observation& obs);
   const std::vector<SolveStats>& stats() const;
+  bool finished() const;  // every stage's plan has been tracked to its end
 
  private:
   struct Impl;
@@ -70,6 +74,9 @@ struct PlannedDemo {
 // Plans and records one successful demonstration of `task`, the first attempt from `seed`,
 // retries from derived sub-seeds; throws std::runtime_error naming the task and the seeds when
 // max_attempts episodes all fail. options.render fills both cameras of every observation.
+// The sub-seed of attempt a (0-based) of a demo from `seed`; attempt 0 uses `seed` itself.
+std::uint64_t attempt_seed(std::uint64_t seed, int attempt);
+
 PlannedDemo plan_demo(const sim::SceneSpec& spec, const sim::Task& task, std::uint64_t seed,
                       const PlannerSettings& settings, const sim::EpisodeOptions& options,
                       sim::Renderer* renderer);

@@ -1,0 +1,155 @@
+// The Planner controller: plans a stage with Ipopt when it begins, tracks the sampled path
+// through OSC_POSE actions (position error plus a little lead, rotation to the planned yaw),
+// and re-plans a pick whose object did not come up.
+#include "tess/planner/planner.hpp"
+
+#include "tess/planner/eigen.hpp"
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+#include "tess/planner/stage_plan.hpp"
+
+namespace tess::planner {
+
+namespace {
+
+constexpr double kLead = 0.15;  // fraction of the reference's step added ahead (impedance lag)
+constexpr int kRepicks = 2;     // re-plans of a pick whose object stayed down
+
+}  // namespace
+
+std::string describe(const PlannerSettings& s) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "knots=%d max_speed=%.17g max_accel=%.17g clearance=%.17g jitter=%.17g "
+                "approach_height=%.17g max_yaw_rate=%.17g max_attempts=%d derivative_test=%d",
+                s.knots, s.max_speed, s.max_accel, s.clearance, s.jitter, s.approach_height,
+                s.max_yaw_rate, s.max_attempts, s.derivative_test ? 1 : 0);
+  return buf;
+}
+
+struct Planner::Impl {
+  sim::SceneSpec spec;
+  sim::Task task;
+  PlannerSettings settings;
+  sim::Rng rng;
+  sim::ObjectLayout layout;
+  std::size_t stage = 0;
+  bool active = false;
+  StagePlan plan;
+  std::size_t cursor = 0;
+  std::array<double, 3> previous{};  // the last reference position handed to the tracker
+  double grip = -1;
+  double pick_z = 0;  // the picked object's height when its stage was planned
+  int repicks = 0;
+  std::vector<SolveStats> stats;
+
+  Impl(const sim::SceneSpec& s, sim::Task t, const PlannerSettings& st, std::uint64_t seed)
+      : spec(s), task(std::move(t)), settings(st), rng(seed), layout(sim::object_layout(s)) {
+    sim::StageTracker check(spec, task);  // throws naming the stage and the unknown name
+    if (settings.knots < 10 || settings.knots > 200)
+      throw std::invalid_argument("planner: knots must be in [10, 200], got " +
+                                  std::to_string(settings.knots));
+    for (double v : {settings.max_speed, settings.max_accel, settings.max_yaw_rate,
+                     settings.approach_height})
+      if (!(v > 0) || !std::isfinite(v))
+        throw std::invalid_argument("planner: settings '" + describe(settings) +
+                                    "' need positive finite speeds, acceleration and height");
+  }
+
+  double object_z(const sim::Observation& obs, int o) const {
+    return obs.object[layout.object_at(o) + 2];
+  }
+
+  // A pick counts as done when its object rose; otherwise it is planned again.
+  bool stage_done(const sim::Observation& obs) {
+    const sim::Stage& s = task[stage];
+    if (s.kind != sim::StageKind::pick || repicks >= kRepicks) return true;
+    if (object_z(obs, sim::find_object(spec, s.object)) > pick_z + 0.02) return true;
+    ++repicks;
+    return false;
+  }
+
+  void begin(const sim::Observation& obs) {
+    const sim::Stage& s = task[stage];
+    if (s.kind == sim::StageKind::pick) pick_z = object_z(obs, sim::find_object(spec, s.object));
+    plan = plan_stage(spec, s, obs, settings, rng);
+    SolveStats st;
+    st.stage = static_cast<int>(stage);
+    st.kind = s.kind;
+    st.solves = plan.solves;
+    st.status = plan.result.status;
+    st.iterations = plan.result.iterations;
+    st.seconds = plan.result.seconds;
+    stats.push_back(st);
+    cursor = 0;
+    previous = obs.robot0_eef_pos;
+    active = true;
+  }
+
+  // The reference for this step, planning the next stage when the current plan ran out.
+  const Reference* next(const sim::Observation& obs) {
+    for (;;) {
+      if (active && cursor < plan.steps.size()) {
+        const Reference& r = plan.steps[cursor];
+        const bool lit = r.until_lit && obs.object[layout.button_at(plan.problem.button) + 4] > 0.5;
+        if (!lit) return &plan.steps[cursor++];
+        while (cursor < plan.steps.size() && plan.steps[cursor].until_lit) ++cursor;
+        continue;
+      }
+      if (active) {
+        active = false;
+        if (stage_done(obs)) {
+          ++stage;
+          repicks = 0;
+        }
+      }
+      if (stage >= task.size()) return nullptr;
+      begin(obs);
+    }
+  }
+
+  sim::Action track(const sim::Observation& obs, const Reference& r) {
+    sim::Action a{};
+    const auto& e = obs.robot0_eef_pos;
+    for (int k = 0; k < 3; ++k) {
+      const double target = r.pos[k] + kLead * (r.pos[k] - previous[k]);
+      a[k] = std::clamp((target - e[k]) / sim::kActionMetres, -1.0, 1.0);
+    }
+    previous = r.pos;
+    // Rotation to the planned yaw with the jaws down, as a world-frame axis-angle.
+    const auto& q = obs.robot0_eef_quat;
+    const Eigen::Quaterniond now(q[3], q[0], q[1], q[2]);
+    Eigen::Quaterniond err =
+        Eigen::Quaterniond(Eigen::AngleAxisd(r.yaw, Eigen::Vector3d::UnitZ())) * now.conjugate();
+    if (err.w() < 0) err.coeffs() = -err.coeffs();
+    const Eigen::AngleAxisd aa(err);
+    const Eigen::Vector3d rot = aa.angle() * aa.axis() / sim::kActionRadians;
+    for (int k = 0; k < 3; ++k) a[3 + k] = std::clamp(rot[k], -1.0, 1.0);
+    a[6] = grip = r.grip;
+    return a;
+  }
+};
+
+Planner::Planner(const sim::SceneSpec& spec, sim::Task task, const PlannerSettings& settings,
+                 std::uint64_t seed)
+    : impl_(std::make_unique<Impl>(spec, std::move(task), settings, seed)) {}
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+
+sim::Action Planner::act(const sim::Observation& obs) {
+  Impl& m = *impl_;
+  if (obs.object.size() != static_cast<std::size_t>(m.layout.size()))
+    throw std::invalid_argument("planner: object vector has " + std::to_string(obs.object.size()) +
+                                " numbers, the scene's layout needs " +
+                                std::to_string(m.layout.size()));
+  const Reference* r = m.next(obs);
+  if (!r) return {0, 0, 0, 0, 0, 0, m.grip};  // done: hold still with the grip as it was
+  return m.track(obs, *r);
+}
+
+const std::vector<SolveStats>& Planner::stats() const { return impl_->stats; }
+bool Planner::finished() const { return impl_->stage >= impl_->task.size(); }
+
+}  // namespace tess::planner
