@@ -198,16 +198,15 @@ Handle open_read_only(const std::string& path) {
   fail(path, "", "cannot open as HDF5 (" + (detail.empty() ? std::string("unknown error") : detail) + ")");
 }
 
-bool has_link(hid_t group, const std::string& name) {
-  // H5Lexists fails rather than answering when an intermediate group is missing.
+bool has_link(hid_t group, const std::string& name, const Where& w) {
+  // H5Lexists fails rather than answering when an intermediate group is missing, so each
+  // prefix is asked in turn and a failure means damage.
   size_t start = 0;
   while (true) {
     size_t slash = name.find('/', start);
     std::string prefix = name.substr(0, slash);
-    if (H5Lexists(group, prefix.c_str(), H5P_DEFAULT) <= 0) {
-      H5Eclear2(H5E_DEFAULT);
+    if (check(H5Lexists(group, prefix.c_str(), H5P_DEFAULT), w.file, w.at(name), "cannot read") == 0)
       return false;
-    }
     if (slash == std::string::npos) return true;
     start = slash + 1;
   }

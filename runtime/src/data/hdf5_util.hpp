@@ -69,7 +69,8 @@ struct Where {
 // readers share these access properties: HDF5 refuses a second open with different ones.
 Handle open_read_only(const std::string& path);
 
-bool has_link(hid_t group, const std::string& name);
+// Whether group/name exists; a damaged group that cannot answer is a DataError on w.at(name).
+bool has_link(hid_t group, const std::string& name, const Where& w);
 bool has_attribute(hid_t object, const std::string& name);
 std::vector<std::string> child_names(hid_t group, const Where& where);
 std::vector<std::string> attribute_names(hid_t object, const Where& where);

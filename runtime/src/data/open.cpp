@@ -13,7 +13,7 @@ namespace {
 
 Handle open_group(hid_t parent, const std::string& name, const Where& w) {
   const std::string key = w.at(name);
-  if (!has_link(parent, name)) fail(w.file, key, "missing");
+  if (!has_link(parent, name, w)) fail(w.file, key, "missing");
   H5O_info_t info;
   check(H5Oget_info_by_name(parent, name.c_str(), &info, H5P_DEFAULT), w.file, key,
         "cannot read");
@@ -60,7 +60,7 @@ namespace {
 void check_field(hid_t group, const Field& f, hsize_t steps, Dims& dims, bool first,
                  const Where& w) {
   const std::string key = w.at(f.key);
-  if (!has_link(group, f.key)) fail(w.file, key, "missing");
+  if (!has_link(group, f.key, w)) fail(w.file, key, "missing");
   ArrayShape s = array_shape(group, f.key, w);
   if (!type_is(s.type, f.dtype))
     fail(w.file, key, std::string("expected ") + dtype_name(f.dtype) + ", found " +
@@ -95,7 +95,7 @@ DemoMeta check_demo_group(hid_t data, const std::string& name, Dims& dims, bool 
   DemoMeta m;
   m.name = name;
   const Field& actions = fields().front();
-  if (!has_link(g, actions.key)) fail(w.file, w.at(actions.key), "missing");
+  if (!has_link(g, actions.key, w)) fail(w.file, w.at(actions.key), "missing");
   ArrayShape a = array_shape(g, actions.key, w);
   if (a.dims.empty() || a.dims[0] == 0)
     fail(w.file, w.at(actions.key), "expected shape (T, 7) with T >= 1, found " + dims_text(a.dims));
@@ -106,10 +106,10 @@ DemoMeta check_demo_group(hid_t data, const std::string& name, Dims& dims, bool 
                             std::to_string(steps) + " rows");
   m.steps = static_cast<long>(steps);
   if (first) dims.height = dims.width = 0;
-  const bool images = first ? has_link(g, "obs/agentview_image") : dims.images();
+  const bool images = first ? has_link(g, "obs/agentview_image", w) : dims.images();
   for (const Field& f : fields()) {
     if (f.width == Width::image && !images) {
-      if (has_link(g, f.key))
+      if (has_link(g, f.key, w))
         fail(w.file, w.at(f.key), "unexpected: data/demo_0 has no images");
       continue;
     }
@@ -134,7 +134,7 @@ std::vector<int> Dataset::Impl::read_mask(const std::string& name) const {
   const Where w{path, "mask"};
   const std::string key = w.at(name);
   Handle mask = open_group(file, "mask", Where{path, ""});
-  if (!has_link(mask, name)) fail(path, key, "missing");
+  if (!has_link(mask, name, w)) fail(path, key, "missing");
   std::map<std::string, int> index;
   for (size_t i = 0; i < demos.size(); ++i) index[demos[i].name] = static_cast<int>(i);
   std::vector<int> out;

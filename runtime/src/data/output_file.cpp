@@ -56,7 +56,7 @@ OutputFile::OutputFile(std::string path, DatasetInfo info, WriteOptions options)
   // The 1.8 format keeps files readable by HDF5 1.8 and later and checksums the metadata, so
   // damaged headers are detected rather than misread.
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
-  H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
   H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
   file_ = Handle(H5Fcreate(temp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), temp_, "",
                  "cannot create the file");

@@ -92,7 +92,8 @@ TEST_F(BadFile, OverwrittenBytesNeverGiveWrongData) {
       ++rejected;
     }
   }
-  EXPECT_GT(rejected, 10);  // nearly the whole file is checksummed image data
+  // The 1.10 format checksums the metadata too, so in practice every hit is caught.
+  EXPECT_GE(rejected, 17);
 }
 
 TEST_F(BadFile, MissingKey) {

@@ -11,8 +11,8 @@
 
 namespace tess::data::testing {
 
-// One frame: a wall and a table with a vertical light gradient, and `boxes` flat-coloured
-// rectangles that drift with t.
+// One frame: a wall and a table lit with smooth gradients, and `boxes` shaded rectangles that
+// drift with t (no noise: the renderer has none).
 inline void draw_frame(std::uint8_t* rgb, int h, int w, double t, std::uint64_t seed, int boxes) {
   std::mt19937_64 g(seed);
   auto unit = [&g] { return static_cast<double>(g() >> 11) * 0x1.0p-53; };
@@ -20,7 +20,7 @@ inline void draw_frame(std::uint8_t* rgb, int h, int w, double t, std::uint64_t 
     for (int x = 0; x < w; ++x) {
       std::uint8_t* p = rgb + 3 * (y * w + x);
       const bool table = y > h * 2 / 5;
-      const int shade = (y * 40) / h;
+      const int shade = (y * 40) / h + (x * 24) / w;
       p[0] = static_cast<std::uint8_t>(table ? 120 + shade : 180 - shade);
       p[1] = static_cast<std::uint8_t>(table ? 90 + shade : 190 - shade);
       p[2] = static_cast<std::uint8_t>(table ? 60 + shade : 200 - shade);
@@ -35,8 +35,8 @@ inline void draw_frame(std::uint8_t* rgb, int h, int w, double t, std::uint64_t 
       for (int x = static_cast<int>(cx) - half; x < static_cast<int>(cx) + half; ++x) {
         if (y < 0 || y >= h || x < 0 || x >= w) continue;
         std::uint8_t* p = rgb + 3 * (y * w + x);
-        const int lit = y < cy ? 20 : 0;  // lit top face
-        for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(std::min(255, c[k] + lit));
+        const double lit = 0.75 + 0.25 * (cy + half - y) / (2.0 * half);  // light from above
+        for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(std::min(255.0, c[k] * lit + 10));
       }
   }
 }
