@@ -149,45 +149,43 @@ std::vector<int> Dataset::Impl::read_mask(const std::string& name) const {
 }
 
 void Dataset::Impl::open(const std::string& file_path) {
-  Impl& d = *this;
-  const std::string& path = file_path;
-  d.path = path;
+  path = file_path;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "", "no such file");
   htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 < 0) fail(path, "", "cannot read (" + hdf5_message() + ")");
   if (is_hdf5 == 0) fail(path, "", "not an HDF5 file (no HDF5 signature found)");
-  d.file = open_read_only(path);
+  file = open_read_only(path);
 
   const Where root{path, ""};
-  Handle data = open_group(d.file, "data", root);
-  read_info(path, d.info, d.total, data);
+  Handle data = open_group(file, "data", root);
+  read_info(path, info, total, data);
   long sum = 0, attempts = 0;
   for (const std::string& name : demo_names(data, Where{path, "data"})) {
-    d.demos.push_back(check_demo_group(data, name, d.dims, d.demos.empty(), Where{path, "data"}));
-    const DemoMeta& m = d.demos.back();
-    if (m.factors != d.demos.front().factors)
+    demos.push_back(check_demo_group(data, name, dims, demos.empty(), Where{path, "data"}));
+    const DemoMeta& m = demos.back();
+    if (m.factors != demos.front().factors)
       fail(path, "data/" + m.name, "factor names differ from data/demo_0's");
     sum += m.steps;
     attempts += m.attempts;
   }
-  if (d.total != sum)
-    fail(path, "data", "total is " + std::to_string(d.total) + " but the demos hold " +
+  if (total != sum)
+    fail(path, "data", "total is " + std::to_string(total) + " but the demos hold " +
                            std::to_string(sum) + " samples");
   if (info.attempts < attempts)
     fail(path, "data", "attempts is " + std::to_string(info.attempts) +
                            " but the demos record " + std::to_string(attempts));
 
-  d.train = d.read_mask("train");
-  d.valid = d.read_mask("valid");
-  std::vector<int> owner(d.demos.size(), 0);
-  for (int i : d.train) owner[i] |= 1;
-  for (int i : d.valid) owner[i] |= 2;
+  train = read_mask("train");
+  valid = read_mask("valid");
+  std::vector<int> owner(demos.size(), 0);
+  for (int i : train) owner[i] |= 1;
+  for (int i : valid) owner[i] |= 2;
   for (size_t i = 0; i < owner.size(); ++i) {
     if (owner[i] == 3)
-      fail(path, "mask", d.demos[i].name + " is in both mask/train and mask/valid");
+      fail(path, "mask", demos[i].name + " is in both mask/train and mask/valid");
     if (owner[i] == 0)
-      fail(path, "mask", d.demos[i].name + " is in neither mask/train nor mask/valid");
+      fail(path, "mask", demos[i].name + " is in neither mask/train nor mask/valid");
   }
 }
 

@@ -3,7 +3,11 @@
 #include "output_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <filesystem>
 
 #include <algorithm>
 #include <cmath>
@@ -48,11 +52,34 @@ void sync_file(const std::string& path) {
 
 }  // namespace
 
+std::string temp_path_for(const std::string& path, long pid) {
+  return path + ".tmp-" + std::to_string(pid);
+}
+
+int remove_stale_temporaries(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string prefix = target.filename().string() + ".tmp-";
+  std::error_code ec;
+  int removed = 0;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    const bool alive = ::kill(pid, 0) == 0 || errno == EPERM;
+    if (!alive && fs::remove(entry.path(), ec)) ++removed;
+  }
+  return removed;
+}
+
 OutputFile::OutputFile(std::string path, DatasetInfo info, WriteOptions options)
     : path_(std::move(path)), info_(std::move(info)), options_(options) {
   Hdf5Lock lock;
   check_options(path_, info_, options_);
-  temp_ = path_ + ".tmp-" + std::to_string(::getpid());
+  temp_ = temp_path_for(path_, ::getpid());
   // The 1.8 format keeps files readable by HDF5 1.8 and later and checksums the metadata, so
   // damaged headers are detected rather than misread.
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));

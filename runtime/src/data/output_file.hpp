@@ -9,6 +9,9 @@
 
 namespace tess::data {
 
+// "<path>.tmp-<pid>": where process `pid` writes the file that becomes `path`.
+std::string temp_path_for(const std::string& path, long pid);
+
 class OutputFile {
  public:
   OutputFile(std::string path, DatasetInfo info, WriteOptions options);

@@ -2,7 +2,7 @@
 # h5py) checks a file that data_layout_sample writes from synthetic demos.
 file(GLOB data_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(data_tests ${data_test_sources})
-target_link_libraries(data_tests PRIVATE tess_data GTest::gtest GTest::gtest_main)
+target_link_libraries(data_tests PRIVATE tess_data Threads::Threads GTest::gtest GTest::gtest_main)
 # The tamper helpers use the library's private HDF5 layer to make precisely damaged files.
 target_include_directories(data_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                               ${PROJECT_SOURCE_DIR}/runtime/src/data)

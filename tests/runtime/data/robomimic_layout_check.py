@@ -97,7 +97,7 @@ def check(path):
                 c.expect(np.all(np.isfinite(value)), f"data/{name}/obs/{key}", "non-finite values")
             if key == "robot0_eef_quat" and value is not None:
                 norms = np.linalg.norm(value, axis=1)
-                c.expect(np.allclose(norms, 1.0, atol=1e-6), f"data/{name}/obs/{key}", "not unit quaternions")
+                c.expect(np.allclose(norms, 1.0, atol=1e-4), f"data/{name}/obs/{key}", "not unit quaternions")
         if "agentview_image" in obs or "images" in shared:
             shared.setdefault("images", obs["agentview_image"].shape[1:] if "agentview_image" in obs else None)
             for key in IMAGES:

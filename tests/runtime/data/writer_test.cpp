@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "temp_dir.hpp"
 
@@ -94,7 +95,30 @@ TEST_F(DataTest, CrashMidWriteLeavesNoFileAtThePath) {
     ASSERT_EQ(waitpid(child, &status, 0), child);
     EXPECT_EQ(kill, WIFSIGNALED(status));
     EXPECT_FALSE(std::filesystem::exists(path));
-    // The killed worker's temporary stays (nothing runs after SIGKILL), under its own name.
+    // The worker's temporary stays (no destructor runs after SIGKILL or _exit), under its own
+    // name, until remove_stale_temporaries sees that its process is gone.
     EXPECT_TRUE(std::filesystem::exists(path + ".tmp-" + std::to_string(child)));
   }
+  DatasetWriter live(path, synthetic_info());
+  EXPECT_EQ(remove_stale_temporaries(path), 2);
+  EXPECT_EQ(listing(), std::vector<std::string>{"d.hdf5.tmp-" + std::to_string(::getpid())});
+}
+
+// HDF5 here is not thread-safe; the library serialises its calls so threads may share it.
+TEST_F(DataTest, ThreadsMayWriteAndReadAtOnce) {
+  std::vector<std::thread> threads;
+  std::vector<int> sizes(4, -1);
+  for (int k = 0; k < 4; ++k)
+    threads.emplace_back([&, k] {
+      const std::string path = file("t" + std::to_string(k) + ".hdf5");
+      write(path, 2 + k, {12, 16, 16}, 10 * k);
+      Dataset ds = Dataset::open(path);
+      bool same = true;
+      for (int i = 0; i < ds.size(); ++i)
+        same = same && ds.read(i).agentview_image ==
+                           synthetic_demo(10 * k + i, synthetic_tuple(10 * k + i), {12, 16, 16}).agentview_image;
+      sizes[k] = same ? ds.size() : -2;
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(sizes, (std::vector<int>{2, 3, 4, 5}));
 }

@@ -104,4 +104,9 @@ class Dataset {
 void merge(const std::vector<std::string>& shards, const std::string& path, DatasetInfo info,
            WriteOptions options = {});
 
+// Removes "<path>.tmp-<pid>" files whose writer process no longer exists (a worker killed
+// mid-write cannot clean up after itself); a live writer's temporary is kept. Returns how many
+// were removed.
+int remove_stale_temporaries(const std::string& path);
+
 }  // namespace tess::data
