@@ -4,6 +4,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 using namespace tess::data;
 using Clock = std::chrono::steady_clock;
+constexpr int kRepeats = 3;
 
 namespace {
 
@@ -57,7 +59,8 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
   std::printf("%d demos x 150 steps, 2 cameras 84x84: %.1f MB raw (%.2f MB per demo)\n", n,
               raw / 1e6, raw / 1e6 / n);
-  std::printf("reads come from the page cache (the file was just written)\n");
+  std::printf("best of %d runs; reads come from the page cache (the file was just written)\n",
+              kRepeats);
   std::printf("%5s %6s | %9s %9s | %7s %7s %10s | %9s %11s\n", "gzip", "chunk", "write MB/s",
               "disk MB/s", "ratio", "images", "bytes/demo", "read MB/s", "no-img ms/demo");
   {  // warm-up: first-touch page faults and HDF5's initialisation are not part of any figure
@@ -71,26 +74,27 @@ int main(int argc, char** argv) {
       o.gzip_level = level;
       o.image_chunk_frames = chunk;
       const std::string path = dir + "/bench.hdf5";
-      auto t0 = Clock::now();
-      {
-        DatasetWriter w(path, testing::synthetic_info(), o);
-        for (const auto& d : demos) w.add(d);
-        w.finish();
-      }
-      const double write_s = seconds_since(t0);
-      const double disk = static_cast<double>(std::filesystem::file_size(path));
-      double read_s = 0, lowdim_s = 0;
+      // The best of a few runs: the machine is shared, and the minimum is the least disturbed.
+      double write_s = 1e30, read_s = 1e30, lowdim_s = 1e30;
       std::size_t check = 0;
-      {
+      for (int rep = 0; rep < kRepeats; ++rep) {
+        auto t0 = Clock::now();
+        {
+          DatasetWriter w(path, testing::synthetic_info(), o);
+          for (const auto& d : demos) w.add(d);
+          w.finish();
+        }
+        write_s = std::min(write_s, seconds_since(t0));
         t0 = Clock::now();
         Dataset ds = Dataset::open(path);
         for (int i = 0; i < ds.size(); ++i) check += ds.read(i).agentview_image.size();
-        read_s = seconds_since(t0);
+        read_s = std::min(read_s, seconds_since(t0));
         t0 = Clock::now();
         for (int i = 0; i < ds.size(); ++i) check += ds.read(i, false).actions.size();
-        lowdim_s = seconds_since(t0);
+        lowdim_s = std::min(lowdim_s, seconds_since(t0));
       }
       if (check == 0) return 1;
+      const double disk = static_cast<double>(std::filesystem::file_size(path));
       std::printf("%5d %6d | %9.1f %9.1f | %6.1fx %6.1fx %10.0f | %9.1f %11.2f\n", level, chunk,
                   raw / 1e6 / write_s, disk / 1e6 / write_s, raw / disk,
                   image_raw / static_cast<double>(image_storage(path)), disk / n,

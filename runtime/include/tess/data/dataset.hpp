@@ -46,7 +46,8 @@ struct DatasetInfo {
   std::string env_args;               // JSON: task, scene, camera settings (robomimic's env_args)
   std::string key;                    // the cache key the file was made under
   std::map<std::string, std::string> attributes;  // more string attributes (planner settings...)
-  int attempts = 0;                   // planner episodes run in total
+  int attempts = 0;  // planner episodes run in total; 0 when writing: the demos' own (merge: the
+                     // shards' own), else at least that many
 };
 
 struct WriteOptions {
@@ -58,6 +59,10 @@ struct WriteOptions {
 
 // Writes to "<path>.tmp-<pid>" and renames onto `path` in finish(); destroying the writer
 // before finish() removes the temporary file. Demos are numbered demo_0, demo_1, ... in order.
+// add() refuses (DataError, writer still usable) a demo with inconsistent sizes, NaN/Inf,
+// actions outside [-1, 1], or dimensions / factor names unlike the first demo's; a demo with
+// image_height == 0 has no image arrays (then no demo of the file may have them). finish()
+// validates the file by opening it before the rename.
 class DatasetWriter {
  public:
   DatasetWriter(std::string path, DatasetInfo info, WriteOptions options = {});
@@ -86,6 +91,7 @@ class Dataset {
   std::vector<std::string> factors() const;
   std::vector<TupleCount> per_tuple() const;  // in first-appearance order
   double planner_success_rate() const;        // demos / attempts
+  // images = false leaves both image vectors empty (image_height / width still say the size).
   DemoRecord read(int i, bool images = true) const;  // throws DataError
   std::vector<int> mask(const std::string& name) const;  // "train" / "valid": demo indices
   std::string summary() const;  // a few lines: demos per tuple, steps, planner success rate
@@ -100,7 +106,8 @@ class Dataset {
 
 // Concatenates complete shard files (made by worker processes, each with its own writer) into
 // one dataset at `path`, atomically, renumbering demos in shard order (HDF5 object copy, no
-// recompression).
+// recompression). Masks are recomputed from `options` over the merged demos, so merging shards
+// gives the same file contents as one writer given the same demos in the same order.
 void merge(const std::vector<std::string>& shards, const std::string& path, DatasetInfo info,
            WriteOptions options = {});
 
