@@ -1,6 +1,7 @@
 // Write and read throughput, compression ratio and bytes per demo of robomimic-layout datasets
 // of synthetic 150-step demos with two 84 x 84 cameras, for gzip levels 1, 4, 6 and image chunks
-// of 1, 10 and 20 frames. usage: data_bench [demos]
+// of 1, 10 and 20 frames. Open (full validation) time is given separately from reading.
+// usage: data_bench [demos]
 #include <hdf5.h>
 #include <unistd.h>
 
@@ -61,8 +62,9 @@ int main(int argc, char** argv) {
               raw / 1e6, raw / 1e6 / n);
   std::printf("best of %d runs; reads come from the page cache (the file was just written)\n",
               kRepeats);
-  std::printf("%5s %6s | %9s %9s | %7s %7s %10s | %9s %11s\n", "gzip", "chunk", "write MB/s",
-              "disk MB/s", "ratio", "images", "bytes/demo", "read MB/s", "no-img ms/demo");
+  std::printf("%5s %6s | %9s %9s | %7s %7s %10s | %8s %9s %11s\n", "gzip", "chunk", "write MB/s",
+              "disk MB/s", "ratio", "images", "bytes/demo", "open ms", "read MB/s",
+              "no-img ms/demo");
   {  // warm-up: first-touch page faults and HDF5's initialisation are not part of any figure
     DatasetWriter w(dir + "/warm.hdf5", testing::synthetic_info());
     for (const auto& d : demos) w.add(d);
@@ -75,7 +77,7 @@ int main(int argc, char** argv) {
       o.image_chunk_frames = chunk;
       const std::string path = dir + "/bench.hdf5";
       // The best of a few runs: the machine is shared, and the minimum is the least disturbed.
-      double write_s = 1e30, read_s = 1e30, lowdim_s = 1e30;
+      double write_s = 1e30, open_s = 1e30, read_s = 1e30, lowdim_s = 1e30;
       std::size_t check = 0;
       for (int rep = 0; rep < kRepeats; ++rep) {
         auto t0 = Clock::now();
@@ -87,6 +89,8 @@ int main(int argc, char** argv) {
         write_s = std::min(write_s, seconds_since(t0));
         t0 = Clock::now();
         Dataset ds = Dataset::open(path);
+        open_s = std::min(open_s, seconds_since(t0));
+        t0 = Clock::now();
         for (int i = 0; i < ds.size(); ++i) check += ds.read(i).agentview_image.size();
         read_s = std::min(read_s, seconds_since(t0));
         t0 = Clock::now();
@@ -95,9 +99,9 @@ int main(int argc, char** argv) {
       }
       if (check == 0) return 1;
       const double disk = static_cast<double>(std::filesystem::file_size(path));
-      std::printf("%5d %6d | %9.1f %9.1f | %6.1fx %6.1fx %10.0f | %9.1f %11.2f\n", level, chunk,
-                  raw / 1e6 / write_s, disk / 1e6 / write_s, raw / disk,
-                  image_raw / static_cast<double>(image_storage(path)), disk / n,
+      std::printf("%5d %6d | %9.1f %9.1f | %6.1fx %6.1fx %10.0f | %8.2f %9.1f %11.2f\n", level,
+                  chunk, raw / 1e6 / write_s, disk / 1e6 / write_s, raw / disk,
+                  image_raw / static_cast<double>(image_storage(path)), disk / n, 1e3 * open_s,
                   raw / 1e6 / read_s, 1e3 * lowdim_s / n);
     }
   // Merge of 3 shards copies compressed chunks as they are.

@@ -97,7 +97,9 @@ TEST_F(DataTest, CrashMidWriteLeavesNoFileAtThePath) {
     EXPECT_FALSE(std::filesystem::exists(path));
     // The worker's temporary stays (no destructor runs after SIGKILL or _exit), under its own
     // name, until remove_stale_temporaries sees that its process is gone.
-    EXPECT_TRUE(std::filesystem::exists(path + ".tmp-" + std::to_string(child)));
+    const std::string temp = path + ".tmp-" + std::to_string(child);
+    EXPECT_TRUE(std::filesystem::exists(temp));
+    EXPECT_EQ(error_of([&] { Dataset::open(temp); }).rfind(temp + ": ", 0), 0u);
   }
   DatasetWriter live(path, synthetic_info());
   EXPECT_EQ(remove_stale_temporaries(path), 2);

@@ -107,7 +107,8 @@ class Dataset {
 // Concatenates complete shard files (made by worker processes, each with its own writer) into
 // one dataset at `path`, atomically, renumbering demos in shard order (HDF5 object copy, no
 // recompression). Masks are recomputed from `options` over the merged demos, so merging shards
-// gives the same file contents as one writer given the same demos in the same order.
+// gives the same file contents as one writer given the same demos in the same order (the
+// shards' gzip level and chunking are kept; only the mask fields of `options` apply).
 void merge(const std::vector<std::string>& shards, const std::string& path, DatasetInfo info,
            WriteOptions options = {});
 
