@@ -52,7 +52,8 @@ std::vector<std::string> Dataset::factors() const {
 std::vector<TupleCount> Dataset::per_tuple() const {
   std::vector<TupleCount> out;
   for (const DemoMeta& m : impl_->demos) {
-    auto it = std::find_if(out.begin(), out.end(), [&](const TupleCount& c) { return c.tuple == m.tuple; });
+    auto it = std::find_if(out.begin(), out.end(),
+                           [&](const TupleCount& c) { return c.tuple == m.tuple; });
     if (it == out.end()) it = out.insert(out.end(), TupleCount{m.tuple, 0, 0});
     it->demos += 1;
     it->steps += m.steps;
@@ -68,8 +69,9 @@ DemoRecord Dataset::read(int i, bool images) const {
   Hdf5Lock lock;
   const Impl& d = *impl_;
   if (i < 0 || i >= size())
-    fail(d.path, "", "demo index " + std::to_string(i) + " is out of range (" +
-                         std::to_string(size()) + " demos)");
+    fail(d.path, "",
+         "demo index " + std::to_string(i) + " is out of range (" + std::to_string(size()) +
+             " demos)");
   const DemoMeta& m = d.demos[i];
   const Where w{d.path, "data/" + m.name};
   Handle group(H5Gopen2(d.file, w.key.c_str(), H5P_DEFAULT), w.file, w.key, "cannot open");
@@ -96,8 +98,8 @@ DemoRecord Dataset::read(int i, bool images) const {
       read_array(group, f.key, f.dtype, wide.data(), w);
       for (size_t t = 0; t < count; ++t) {
         if (wide[t] != 0 && wide[t] != 1)
-          fail(w.file, w.at(f.key), "value [" + std::to_string(t) + "] is " +
-                                        std::to_string(wide[t]) + ", not 0 or 1");
+          fail(w.file, w.at(f.key),
+               "value [" + std::to_string(t) + "] is " + std::to_string(wide[t]) + ", not 0 or 1");
         v[t] = static_cast<std::uint8_t>(wide[t]);
       }
     });
@@ -123,9 +125,10 @@ std::string Dataset::summary() const {
     std::snprintf(mean, sizeof mean, "%.1f", static_cast<double>(d.total) / size());
     s << " (" << mean << " per demo)";
   }
-  s << ", " << (d.dims.images() ? "2 cameras " + std::to_string(d.dims.height) + "x" +
-                                      std::to_string(d.dims.width)
-                                : std::string("no cameras"));
+  s << ", "
+    << (d.dims.images()
+            ? "2 cameras " + std::to_string(d.dims.height) + "x" + std::to_string(d.dims.width)
+            : std::string("no cameras"));
   s << "\ntask" << (tasks.size() == 1 ? " " : "s ");
   bool first = true;
   for (const auto& t : tasks) s << (first ? "" : ", ") << t, first = false;

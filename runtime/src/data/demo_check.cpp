@@ -20,8 +20,9 @@ void check_size(size_t size, long rows, long columns, const Where& w, const std:
 // Columns of a (T, n) array whose n is free; it must divide evenly and be at least 1.
 int columns_of(size_t size, long steps, const Where& w, const std::string& key) {
   if (size == 0 || size % steps != 0)
-    fail(w.file, w.at(key), std::to_string(size) + " values is not a whole number (>= 1) of rows for " +
-                                std::to_string(steps) + " steps");
+    fail(w.file, w.at(key),
+         std::to_string(size) + " values is not a whole number (>= 1) of rows for " +
+             std::to_string(steps) + " steps");
   return static_cast<int>(size / steps);
 }
 
@@ -38,12 +39,15 @@ void check_finite(const std::vector<T>& v, long columns, const Where& w, const s
 }  // namespace
 
 Dims check_demo(const DemoRecord& d, const Where& w) {
-  if (d.steps < 1) fail(w.file, w.key, "a demo needs at least one step, got " + std::to_string(d.steps));
+  if (d.steps < 1)
+    fail(w.file, w.key, "a demo needs at least one step, got " + std::to_string(d.steps));
   if (d.task.empty()) fail(w.file, w.key, "the demo has no task name");
   if (d.factors.size() != d.tuple.size())
-    fail(w.file, w.key, std::to_string(d.factors.size()) + " factors but " +
-                            std::to_string(d.tuple.size()) + " levels in the tuple");
-  if (d.attempts < 1) fail(w.file, w.key, "attempts must be at least 1, got " + std::to_string(d.attempts));
+    fail(w.file, w.key,
+         std::to_string(d.factors.size()) + " factors but " + std::to_string(d.tuple.size()) +
+             " levels in the tuple");
+  if (d.attempts < 1)
+    fail(w.file, w.key, "attempts must be at least 1, got " + std::to_string(d.attempts));
   const long T = d.steps;
   Dims dims;
   check_size(d.actions.size(), T, kActionDim, w, "actions");
@@ -55,8 +59,9 @@ Dims check_demo(const DemoRecord& d, const Where& w) {
   check_size(d.robot0_gripper_qpos.size(), T, 2, w, "obs/robot0_gripper_qpos");
   dims.object = columns_of(d.object.size(), T, w, "obs/object");
   if (d.image_height < 0 || d.image_width < 0 || (d.image_height == 0) != (d.image_width == 0))
-    fail(w.file, w.key, "bad image size " + std::to_string(d.image_height) + " x " +
-                            std::to_string(d.image_width));
+    fail(
+        w.file, w.key,
+        "bad image size " + std::to_string(d.image_height) + " x " + std::to_string(d.image_width));
   dims.height = d.image_height;
   dims.width = d.image_width;
   const long pixels = 3L * d.image_height * d.image_width;
@@ -74,8 +79,8 @@ Dims check_demo(const DemoRecord& d, const Where& w) {
   check_finite(d.rewards, 1, w, "rewards");
   for (size_t t = 0; t < d.dones.size(); ++t)
     if (d.dones[t] > 1)
-      fail(w.file, w.at("dones"), "value [" + std::to_string(t) + "] is " +
-                                      std::to_string(d.dones[t]) + ", not 0 or 1");
+      fail(w.file, w.at("dones"),
+           "value [" + std::to_string(t) + "] is " + std::to_string(d.dones[t]) + ", not 0 or 1");
   check_finite(d.states, dims.state, w, "states");
   check_finite(d.robot0_eef_pos, 3, w, "obs/robot0_eef_pos");
   check_finite(d.robot0_eef_quat, 4, w, "obs/robot0_eef_quat");

@@ -16,10 +16,14 @@ std::recursive_mutex& library_mutex() {
 
 hid_t file_type(Dtype t) {
   switch (t) {
-    case Dtype::float32: return H5T_IEEE_F32LE;
-    case Dtype::float64: return H5T_IEEE_F64LE;
-    case Dtype::int64: return H5T_STD_I64LE;
-    case Dtype::uint8: return H5T_STD_U8LE;
+    case Dtype::float32:
+      return H5T_IEEE_F32LE;
+    case Dtype::float64:
+      return H5T_IEEE_F64LE;
+    case Dtype::int64:
+      return H5T_STD_I64LE;
+    case Dtype::uint8:
+      return H5T_STD_U8LE;
   }
   return -1;
 }
@@ -67,8 +71,8 @@ hssize_t element_count(hid_t attribute, const std::string& name, const Where& w)
 }
 
 // Strings of a string-typed attribute or dataset, fixed or variable length.
-std::vector<std::string> read_string_values(hid_t object, bool is_attribute, const std::string& name,
-                                            const Where& w) {
+std::vector<std::string> read_string_values(hid_t object, bool is_attribute,
+                                            const std::string& name, const Where& w) {
   const std::string what = "cannot read '" + name + "'";
   Handle type(is_attribute ? H5Aget_type(object) : H5Dget_type(object), w.file, w.key, what);
   Handle space(is_attribute ? H5Aget_space(object) : H5Dget_space(object), w.file, w.key, what);
@@ -138,20 +142,28 @@ void Handle::reset() {
 
 const char* dtype_name(Dtype t) {
   switch (t) {
-    case Dtype::float32: return "float32";
-    case Dtype::float64: return "float64";
-    case Dtype::int64: return "int64";
-    case Dtype::uint8: return "uint8";
+    case Dtype::float32:
+      return "float32";
+    case Dtype::float64:
+      return "float64";
+    case Dtype::int64:
+      return "int64";
+    case Dtype::uint8:
+      return "uint8";
   }
   return "?";
 }
 
 hid_t native_type(Dtype t) {
   switch (t) {
-    case Dtype::float32: return H5T_NATIVE_FLOAT;
-    case Dtype::float64: return H5T_NATIVE_DOUBLE;
-    case Dtype::int64: return H5T_NATIVE_INT64;
-    case Dtype::uint8: return H5T_NATIVE_UINT8;
+    case Dtype::float32:
+      return H5T_NATIVE_FLOAT;
+    case Dtype::float64:
+      return H5T_NATIVE_DOUBLE;
+    case Dtype::int64:
+      return H5T_NATIVE_INT64;
+    case Dtype::uint8:
+      return H5T_NATIVE_UINT8;
   }
   return -1;
 }
@@ -161,11 +173,16 @@ std::string describe_type(hid_t type) {
   switch (H5Tget_class(type)) {
     case H5T_INTEGER:
       return (H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
-    case H5T_FLOAT: return "float" + std::to_string(bits);
-    case H5T_STRING: return "string";
-    case H5T_COMPOUND: return "compound";
-    case H5T_ENUM: return "enum";
-    default: return "an unsupported type";
+    case H5T_FLOAT:
+      return "float" + std::to_string(bits);
+    case H5T_STRING:
+      return "string";
+    case H5T_COMPOUND:
+      return "compound";
+    case H5T_ENUM:
+      return "enum";
+    default:
+      return "an unsupported type";
   }
 }
 
@@ -173,10 +190,14 @@ bool type_is(hid_t type, Dtype t) {
   const H5T_class_t c = H5Tget_class(type);
   const size_t size = H5Tget_size(type);
   switch (t) {
-    case Dtype::float32: return c == H5T_FLOAT && size == 4;
-    case Dtype::float64: return c == H5T_FLOAT && size == 8;
-    case Dtype::int64: return c == H5T_INTEGER && size == 8 && H5Tget_sign(type) == H5T_SGN_2;
-    case Dtype::uint8: return c == H5T_INTEGER && size == 1 && H5Tget_sign(type) == H5T_SGN_NONE;
+    case Dtype::float32:
+      return c == H5T_FLOAT && size == 4;
+    case Dtype::float64:
+      return c == H5T_FLOAT && size == 8;
+    case Dtype::int64:
+      return c == H5T_INTEGER && size == 8 && H5Tget_sign(type) == H5T_SGN_2;
+    case Dtype::uint8:
+      return c == H5T_INTEGER && size == 1 && H5Tget_sign(type) == H5T_SGN_NONE;
   }
   return false;
 }
@@ -189,13 +210,16 @@ Handle open_read_only(const std::string& path) {
   // Read the stack before any other HDF5 call (closing fapl included) clears it.
   const std::string detail = hdf5_message();
   unsigned long long eof = 0, stored = 0;
-  if (std::sscanf(detail.c_str(), "truncated file: eof = %llu, sblock->base_addr = %*u, stored_eof = %llu",
-                  &eof, &stored) == 2)
-    fail(path, "", "the file is truncated: " + std::to_string(eof) + " of " +
-                       std::to_string(stored) + " bytes (an interrupted write or copy)");
+  if (std::sscanf(detail.c_str(),
+                  "truncated file: eof = %llu, sblock->base_addr = %*u, stored_eof = %llu", &eof,
+                  &stored) == 2)
+    fail(path, "",
+         "the file is truncated: " + std::to_string(eof) + " of " + std::to_string(stored) +
+             " bytes (an interrupted write or copy)");
   if (detail.find("truncated") != std::string::npos)
     fail(path, "", "the file is truncated (" + detail + ")");
-  fail(path, "", "cannot open as HDF5 (" + (detail.empty() ? std::string("unknown error") : detail) + ")");
+  fail(path, "",
+       "cannot open as HDF5 (" + (detail.empty() ? std::string("unknown error") : detail) + ")");
 }
 
 bool has_link(hid_t group, const std::string& name, const Where& w) {
@@ -205,7 +229,8 @@ bool has_link(hid_t group, const std::string& name, const Where& w) {
   while (true) {
     size_t slash = name.find('/', start);
     std::string prefix = name.substr(0, slash);
-    if (check(H5Lexists(group, prefix.c_str(), H5P_DEFAULT), w.file, w.at(name), "cannot read") == 0)
+    if (check(H5Lexists(group, prefix.c_str(), H5P_DEFAULT), w.file, w.at(name), "cannot read") ==
+        0)
       return false;
     if (slash == std::string::npos) return true;
     start = slash + 1;
@@ -220,15 +245,15 @@ bool has_attribute(hid_t object, const std::string& name) {
 
 std::vector<std::string> child_names(hid_t group, const Where& w) {
   std::vector<std::string> names;
-  check(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_link, &names), w.file,
-        w.key, "cannot list the group");
+  check(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_link, &names), w.file, w.key,
+        "cannot list the group");
   return names;
 }
 
 std::vector<std::string> attribute_names(hid_t object, const Where& w) {
   std::vector<std::string> names;
-  check(H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_attribute, &names),
-        w.file, w.key, "cannot list attributes");
+  check(H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_attribute, &names), w.file,
+        w.key, "cannot list attributes");
   return names;
 }
 
@@ -241,8 +266,7 @@ std::string dims_text(const std::vector<hsize_t>& dims) {
   return s.str();
 }
 
-void write_string(hid_t object, const std::string& name, const std::string& value,
-                  const Where& w) {
+void write_string(hid_t object, const std::string& name, const std::string& value, const Where& w) {
   Handle type = vlen_string_type();
   Handle space(H5Screate(H5S_SCALAR));
   const std::string what = "cannot write attribute '" + name + "'";
@@ -268,16 +292,16 @@ void write_strings(hid_t object, const std::string& name, const std::vector<std:
 void write_int(hid_t object, const std::string& name, std::int64_t value, const Where& w) {
   Handle space(H5Screate(H5S_SCALAR));
   const std::string what = "cannot write attribute '" + name + "'";
-  Handle a(H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT),
-           w.file, w.key, what);
+  Handle a(H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT), w.file,
+           w.key, what);
   check(H5Awrite(a, H5T_NATIVE_INT64, &value), w.file, w.key, what);
 }
 
 void write_uint(hid_t object, const std::string& name, std::uint64_t value, const Where& w) {
   Handle space(H5Screate(H5S_SCALAR));
   const std::string what = "cannot write attribute '" + name + "'";
-  Handle a(H5Acreate2(object, name.c_str(), H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT),
-           w.file, w.key, what);
+  Handle a(H5Acreate2(object, name.c_str(), H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT), w.file,
+           w.key, what);
   check(H5Awrite(a, H5T_NATIVE_UINT64, &value), w.file, w.key, what);
 }
 
@@ -324,8 +348,11 @@ void write_byte_strings(hid_t group, const std::string& name,
   Handle d(H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
            w.file, key, "cannot create");
   std::vector<char> raw(width * n, '\0');
-  for (size_t i = 0; i < values.size(); ++i) std::memcpy(&raw[i * width], values[i].data(), values[i].size());
-  if (n) check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), w.file, key, "cannot write");
+  for (size_t i = 0; i < values.size(); ++i)
+    std::memcpy(&raw[i * width], values[i].data(), values[i].size());
+  if (n)
+    check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), w.file, key,
+          "cannot write");
 }
 
 std::vector<std::string> read_byte_strings(hid_t group, const std::string& name, const Where& w) {

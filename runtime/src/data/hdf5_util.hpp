@@ -17,6 +17,7 @@ namespace tess::data {
 class Hdf5Lock {
  public:
   Hdf5Lock();
+
  private:
   std::lock_guard<std::recursive_mutex> guard_;
 };
@@ -46,6 +47,7 @@ class Handle {
   operator hid_t() const { return id_; }
   bool valid() const { return id_ >= 0; }
   void reset();
+
  private:
   hid_t id_ = -1;
 };

@@ -7,27 +7,33 @@
 namespace tess::data {
 
 const std::vector<Field>& fields() {
+  using R = DemoRecord;
   static const std::vector<Field> table = {
-      {"actions", Dtype::float32, Width::fixed, kActionDim},
-      {"rewards", Dtype::float64, Width::none},
-      {"dones", Dtype::int64, Width::none},  // robomimic stores int(done) arrays: int64
-      {"states", Dtype::float64, Width::state},
-      {"obs/agentview_image", Dtype::uint8, Width::image},
-      {"obs/robot0_eye_in_hand_image", Dtype::uint8, Width::image},
-      {"obs/robot0_eef_pos", Dtype::float64, Width::fixed, 3},
-      {"obs/robot0_eef_quat", Dtype::float64, Width::fixed, 4},
-      {"obs/robot0_gripper_qpos", Dtype::float64, Width::fixed, 2},
-      {"obs/object", Dtype::float64, Width::object},
+      {"actions", Dtype::float32, Width::fixed, kActionDim, &R::actions},
+      {"rewards", Dtype::float64, Width::none, 0, &R::rewards},
+      // robomimic stores int(done) arrays, int64; 0 / 1 bytes in memory
+      {"dones", Dtype::int64, Width::none, 0, &R::dones},
+      {"states", Dtype::float64, Width::state, 0, &R::states},
+      {"obs/agentview_image", Dtype::uint8, Width::image, 0, &R::agentview_image},
+      {"obs/robot0_eye_in_hand_image", Dtype::uint8, Width::image, 0, &R::robot0_eye_in_hand_image},
+      {"obs/robot0_eef_pos", Dtype::float64, Width::fixed, 3, &R::robot0_eef_pos},
+      {"obs/robot0_eef_quat", Dtype::float64, Width::fixed, 4, &R::robot0_eef_quat},
+      {"obs/robot0_gripper_qpos", Dtype::float64, Width::fixed, 2, &R::robot0_gripper_qpos},
+      {"obs/object", Dtype::float64, Width::object, 0, &R::object},
   };
   return table;
 }
 
 std::vector<hsize_t> expected_shape(const Field& f, hsize_t steps, const Dims& d) {
   switch (f.width) {
-    case Width::none: return {steps};
-    case Width::fixed: return {steps, static_cast<hsize_t>(f.columns)};
-    case Width::state: return {steps, static_cast<hsize_t>(d.state)};
-    case Width::object: return {steps, static_cast<hsize_t>(d.object)};
+    case Width::none:
+      return {steps};
+    case Width::fixed:
+      return {steps, static_cast<hsize_t>(f.columns)};
+    case Width::state:
+      return {steps, static_cast<hsize_t>(d.state)};
+    case Width::object:
+      return {steps, static_cast<hsize_t>(d.object)};
     case Width::image:
       return {steps, static_cast<hsize_t>(d.height), static_cast<hsize_t>(d.width), 3};
   }

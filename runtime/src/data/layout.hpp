@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "hdf5_util.hpp"
@@ -25,11 +26,16 @@ enum class Width {
   image,   // (T, H, W, 3), H and W shared likewise
 };
 
+// The DemoRecord vector a field is read into and written from.
+using Member = std::variant<std::vector<float> DemoRecord::*, std::vector<double> DemoRecord::*,
+                            std::vector<std::uint8_t> DemoRecord::*>;
+
 struct Field {
   const char* key;  // relative to data/demo_N
   Dtype dtype;
   Width width;
-  int columns = 0;  // for Width::fixed
+  int columns;  // for Width::fixed
+  Member member;
 };
 
 // Every per-step array in the order it is written; "actions" comes first and sets T.
@@ -49,17 +55,7 @@ std::vector<hsize_t> expected_shape(const Field& f, hsize_t steps, const Dims& d
 // Calls fn(vector&) with the DemoRecord member that holds field f (const or not).
 template <class Record, class Fn>
 void with_field(Record& r, const Field& f, Fn&& fn) {
-  const std::string k = f.key;
-  if (k == "actions") fn(r.actions);
-  else if (k == "rewards") fn(r.rewards);
-  else if (k == "dones") fn(r.dones);
-  else if (k == "states") fn(r.states);
-  else if (k == "obs/agentview_image") fn(r.agentview_image);
-  else if (k == "obs/robot0_eye_in_hand_image") fn(r.robot0_eye_in_hand_image);
-  else if (k == "obs/robot0_eef_pos") fn(r.robot0_eef_pos);
-  else if (k == "obs/robot0_eef_quat") fn(r.robot0_eef_quat);
-  else if (k == "obs/robot0_gripper_qpos") fn(r.robot0_gripper_qpos);
-  else if (k == "obs/object") fn(r.object);
+  std::visit([&](auto member) { fn(r.*member); }, f.member);
 }
 
 std::string demo_name(int index);  // "demo_7"

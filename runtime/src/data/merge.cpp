@@ -43,8 +43,8 @@ void merge(const std::vector<std::string>& shards, const std::string& path, Data
     Handle data(H5Gopen2(file, "data", H5P_DEFAULT), shard, "data", "cannot open");
     for (const std::string& name : demo_names(data, Where{shard, "data"})) {
       const std::string target = demo_name(count);
-      check(H5Ocopy(data, name.c_str(), out.data(), target.c_str(), ocpypl, H5P_DEFAULT),
-            shard, "data/" + name, "cannot copy into " + out.temp_path() + " as data/" + target);
+      check(H5Ocopy(data, name.c_str(), out.data(), target.c_str(), ocpypl, H5P_DEFAULT), shard,
+            "data/" + name, "cannot copy into " + out.temp_path() + " as data/" + target);
       ++count;
     }
     total += d.total_steps();

@@ -15,8 +15,7 @@ Handle open_group(hid_t parent, const std::string& name, const Where& w) {
   const std::string key = w.at(name);
   if (!has_link(parent, name, w)) fail(w.file, key, "missing");
   H5O_info_t info;
-  check(H5Oget_info_by_name(parent, name.c_str(), &info, H5P_DEFAULT), w.file, key,
-        "cannot read");
+  check(H5Oget_info_by_name(parent, name.c_str(), &info, H5P_DEFAULT), w.file, key, "cannot read");
   if (info.type != H5O_TYPE_GROUP) fail(w.file, key, "expected a group");
   return Handle(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), w.file, key, "cannot open");
 }
@@ -25,9 +24,9 @@ void read_info(const std::string& path, DatasetInfo& info, long& total, hid_t da
   const Where w{path, "data"};
   std::int64_t version = read_int(data, "format_version", w);
   if (version != kFormatVersion)
-    fail(w.file, w.key, "format_version " + std::to_string(version) +
-                            " is not supported (this build reads " +
-                            std::to_string(kFormatVersion) + ")");
+    fail(w.file, w.key,
+         "format_version " + std::to_string(version) + " is not supported (this build reads " +
+             std::to_string(kFormatVersion) + ")");
   total = read_int(data, "total", w);
   info.env_args = read_string(data, "env_args", w);
   info.key = read_string(data, "key", w);
@@ -63,8 +62,8 @@ void check_field(hid_t group, const Field& f, hsize_t steps, Dims& dims, bool fi
   if (!has_link(group, f.key, w)) fail(w.file, key, "missing");
   ArrayShape s = array_shape(group, f.key, w);
   if (!type_is(s.type, f.dtype))
-    fail(w.file, key, std::string("expected ") + dtype_name(f.dtype) + ", found " +
-                          describe_type(s.type));
+    fail(w.file, key,
+         std::string("expected ") + dtype_name(f.dtype) + ", found " + describe_type(s.type));
   if (first) {
     if (f.width == Width::state && s.dims.size() == 2) dims.state = static_cast<int>(s.dims[1]);
     if (f.width == Width::object && s.dims.size() == 2) dims.object = static_cast<int>(s.dims[1]);
@@ -77,14 +76,15 @@ void check_field(hid_t group, const Field& f, hsize_t steps, Dims& dims, bool fi
   if (s.dims.size() != want.size())
     fail(w.file, key, "expected shape " + dims_text(want) + ", found " + dims_text(s.dims));
   if (s.dims[0] != steps)
-    fail(w.file, key, "expected " + std::to_string(steps) + " rows like actions, found " +
-                          std::to_string(s.dims[0]));
+    fail(w.file, key,
+         "expected " + std::to_string(steps) + " rows like actions, found " +
+             std::to_string(s.dims[0]));
   if (s.dims != want || (want.size() == 2 && want[1] == 0)) {
-    const bool shared = f.width == Width::state || f.width == Width::object ||
-                        f.width == Width::image;
-    fail(w.file, key, "expected shape " + dims_text(want) +
-                          (shared && !first ? " like data/demo_0" : "") + ", found " +
-                          dims_text(s.dims));
+    const bool shared =
+        f.width == Width::state || f.width == Width::object || f.width == Width::image;
+    fail(w.file, key,
+         "expected shape " + dims_text(want) + (shared && !first ? " like data/demo_0" : "") +
+             ", found " + dims_text(s.dims));
   }
 }
 
@@ -98,19 +98,20 @@ DemoMeta check_demo_group(hid_t data, const std::string& name, Dims& dims, bool 
   if (!has_link(g, actions.key, w)) fail(w.file, w.at(actions.key), "missing");
   ArrayShape a = array_shape(g, actions.key, w);
   if (a.dims.empty() || a.dims[0] == 0)
-    fail(w.file, w.at(actions.key), "expected shape (T, 7) with T >= 1, found " + dims_text(a.dims));
+    fail(w.file, w.at(actions.key),
+         "expected shape (T, 7) with T >= 1, found " + dims_text(a.dims));
   const hsize_t steps = a.dims[0];
   std::int64_t num_samples = read_int(g, "num_samples", w);
   if (num_samples != static_cast<std::int64_t>(steps))
-    fail(w.file, w.key, "num_samples is " + std::to_string(num_samples) + " but actions has " +
-                            std::to_string(steps) + " rows");
+    fail(w.file, w.key,
+         "num_samples is " + std::to_string(num_samples) + " but actions has " +
+             std::to_string(steps) + " rows");
   m.steps = static_cast<long>(steps);
   if (first) dims.height = dims.width = 0;
   const bool images = first ? has_link(g, "obs/agentview_image", w) : dims.images();
   for (const Field& f : fields()) {
     if (f.width == Width::image && !images) {
-      if (has_link(g, f.key, w))
-        fail(w.file, w.at(f.key), "unexpected: data/demo_0 has no images");
+      if (has_link(g, f.key, w)) fail(w.file, w.at(f.key), "unexpected: data/demo_0 has no images");
       continue;
     }
     check_field(g, f, steps, dims, first, w);
@@ -119,8 +120,9 @@ DemoMeta check_demo_group(hid_t data, const std::string& name, Dims& dims, bool 
   m.factors = read_strings(g, "factors", w);
   m.tuple = read_strings(g, "tuple", w);
   if (m.factors.size() != m.tuple.size())
-    fail(w.file, w.key, std::to_string(m.factors.size()) + " factors but " +
-                            std::to_string(m.tuple.size()) + " levels in the tuple");
+    fail(w.file, w.key,
+         std::to_string(m.factors.size()) + " factors but " + std::to_string(m.tuple.size()) +
+             " levels in the tuple");
   m.seed = read_uint(g, "seed", w);
   std::int64_t attempts = read_int(g, "attempts", w);
   if (attempts < 1) fail(w.file, w.key, "attempts is " + std::to_string(attempts) + ", below 1");
@@ -170,11 +172,13 @@ void Dataset::Impl::open(const std::string& file_path) {
     attempts += m.attempts;
   }
   if (total != sum)
-    fail(path, "data", "total is " + std::to_string(total) + " but the demos hold " +
-                           std::to_string(sum) + " samples");
+    fail(path, "data",
+         "total is " + std::to_string(total) + " but the demos hold " + std::to_string(sum) +
+             " samples");
   if (info.attempts < attempts)
-    fail(path, "data", "attempts is " + std::to_string(info.attempts) +
-                           " but the demos record " + std::to_string(attempts));
+    fail(path, "data",
+         "attempts is " + std::to_string(info.attempts) + " but the demos record " +
+             std::to_string(attempts));
 
   train = read_mask("train");
   valid = read_mask("valid");
@@ -182,8 +186,7 @@ void Dataset::Impl::open(const std::string& file_path) {
   for (int i : train) owner[i] |= 1;
   for (int i : valid) owner[i] |= 2;
   for (size_t i = 0; i < owner.size(); ++i) {
-    if (owner[i] == 3)
-      fail(path, "mask", demos[i].name + " is in both mask/train and mask/valid");
+    if (owner[i] == 3) fail(path, "mask", demos[i].name + " is in both mask/train and mask/valid");
     if (owner[i] == 0)
       fail(path, "mask", demos[i].name + " is in neither mask/train nor mask/valid");
   }

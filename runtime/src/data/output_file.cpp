@@ -6,12 +6,11 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <filesystem>
-
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "layout.hpp"
 
@@ -23,8 +22,8 @@ void check_options(const std::string& path, const DatasetInfo& info, const Write
   if (o.gzip_level < 0 || o.gzip_level > 9)
     fail(path, "", "gzip_level must be 0..9, got " + std::to_string(o.gzip_level));
   if (o.image_chunk_frames < 1)
-    fail(path, "", "image_chunk_frames must be at least 1, got " +
-                       std::to_string(o.image_chunk_frames));
+    fail(path, "",
+         "image_chunk_frames must be at least 1, got " + std::to_string(o.image_chunk_frames));
   if (!(o.valid_fraction >= 0 && o.valid_fraction < 1))
     fail(path, "", "valid_fraction must be in [0, 1), got " + std::to_string(o.valid_fraction));
   if (info.attempts < 0) fail(path, "data", "attempts must not be negative");
@@ -106,8 +105,9 @@ void OutputFile::commit(int demos, long total, long demo_attempts) {
   const Where w{temp_, "data"};
   long attempts = info_.attempts == 0 ? demo_attempts : info_.attempts;
   if (attempts < demo_attempts)
-    fail(path_, "data", "attempts is " + std::to_string(attempts) + " but the demos record " +
-                            std::to_string(demo_attempts) + " planner episodes");
+    fail(path_, "data",
+         "attempts is " + std::to_string(attempts) + " but the demos record " +
+             std::to_string(demo_attempts) + " planner episodes");
   write_int(data_, "total", total, w);
   write_string(data_, "env_args", info_.env_args.empty() ? "{}" : info_.env_args, w);
   write_string(data_, "key", info_.key, w);

@@ -20,11 +20,11 @@ struct DatasetWriter::Impl {
 
 namespace {
 
-void write_demo(hid_t data, const DemoRecord& d, const Dims& dims, const WriteOptions& o,
-                const Where& w) {
-  const std::string name = w.key.substr(w.key.rfind('/') + 1);
-  Handle group(H5Gcreate2(data, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), w.file,
-               w.key, "cannot create");
+// Writes `d` as the group data/<name>; `w` names it for messages.
+void write_demo(hid_t data, const std::string& name, const DemoRecord& d, const Dims& dims,
+                const WriteOptions& o, const Where& w) {
+  Handle group(H5Gcreate2(data, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), w.file, w.key,
+               "cannot create");
   const hsize_t T = d.steps;
   for (const Field& f : fields()) {
     if (f.width == Width::image && !dims.images()) continue;
@@ -83,7 +83,8 @@ void DatasetWriter::add(const DemoRecord& demo) {
     fail(w.file, w.key, "factor names differ from demo_0's");
   }
   m.broken = true;  // until the demo is completely written
-  write_demo(m.out.data(), demo, m.dims, m.out.options(), Where{m.out.temp_path(), w.key});
+  write_demo(m.out.data(), demo_name(m.count), demo, m.dims, m.out.options(),
+             Where{m.out.temp_path(), w.key});
   m.broken = false;
   ++m.count;
   m.total += demo.steps;

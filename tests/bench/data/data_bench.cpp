@@ -34,7 +34,8 @@ std::size_t raw_bytes(const DemoRecord& d) {
 hsize_t image_storage(const std::string& path) {
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   hsize_t bytes = 0;
-  for (const char* key : {"data/demo_0/obs/agentview_image", "data/demo_0/obs/robot0_eye_in_hand_image"}) {
+  for (const char* key :
+       {"data/demo_0/obs/agentview_image", "data/demo_0/obs/robot0_eye_in_hand_image"}) {
     hid_t d = H5Dopen2(f, key, H5P_DEFAULT);
     bytes += H5Dget_storage_size(d);
     H5Dclose(d);
@@ -55,8 +56,9 @@ int main(int argc, char** argv) {
     raw += raw_bytes(demos.back());
   }
   const double image_raw = static_cast<double>(demos[0].agentview_image.size() * 2);
-  const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("tess_data_bench_" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("tess_data_bench_" + std::to_string(::getpid())))
+          .string();
   std::filesystem::create_directories(dir);
   std::printf("%d demos x 150 steps, 2 cameras 84x84: %.1f MB raw (%.2f MB per demo)\n", n,
               raw / 1e6, raw / 1e6 / n);

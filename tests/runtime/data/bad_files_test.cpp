@@ -14,7 +14,9 @@ class BadFile : public DataTest {
     path_ = file("d.hdf5");
     write(path_, 3, {40, 24, 24});
   }
-  std::string open_error() const { return error_of([&] { Dataset::open(path_); }); }
+  std::string open_error() const {
+    return error_of([&] { Dataset::open(path_); });
+  }
   std::string path_;
 };
 
@@ -42,7 +44,8 @@ TEST_F(BadFile, TruncatedAtSeveralLengths) {
 TEST_F(BadFile, NotHdf5) {
   std::ofstream(path_, std::ios::trunc) << "demo_0,actions\n1,2,3\n";
   EXPECT_EQ(open_error(), path_ + ": not an HDF5 file (no HDF5 signature found)");
-  EXPECT_EQ(error_of([&] { Dataset::open(file("nope.hdf5")); }), file("nope.hdf5") + ": no such file");
+  EXPECT_EQ(error_of([&] { Dataset::open(file("nope.hdf5")); }),
+            file("nope.hdf5") + ": no such file");
 }
 
 TEST_F(BadFile, CorruptImageChunkFailsThatDemosRead) {
@@ -52,16 +55,18 @@ TEST_F(BadFile, CorruptImageChunkFailsThatDemosRead) {
   EXPECT_NO_THROW(ds.read(0));
   EXPECT_NO_THROW(ds.read(1, false));
   EXPECT_EQ(error_of([&] { ds.read(1); }),
-            path_ + ": data/demo_1/obs/agentview_image: cannot read the data "
-                    "(data error detected by Fletcher32 checksum)");
+            path_ +
+                ": data/demo_1/obs/agentview_image: cannot read the data "
+                "(data error detected by Fletcher32 checksum)");
 }
 
 TEST_F(BadFile, CorruptLowDimensionalChunkIsCaughtToo) {
   auto [addr, size] = chunk_location(path_, "data/demo_2/obs/object", 0);
   overwrite(path_, addr + size / 3, 8, '\x00');
   Dataset ds = Dataset::open(path_);
-  EXPECT_NE(error_of([&] { ds.read(2, false); }).find(path_ + ": data/demo_2/obs/object: cannot read"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { ds.read(2, false); }).find(path_ + ": data/demo_2/obs/object: cannot read"),
+      std::string::npos);
 }
 
 // Whatever bytes are hit, the outcome is a DataError or the original data, never wrong data.
@@ -111,7 +116,8 @@ TEST_F(BadFile, WrongDtype) {
     H5Ldelete(f, "data/demo_2/actions", H5P_DEFAULT);
     std::vector<double> a(40 * 7, 0.0);
     Handle g(H5Gopen2(f, "data/demo_2", H5P_DEFAULT));
-    write_array(g, "actions", Dtype::float64, {40, 7}, a.data(), {40, 7}, 0, Where{path_, "data/demo_2"});
+    write_array(g, "actions", Dtype::float64, {40, 7}, a.data(), {40, 7}, 0,
+                Where{path_, "data/demo_2"});
   });
   EXPECT_EQ(open_error(), path_ + ": data/demo_2/actions: expected float32, found float64");
 }
@@ -124,7 +130,8 @@ TEST_F(BadFile, WrongShapes) {
     Handle g(H5Gopen2(f, "data/demo_1", H5P_DEFAULT));
     write_array(g, "obs/object", Dtype::float64, {39, 28}, o.data(), {39, 28}, 0, w);
   });
-  EXPECT_EQ(open_error(), path_ + ": data/demo_1/obs/object: expected 40 rows like actions, found 39");
+  EXPECT_EQ(open_error(),
+            path_ + ": data/demo_1/obs/object: expected 40 rows like actions, found 39");
 
   write(path_, 3, {40, 24, 24});
   edit(path_, [&](hid_t f) {
@@ -133,8 +140,9 @@ TEST_F(BadFile, WrongShapes) {
     Handle g(H5Gopen2(f, "data/demo_2", H5P_DEFAULT));
     write_array(g, "obs/object", Dtype::float64, {40, 27}, o.data(), {40, 27}, 0, w);
   });
-  EXPECT_EQ(open_error(),
-            path_ + ": data/demo_2/obs/object: expected shape (40, 28) like data/demo_0, found (40, 27)");
+  EXPECT_EQ(
+      open_error(),
+      path_ + ": data/demo_2/obs/object: expected shape (40, 28) like data/demo_0, found (40, 27)");
 
   write(path_, 3, {40, 24, 24});
   edit(path_, [&](hid_t f) {
@@ -143,7 +151,8 @@ TEST_F(BadFile, WrongShapes) {
     Handle g(H5Gopen2(f, "data/demo_0", H5P_DEFAULT));
     write_array(g, "obs/robot0_eef_pos", Dtype::float64, {40, 4}, o.data(), {40, 4}, 0, w);
   });
-  EXPECT_EQ(open_error(), path_ + ": data/demo_0/obs/robot0_eef_pos: expected shape (40, 3), found (40, 4)");
+  EXPECT_EQ(open_error(),
+            path_ + ": data/demo_0/obs/robot0_eef_pos: expected shape (40, 3), found (40, 4)");
 }
 
 TEST_F(BadFile, WrongNumSamples) {
@@ -183,8 +192,10 @@ TEST_F(BadFile, MaskLeavingADemoOut) {
 }
 
 TEST_F(BadFile, StrayMemberOfData) {
-  edit(path_, [](hid_t f) { Handle(H5Gcreate2(f, "data/extra", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)); });
-  EXPECT_EQ(open_error(), path_ + ": data/extra: unexpected member: robomimic expects only demo_N groups");
+  edit(path_,
+       [](hid_t f) { Handle(H5Gcreate2(f, "data/extra", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)); });
+  EXPECT_EQ(open_error(),
+            path_ + ": data/extra: unexpected member: robomimic expects only demo_N groups");
 }
 
 TEST_F(BadFile, MissingAttribute) {

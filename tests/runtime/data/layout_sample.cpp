@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
     WriteOptions options;
     options.valid_fraction = 0.2;
     DatasetWriter w(argv[1], info, options);
-    for (int i = 0; i < 12; ++i) w.add(testing::synthetic_demo(i, testing::synthetic_tuple(i), {20 + i}));
+    for (int i = 0; i < 12; ++i)
+      w.add(testing::synthetic_demo(i, testing::synthetic_tuple(i), {20 + i}));
     w.finish();
     std::printf("%s\n", Dataset::open(argv[1]).summary().c_str());
   } catch (const DataError& e) {

@@ -114,7 +114,8 @@ TEST_F(DataTest, MasksPartitionTheDemos) {
   o.mask_seed = 4;
   write(file("other.hdf5"), 21, {8, 16, 16}, 0, o);
   EXPECT_NE(Dataset::open(file("other.hdf5")).mask("valid"), valid);
-  EXPECT_NE(error_of([&] { ds.mask("test"); }).find("d.hdf5: mask/test: missing"), std::string::npos);
+  EXPECT_NE(error_of([&] { ds.mask("test"); }).find("d.hdf5: mask/test: missing"),
+            std::string::npos);
 }
 
 TEST_F(DataTest, PerTupleAndSummary) {
@@ -133,13 +134,13 @@ TEST_F(DataTest, PerTupleAndSummary) {
   EXPECT_EQ(counts[0].demos, 4);
   EXPECT_EQ(counts[0].steps, 10 + 12 + 14 + 16);
   EXPECT_EQ(counts[1].steps, 11 + 13 + 15 + 17);
-  EXPECT_EQ(ds.summary(),
-            path + ": 8 demos, 108 steps (13.5 per demo), 2 cameras 8x8\n"
-                   "task pick_place_press; masks: 8 train, 0 valid\n"
-                   "planner success rate 66.7% (8 demos from 12 episodes)\n"
-                   "demos per tuple (obj, cont, button):\n"
-                   "  (red_cube, bowl, right): 4 demos, 52 steps\n"
-                   "  (blue_cube, bowl, left): 4 demos, 56 steps");
+  EXPECT_EQ(ds.summary(), path +
+                              ": 8 demos, 108 steps (13.5 per demo), 2 cameras 8x8\n"
+                              "task pick_place_press; masks: 8 train, 0 valid\n"
+                              "planner success rate 66.7% (8 demos from 12 episodes)\n"
+                              "demos per tuple (obj, cont, button):\n"
+                              "  (red_cube, bowl, right): 4 demos, 52 steps\n"
+                              "  (blue_cube, bowl, left): 4 demos, 56 steps");
 }
 
 TEST_F(DataTest, EmptyDatasetOpens) {
@@ -159,7 +160,8 @@ TEST_F(DataTest, MergeOfShardsEqualsOneWriter) {
   write(file("s0.hdf5"), 4, {12, 16, 16}, 0);
   write(file("s1.hdf5"), 1, {12, 16, 16}, 4);
   write(file("s2.hdf5"), 5, {12, 16, 16}, 5);
-  merge({file("s0.hdf5"), file("s1.hdf5"), file("s2.hdf5")}, file("merged.hdf5"), synthetic_info(), o);
+  merge({file("s0.hdf5"), file("s1.hdf5"), file("s2.hdf5")}, file("merged.hdf5"), synthetic_info(),
+        o);
   Dataset whole = Dataset::open(file("whole.hdf5"));
   Dataset merged = Dataset::open(file("merged.hdf5"));
   ASSERT_EQ(merged.size(), 10);
@@ -169,7 +171,8 @@ TEST_F(DataTest, MergeOfShardsEqualsOneWriter) {
   EXPECT_EQ(merged.mask("valid"), whole.mask("valid"));
   EXPECT_EQ(merged.mask("train"), whole.mask("train"));
   for (int i = 0; i < 10; ++i) expect_same(merged.read(i), whole.read(i));
-  EXPECT_EQ(merged.summary().substr(merged.path().size()), whole.summary().substr(whole.path().size()));
+  EXPECT_EQ(merged.summary().substr(merged.path().size()),
+            whole.summary().substr(whole.path().size()));
 }
 
 TEST_F(DataTest, MergeRejectsMismatchedShards) {
@@ -181,6 +184,8 @@ TEST_F(DataTest, MergeRejectsMismatchedShards) {
   EXPECT_NE(msg.find(file("b.hdf5") + ": data: demo dimensions"), std::string::npos) << msg;
   EXPECT_FALSE(std::filesystem::exists(file("m.hdf5")));
   EXPECT_EQ(listing().size(), 2u);  // no temporary left
-  msg = error_of([&] { merge({file("a.hdf5"), file("missing.hdf5")}, file("m.hdf5"), synthetic_info()); });
+  msg = error_of([&] {
+    merge({file("a.hdf5"), file("missing.hdf5")}, file("m.hdf5"), synthetic_info());
+  });
   EXPECT_EQ(msg, file("missing.hdf5") + ": no such file");
 }

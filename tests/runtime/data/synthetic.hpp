@@ -36,7 +36,8 @@ inline void draw_frame(std::uint8_t* rgb, int h, int w, double t, std::uint64_t 
         if (y < 0 || y >= h || x < 0 || x >= w) continue;
         std::uint8_t* p = rgb + 3 * (y * w + x);
         const double lit = 0.75 + 0.25 * (cy + half - y) / (2.0 * half);  // light from above
-        for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(std::min(255.0, c[k] * lit + 10));
+        for (int k = 0; k < 3; ++k)
+          p[k] = static_cast<std::uint8_t>(std::min(255.0, c[k] * lit + 10));
       }
   }
 }
@@ -68,12 +69,16 @@ inline DemoRecord synthetic_demo(std::uint64_t seed, const std::vector<std::stri
       d.actions.push_back(static_cast<float>(0.9 * std::sin(0.1 * t + phase + k)));
     d.rewards.push_back(t == T - 1 ? 1.0 : 0.0);
     d.dones.push_back(t == T - 1 ? 1 : 0);
-    for (int k = 0; k < s.state_dim; ++k) d.states.push_back(std::cos(0.05 * t * (k + 1)) + unit() * 1e-3);
+    for (int k = 0; k < s.state_dim; ++k)
+      d.states.push_back(std::cos(0.05 * t * (k + 1)) + unit() * 1e-3);
     for (int k = 0; k < 3; ++k) d.robot0_eef_pos.push_back(0.1 * std::sin(0.03 * t + k));
     const double yaw = 0.02 * t;
-    for (double q : {0.0, 0.0, std::sin(yaw / 2), std::cos(yaw / 2)}) d.robot0_eef_quat.push_back(q);
-    for (int k = 0; k < 2; ++k) d.robot0_gripper_qpos.push_back((k ? -1 : 1) * 0.02 * (t % 20) / 20.0);
-    for (int k = 0; k < s.object_dim; ++k) d.object.push_back(0.3 * std::sin(0.01 * t + k) + unit());
+    for (double q : {0.0, 0.0, std::sin(yaw / 2), std::cos(yaw / 2)})
+      d.robot0_eef_quat.push_back(q);
+    for (int k = 0; k < 2; ++k)
+      d.robot0_gripper_qpos.push_back((k ? -1 : 1) * 0.02 * (t % 20) / 20.0);
+    for (int k = 0; k < s.object_dim; ++k)
+      d.object.push_back(0.3 * std::sin(0.01 * t + k) + unit());
   }
   const size_t frame = 3u * s.height * s.width;
   d.agentview_image.resize(frame * T);
@@ -95,8 +100,8 @@ inline std::vector<std::string> synthetic_tuple(int i) {
 
 inline DatasetInfo synthetic_info() {
   DatasetInfo info;
-  info.env_args =
-      R"({"env_name": "pick_place_press", "type": 4, "env_kwargs": {"camera_height": 84, "camera_width": 84}})";
+  info.env_args = R"({"env_name": "pick_place_press", "type": 4, )"
+                  R"("env_kwargs": {"camera_height": 84, "camera_width": 84}})";
   info.key = "demos-test-key";
   info.attributes["planner"] = "ipopt jerk";
   return info;

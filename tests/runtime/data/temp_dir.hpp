@@ -33,7 +33,8 @@ class DataTest : public ::testing::Test {
   void write(const std::string& path, int n, SyntheticShape shape = {}, int first_seed = 0,
              WriteOptions options = {}) const {
     DatasetWriter w(path, synthetic_info(), options);
-    for (int i = 0; i < n; ++i) w.add(synthetic_demo(first_seed + i, synthetic_tuple(first_seed + i), shape));
+    for (int i = 0; i < n; ++i)
+      w.add(synthetic_demo(first_seed + i, synthetic_tuple(first_seed + i), shape));
     w.finish();
   }
   std::filesystem::path dir_;

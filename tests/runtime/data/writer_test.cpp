@@ -21,18 +21,21 @@ TEST_F(DataTest, BadDemosAreRefusedAndTheWriterGoesOn) {
   EXPECT_EQ(error_of([&] { w.add(d); }), path + ": data/demo_0/states: value [3][2] is nan");
   d = synthetic_demo(0, synthetic_tuple(0), small);
   d.actions[5 * 7 + 6] = 1.5f;
-  EXPECT_EQ(error_of([&] { w.add(d); }), path + ": data/demo_0/actions: value [5][6] = 1.5 is outside [-1, 1]");
+  EXPECT_EQ(error_of([&] { w.add(d); }),
+            path + ": data/demo_0/actions: value [5][6] = 1.5 is outside [-1, 1]");
   d = synthetic_demo(0, synthetic_tuple(0), small);
   d.robot0_eef_quat.pop_back();
   EXPECT_EQ(error_of([&] { w.add(d); }),
             path + ": data/demo_0/obs/robot0_eef_quat: expected 10 x 4 = 40 values, found 39");
   d = synthetic_demo(0, synthetic_tuple(0), small);
   d.tuple.pop_back();
-  EXPECT_EQ(error_of([&] { w.add(d); }), path + ": data/demo_0: 3 factors but 2 levels in the tuple");
+  EXPECT_EQ(error_of([&] { w.add(d); }),
+            path + ": data/demo_0: 3 factors but 2 levels in the tuple");
 
   w.add(synthetic_demo(0, synthetic_tuple(0), small));
   d = synthetic_demo(1, synthetic_tuple(1), {10, 16, 16});
-  EXPECT_NE(error_of([&] { w.add(d); }).find(path + ": data/demo_1: dimensions"), std::string::npos);
+  EXPECT_NE(error_of([&] { w.add(d); }).find(path + ": data/demo_1: dimensions"),
+            std::string::npos);
   w.add(synthetic_demo(1, synthetic_tuple(1), small));
   w.finish();
   EXPECT_EQ(Dataset::open(path).size(), 2);
@@ -72,7 +75,10 @@ TEST_F(DataTest, WriterDestroyedBeforeFinishLeavesNothing) {
 TEST_F(DataTest, UnfinishedWriterKeepsTheOldFile) {
   const std::string path = file("d.hdf5");
   write(path, 2, {6, 8, 8});
-  { DatasetWriter w(path, synthetic_info()); w.add(synthetic_demo(5, synthetic_tuple(5), {6, 8, 8})); }
+  {
+    DatasetWriter w(path, synthetic_info());
+    w.add(synthetic_demo(5, synthetic_tuple(5), {6, 8, 8}));
+  }
   EXPECT_EQ(Dataset::open(path).size(), 2);
   write(path, 3, {6, 8, 8});  // finish() replaces it
   EXPECT_EQ(Dataset::open(path).size(), 3);
@@ -118,7 +124,8 @@ TEST_F(DataTest, ThreadsMayWriteAndReadAtOnce) {
       bool same = true;
       for (int i = 0; i < ds.size(); ++i)
         same = same && ds.read(i).agentview_image ==
-                           synthetic_demo(10 * k + i, synthetic_tuple(10 * k + i), {12, 16, 16}).agentview_image;
+                           synthetic_demo(10 * k + i, synthetic_tuple(10 * k + i), {12, 16, 16})
+                               .agentview_image;
       sizes[k] = same ? ds.size() : -2;
     });
   for (auto& t : threads) t.join();
