@@ -14,18 +14,24 @@ std::recursive_mutex& library_mutex() {
   return m;
 }
 
-hid_t file_type(Dtype t) {
+// A layout element type's numpy name, in-memory type and little-endian stored type.
+struct TypeInfo {
+  const char* name;
+  hid_t native, stored;
+};
+
+TypeInfo type_info(Dtype t) {
   switch (t) {
     case Dtype::float32:
-      return H5T_IEEE_F32LE;
+      return {"float32", H5T_NATIVE_FLOAT, H5T_IEEE_F32LE};
     case Dtype::float64:
-      return H5T_IEEE_F64LE;
+      return {"float64", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE};
     case Dtype::int64:
-      return H5T_STD_I64LE;
+      return {"int64", H5T_NATIVE_INT64, H5T_STD_I64LE};
     case Dtype::uint8:
-      return H5T_STD_U8LE;
+      return {"uint8", H5T_NATIVE_UINT8, H5T_STD_U8LE};
   }
-  return -1;
+  return {"?", -1, -1};
 }
 
 // A variable-length UTF-8 string type, h5py's type for a Python str.
@@ -140,33 +146,9 @@ void Handle::reset() {
   id_ = -1;
 }
 
-const char* dtype_name(Dtype t) {
-  switch (t) {
-    case Dtype::float32:
-      return "float32";
-    case Dtype::float64:
-      return "float64";
-    case Dtype::int64:
-      return "int64";
-    case Dtype::uint8:
-      return "uint8";
-  }
-  return "?";
-}
+const char* dtype_name(Dtype t) { return type_info(t).name; }
 
-hid_t native_type(Dtype t) {
-  switch (t) {
-    case Dtype::float32:
-      return H5T_NATIVE_FLOAT;
-    case Dtype::float64:
-      return H5T_NATIVE_DOUBLE;
-    case Dtype::int64:
-      return H5T_NATIVE_INT64;
-    case Dtype::uint8:
-      return H5T_NATIVE_UINT8;
-  }
-  return -1;
-}
+hid_t native_type(Dtype t) { return type_info(t).native; }
 
 std::string describe_type(hid_t type) {
   const size_t bits = H5Tget_size(type) * 8;
@@ -380,8 +362,8 @@ void write_array(hid_t group, const std::string& name, Dtype t, const std::vecto
   check(H5Pset_fletcher32(dcpl), w.file, key, "cannot set checksums");
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl, 1);
-  Handle d(H5Dcreate2(group, name.c_str(), file_type(t), space, lcpl, dcpl, H5P_DEFAULT), w.file,
-           key, "cannot create");
+  Handle d(H5Dcreate2(group, name.c_str(), type_info(t).stored, space, lcpl, dcpl, H5P_DEFAULT),
+           w.file, key, "cannot create");
   check(H5Dwrite(d, native_type(t), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), w.file, key,
         "cannot write");
 }
