@@ -67,7 +67,9 @@ void check_field(hid_t group, const Field& f, hsize_t steps, Dims& dims, bool fi
   if (first) {
     if (f.width == Width::state && s.dims.size() == 2) dims.state = static_cast<int>(s.dims[1]);
     if (f.width == Width::object && s.dims.size() == 2) dims.object = static_cast<int>(s.dims[1]);
-    if (f.width == Width::image && s.dims.size() == 4 && s.dims[1] > 0 && s.dims[2] > 0) {
+    // The first camera sets the image size; the second must match it.
+    if (f.width == Width::image && !dims.images() && s.dims.size() == 4 && s.dims[1] > 0 &&
+        s.dims[2] > 0) {
       dims.height = static_cast<int>(s.dims[1]);
       dims.width = static_cast<int>(s.dims[2]);
     }

@@ -155,6 +155,18 @@ TEST_F(BadFile, WrongShapes) {
             path_ + ": data/demo_0/obs/robot0_eef_pos: expected shape (40, 3), found (40, 4)");
 }
 
+TEST_F(BadFile, CamerasOfDifferentSizes) {
+  edit(path_, [&](hid_t f) {
+    H5Ldelete(f, "data/demo_0/obs/robot0_eye_in_hand_image", H5P_DEFAULT);
+    std::vector<std::uint8_t> pixels(40 * 12 * 12 * 3, 7);
+    Handle g(H5Gopen2(f, "data/demo_0", H5P_DEFAULT));
+    write_array(g, "obs/robot0_eye_in_hand_image", Dtype::uint8, {40, 12, 12, 3}, pixels.data(),
+                {10, 12, 12, 3}, 4, Where{path_, "data/demo_0"});
+  });
+  EXPECT_EQ(open_error(), path_ + ": data/demo_0/obs/robot0_eye_in_hand_image: expected shape "
+                                  "(40, 24, 24, 3), found (40, 12, 12, 3)");
+}
+
 TEST_F(BadFile, WrongNumSamples) {
   edit(path_, [&](hid_t f) {
     Handle g(H5Gopen2(f, "data/demo_1", H5P_DEFAULT));
