@@ -61,7 +61,9 @@ herr_t collect_attribute(hid_t, const char* name, const H5A_info_t*, void* out) 
 // Attribute `name` of `object`, opened, with its type's class checked.
 Handle open_attribute(hid_t object, const std::string& name, H5T_class_t want, const char* what,
                       const Where& w) {
-  if (!has_attribute(object, name)) fail(w.file, w.key, "missing attribute '" + name + "'");
+  const std::string what_failed = "cannot read attribute '" + name + "'";
+  if (check(H5Aexists(object, name.c_str()), w.file, w.key, what_failed) == 0)
+    fail(w.file, w.key, "missing attribute '" + name + "'");
   Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), w.file, w.key,
            "cannot open attribute '" + name + "'");
   Handle type(H5Aget_type(a), w.file, w.key, "cannot read attribute '" + name + "'");
@@ -217,12 +219,6 @@ bool has_link(hid_t group, const std::string& name, const Where& w) {
     if (slash == std::string::npos) return true;
     start = slash + 1;
   }
-}
-
-bool has_attribute(hid_t object, const std::string& name) {
-  htri_t r = H5Aexists(object, name.c_str());
-  if (r < 0) H5Eclear2(H5E_DEFAULT);
-  return r > 0;
 }
 
 std::vector<std::string> child_names(hid_t group, const Where& w) {

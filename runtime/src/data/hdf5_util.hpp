@@ -73,7 +73,6 @@ Handle open_read_only(const std::string& path);
 
 // Whether group/name exists; a damaged group that cannot answer is a DataError on w.at(name).
 bool has_link(hid_t group, const std::string& name, const Where& w);
-bool has_attribute(hid_t object, const std::string& name);
 std::vector<std::string> child_names(hid_t group, const Where& where);
 std::vector<std::string> attribute_names(hid_t object, const Where& where);
 std::string dims_text(const std::vector<hsize_t>& dims);  // "(120, 7)"
