@@ -14,14 +14,24 @@ std::recursive_mutex& library_mutex() {
   return m;
 }
 
-hid_t file_type(Dtype t) {
+// A layout element type's numpy name, in-memory type and little-endian stored type.
+struct TypeInfo {
+  const char* name;
+  hid_t native, stored;
+};
+
+TypeInfo type_info(Dtype t) {
   switch (t) {
-    case Dtype::float32: return H5T_IEEE_F32LE;
-    case Dtype::float64: return H5T_IEEE_F64LE;
-    case Dtype::int64: return H5T_STD_I64LE;
-    case Dtype::uint8: return H5T_STD_U8LE;
+    case Dtype::float32:
+      return {"float32", H5T_NATIVE_FLOAT, H5T_IEEE_F32LE};
+    case Dtype::float64:
+      return {"float64", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE};
+    case Dtype::int64:
+      return {"int64", H5T_NATIVE_INT64, H5T_STD_I64LE};
+    case Dtype::uint8:
+      return {"uint8", H5T_NATIVE_UINT8, H5T_STD_U8LE};
   }
-  return -1;
+  return {"?", -1, -1};
 }
 
 // A variable-length UTF-8 string type, h5py's type for a Python str.
@@ -51,7 +61,9 @@ herr_t collect_attribute(hid_t, const char* name, const H5A_info_t*, void* out) 
 // Attribute `name` of `object`, opened, with its type's class checked.
 Handle open_attribute(hid_t object, const std::string& name, H5T_class_t want, const char* what,
                       const Where& w) {
-  if (!has_attribute(object, name)) fail(w.file, w.key, "missing attribute '" + name + "'");
+  const std::string what_failed = "cannot read attribute '" + name + "'";
+  if (check(H5Aexists(object, name.c_str()), w.file, w.key, what_failed) == 0)
+    fail(w.file, w.key, "missing attribute '" + name + "'");
   Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), w.file, w.key,
            "cannot open attribute '" + name + "'");
   Handle type(H5Aget_type(a), w.file, w.key, "cannot read attribute '" + name + "'");
@@ -67,8 +79,8 @@ hssize_t element_count(hid_t attribute, const std::string& name, const Where& w)
 }
 
 // Strings of a string-typed attribute or dataset, fixed or variable length.
-std::vector<std::string> read_string_values(hid_t object, bool is_attribute, const std::string& name,
-                                            const Where& w) {
+std::vector<std::string> read_string_values(hid_t object, bool is_attribute,
+                                            const std::string& name, const Where& w) {
   const std::string what = "cannot read '" + name + "'";
   Handle type(is_attribute ? H5Aget_type(object) : H5Dget_type(object), w.file, w.key, what);
   Handle space(is_attribute ? H5Aget_space(object) : H5Dget_space(object), w.file, w.key, what);
@@ -136,36 +148,25 @@ void Handle::reset() {
   id_ = -1;
 }
 
-const char* dtype_name(Dtype t) {
-  switch (t) {
-    case Dtype::float32: return "float32";
-    case Dtype::float64: return "float64";
-    case Dtype::int64: return "int64";
-    case Dtype::uint8: return "uint8";
-  }
-  return "?";
-}
+const char* dtype_name(Dtype t) { return type_info(t).name; }
 
-hid_t native_type(Dtype t) {
-  switch (t) {
-    case Dtype::float32: return H5T_NATIVE_FLOAT;
-    case Dtype::float64: return H5T_NATIVE_DOUBLE;
-    case Dtype::int64: return H5T_NATIVE_INT64;
-    case Dtype::uint8: return H5T_NATIVE_UINT8;
-  }
-  return -1;
-}
+hid_t native_type(Dtype t) { return type_info(t).native; }
 
 std::string describe_type(hid_t type) {
   const size_t bits = H5Tget_size(type) * 8;
   switch (H5Tget_class(type)) {
     case H5T_INTEGER:
       return (H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
-    case H5T_FLOAT: return "float" + std::to_string(bits);
-    case H5T_STRING: return "string";
-    case H5T_COMPOUND: return "compound";
-    case H5T_ENUM: return "enum";
-    default: return "an unsupported type";
+    case H5T_FLOAT:
+      return "float" + std::to_string(bits);
+    case H5T_STRING:
+      return "string";
+    case H5T_COMPOUND:
+      return "compound";
+    case H5T_ENUM:
+      return "enum";
+    default:
+      return "an unsupported type";
   }
 }
 
@@ -173,10 +174,14 @@ bool type_is(hid_t type, Dtype t) {
   const H5T_class_t c = H5Tget_class(type);
   const size_t size = H5Tget_size(type);
   switch (t) {
-    case Dtype::float32: return c == H5T_FLOAT && size == 4;
-    case Dtype::float64: return c == H5T_FLOAT && size == 8;
-    case Dtype::int64: return c == H5T_INTEGER && size == 8 && H5Tget_sign(type) == H5T_SGN_2;
-    case Dtype::uint8: return c == H5T_INTEGER && size == 1 && H5Tget_sign(type) == H5T_SGN_NONE;
+    case Dtype::float32:
+      return c == H5T_FLOAT && size == 4;
+    case Dtype::float64:
+      return c == H5T_FLOAT && size == 8;
+    case Dtype::int64:
+      return c == H5T_INTEGER && size == 8 && H5Tget_sign(type) == H5T_SGN_2;
+    case Dtype::uint8:
+      return c == H5T_INTEGER && size == 1 && H5Tget_sign(type) == H5T_SGN_NONE;
   }
   return false;
 }
@@ -189,47 +194,44 @@ Handle open_read_only(const std::string& path) {
   // Read the stack before any other HDF5 call (closing fapl included) clears it.
   const std::string detail = hdf5_message();
   unsigned long long eof = 0, stored = 0;
-  if (std::sscanf(detail.c_str(), "truncated file: eof = %llu, sblock->base_addr = %*u, stored_eof = %llu",
-                  &eof, &stored) == 2)
-    fail(path, "", "the file is truncated: " + std::to_string(eof) + " of " +
-                       std::to_string(stored) + " bytes (an interrupted write or copy)");
+  if (std::sscanf(detail.c_str(),
+                  "truncated file: eof = %llu, sblock->base_addr = %*u, stored_eof = %llu", &eof,
+                  &stored) == 2)
+    fail(path, "",
+         "the file is truncated: " + std::to_string(eof) + " of " + std::to_string(stored) +
+             " bytes (an interrupted write or copy)");
   if (detail.find("truncated") != std::string::npos)
     fail(path, "", "the file is truncated (" + detail + ")");
-  fail(path, "", "cannot open as HDF5 (" + (detail.empty() ? std::string("unknown error") : detail) + ")");
+  fail(path, "",
+       "cannot open as HDF5 (" + (detail.empty() ? std::string("unknown error") : detail) + ")");
 }
 
-bool has_link(hid_t group, const std::string& name) {
-  // H5Lexists fails rather than answering when an intermediate group is missing.
+bool has_link(hid_t group, const std::string& name, const Where& w) {
+  // H5Lexists fails rather than answering when an intermediate group is missing, so each
+  // prefix is asked in turn and a failure means damage.
   size_t start = 0;
   while (true) {
     size_t slash = name.find('/', start);
     std::string prefix = name.substr(0, slash);
-    if (H5Lexists(group, prefix.c_str(), H5P_DEFAULT) <= 0) {
-      H5Eclear2(H5E_DEFAULT);
+    if (check(H5Lexists(group, prefix.c_str(), H5P_DEFAULT), w.file, w.at(name), "cannot read") ==
+        0)
       return false;
-    }
     if (slash == std::string::npos) return true;
     start = slash + 1;
   }
 }
 
-bool has_attribute(hid_t object, const std::string& name) {
-  htri_t r = H5Aexists(object, name.c_str());
-  if (r < 0) H5Eclear2(H5E_DEFAULT);
-  return r > 0;
-}
-
 std::vector<std::string> child_names(hid_t group, const Where& w) {
   std::vector<std::string> names;
-  check(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_link, &names), w.file,
-        w.key, "cannot list the group");
+  check(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_link, &names), w.file, w.key,
+        "cannot list the group");
   return names;
 }
 
 std::vector<std::string> attribute_names(hid_t object, const Where& w) {
   std::vector<std::string> names;
-  check(H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_attribute, &names),
-        w.file, w.key, "cannot list attributes");
+  check(H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_attribute, &names), w.file,
+        w.key, "cannot list attributes");
   return names;
 }
 
@@ -242,8 +244,7 @@ std::string dims_text(const std::vector<hsize_t>& dims) {
   return s.str();
 }
 
-void write_string(hid_t object, const std::string& name, const std::string& value,
-                  const Where& w) {
+void write_string(hid_t object, const std::string& name, const std::string& value, const Where& w) {
   Handle type = vlen_string_type();
   Handle space(H5Screate(H5S_SCALAR));
   const std::string what = "cannot write attribute '" + name + "'";
@@ -269,16 +270,16 @@ void write_strings(hid_t object, const std::string& name, const std::vector<std:
 void write_int(hid_t object, const std::string& name, std::int64_t value, const Where& w) {
   Handle space(H5Screate(H5S_SCALAR));
   const std::string what = "cannot write attribute '" + name + "'";
-  Handle a(H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT),
-           w.file, w.key, what);
+  Handle a(H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT), w.file,
+           w.key, what);
   check(H5Awrite(a, H5T_NATIVE_INT64, &value), w.file, w.key, what);
 }
 
 void write_uint(hid_t object, const std::string& name, std::uint64_t value, const Where& w) {
   Handle space(H5Screate(H5S_SCALAR));
   const std::string what = "cannot write attribute '" + name + "'";
-  Handle a(H5Acreate2(object, name.c_str(), H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT),
-           w.file, w.key, what);
+  Handle a(H5Acreate2(object, name.c_str(), H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT), w.file,
+           w.key, what);
   check(H5Awrite(a, H5T_NATIVE_UINT64, &value), w.file, w.key, what);
 }
 
@@ -325,8 +326,11 @@ void write_byte_strings(hid_t group, const std::string& name,
   Handle d(H5Dcreate2(group, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
            w.file, key, "cannot create");
   std::vector<char> raw(width * n, '\0');
-  for (size_t i = 0; i < values.size(); ++i) std::memcpy(&raw[i * width], values[i].data(), values[i].size());
-  if (n) check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), w.file, key, "cannot write");
+  for (size_t i = 0; i < values.size(); ++i)
+    std::memcpy(&raw[i * width], values[i].data(), values[i].size());
+  if (n)
+    check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()), w.file, key,
+          "cannot write");
 }
 
 std::vector<std::string> read_byte_strings(hid_t group, const std::string& name, const Where& w) {
@@ -354,8 +358,8 @@ void write_array(hid_t group, const std::string& name, Dtype t, const std::vecto
   check(H5Pset_fletcher32(dcpl), w.file, key, "cannot set checksums");
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl, 1);
-  Handle d(H5Dcreate2(group, name.c_str(), file_type(t), space, lcpl, dcpl, H5P_DEFAULT), w.file,
-           key, "cannot create");
+  Handle d(H5Dcreate2(group, name.c_str(), type_info(t).stored, space, lcpl, dcpl, H5P_DEFAULT),
+           w.file, key, "cannot create");
   check(H5Dwrite(d, native_type(t), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), w.file, key,
         "cannot write");
 }

@@ -17,6 +17,7 @@ namespace tess::data {
 class Hdf5Lock {
  public:
   Hdf5Lock();
+
  private:
   std::lock_guard<std::recursive_mutex> guard_;
 };
@@ -46,6 +47,7 @@ class Handle {
   operator hid_t() const { return id_; }
   bool valid() const { return id_ >= 0; }
   void reset();
+
  private:
   hid_t id_ = -1;
 };
@@ -69,8 +71,8 @@ struct Where {
 // readers share these access properties: HDF5 refuses a second open with different ones.
 Handle open_read_only(const std::string& path);
 
-bool has_link(hid_t group, const std::string& name);
-bool has_attribute(hid_t object, const std::string& name);
+// Whether group/name exists; a damaged group that cannot answer is a DataError on w.at(name).
+bool has_link(hid_t group, const std::string& name, const Where& w);
 std::vector<std::string> child_names(hid_t group, const Where& where);
 std::vector<std::string> attribute_names(hid_t object, const Where& where);
 std::string dims_text(const std::vector<hsize_t>& dims);  // "(120, 7)"

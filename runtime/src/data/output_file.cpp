@@ -3,11 +3,14 @@
 #include "output_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "layout.hpp"
 
@@ -19,8 +22,8 @@ void check_options(const std::string& path, const DatasetInfo& info, const Write
   if (o.gzip_level < 0 || o.gzip_level > 9)
     fail(path, "", "gzip_level must be 0..9, got " + std::to_string(o.gzip_level));
   if (o.image_chunk_frames < 1)
-    fail(path, "", "image_chunk_frames must be at least 1, got " +
-                       std::to_string(o.image_chunk_frames));
+    fail(path, "",
+         "image_chunk_frames must be at least 1, got " + std::to_string(o.image_chunk_frames));
   if (!(o.valid_fraction >= 0 && o.valid_fraction < 1))
     fail(path, "", "valid_fraction must be in [0, 1), got " + std::to_string(o.valid_fraction));
   if (info.attempts < 0) fail(path, "data", "attempts must not be negative");
@@ -48,15 +51,38 @@ void sync_file(const std::string& path) {
 
 }  // namespace
 
+std::string temp_path_for(const std::string& path, long pid) {
+  return path + ".tmp-" + std::to_string(pid);
+}
+
+int remove_stale_temporaries(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string prefix = target.filename().string() + ".tmp-";
+  std::error_code ec;
+  int removed = 0;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    const bool alive = ::kill(pid, 0) == 0 || errno == EPERM;
+    if (!alive && fs::remove(entry.path(), ec)) ++removed;
+  }
+  return removed;
+}
+
 OutputFile::OutputFile(std::string path, DatasetInfo info, WriteOptions options)
     : path_(std::move(path)), info_(std::move(info)), options_(options) {
   Hdf5Lock lock;
   check_options(path_, info_, options_);
-  temp_ = path_ + ".tmp-" + std::to_string(::getpid());
+  temp_ = temp_path_for(path_, ::getpid());
   // The 1.8 format keeps files readable by HDF5 1.8 and later and checksums the metadata, so
   // damaged headers are detected rather than misread.
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
-  H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
   H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
   file_ = Handle(H5Fcreate(temp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), temp_, "",
                  "cannot create the file");
@@ -79,8 +105,9 @@ void OutputFile::commit(int demos, long total, long demo_attempts) {
   const Where w{temp_, "data"};
   long attempts = info_.attempts == 0 ? demo_attempts : info_.attempts;
   if (attempts < demo_attempts)
-    fail(path_, "data", "attempts is " + std::to_string(attempts) + " but the demos record " +
-                            std::to_string(demo_attempts) + " planner episodes");
+    fail(path_, "data",
+         "attempts is " + std::to_string(attempts) + " but the demos record " +
+             std::to_string(demo_attempts) + " planner episodes");
   write_int(data_, "total", total, w);
   write_string(data_, "env_args", info_.env_args.empty() ? "{}" : info_.env_args, w);
   write_string(data_, "key", info_.key, w);
