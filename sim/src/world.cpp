@@ -3,6 +3,8 @@
 #include "tess/sim/world.hpp"
 
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <mutex>
 
 #include "world_impl.hpp"
@@ -18,9 +20,22 @@ constexpr double kCentreK = 2000, kCentreD = 20;            // N/m, N s/m
 constexpr double kButtonReturn = 30;                        // 1/s toward the rest position
 constexpr double kLatchTravel = -0.006;                     // m
 
+// ODE's Dantzig LCP solver reports "LCP internal error, s <= 0" when a contact system is
+// degenerate (a hand pressing into a resting object at an odd angle) and recovers on its own;
+// those go unprinted. Other messages keep ODE's meaning, on stderr with a prefix.
+void ode_message(int errnum, const char* msg, va_list ap) {
+  if (errnum == d_ERR_LCP) return;
+  std::fprintf(stderr, "ODE message %d: ", errnum);
+  std::vfprintf(stderr, msg, ap);
+  std::fprintf(stderr, "\n");
+}
+
 void init_ode() {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetMessageHandler(&ode_message);
+  });
   dAllocateODEDataForThread(dAllocateMaskAll);
 }
 

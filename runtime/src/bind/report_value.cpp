@@ -197,9 +197,7 @@ void failure_flow(report::Page& page, const ResultData& r, size_t index, const f
     const std::string& n = r.stage_names[s - 1];
     plot.nodes.push_back({n.substr(n.find(':') + 2), s, report::colors::green});
     reached_node[s] = static_cast<int>(plot.nodes.size()) - 1;
-    plot.column_labels.push_back("stage " + std::to_string(s));
   }
-  plot.column_labels.push_back("end");
   std::vector<double> reached(stages + 1, 0.0);
   for (const auto& [key, count] : r.flow) {
     const int k = std::stoi(key.substr(0, key.find(':')));
@@ -215,6 +213,9 @@ void failure_flow(report::Page& page, const ResultData& r, size_t index, const f
                           success ? report::colors::blue : report::colors::vermillion});
     plot.links.push_back({reached_node[k], static_cast<int>(plot.nodes.size()) - 1, static_cast<double>(count)});
   }
+  int columns = 0;
+  for (const report::FlowNode& n : plot.nodes) columns = std::max(columns, n.column + 1);
+  for (int c = 1; c < columns; ++c) plot.column_labels.push_back(c <= stages ? "stage " + std::to_string(c) : "end");
   const std::string file = "flow_" + std::to_string(index + 1) + ".png";
   report::flow_plot(plot, (dir / file).string());
   page.image(file, name_of(r, index) + ": episodes flowing through the stages; red branches are failure classes");
