@@ -121,22 +121,22 @@ void draw_legend(Canvas& cv, const Axes& ax, const std::vector<LegendEntry>& ent
   const double w = pad + sample + 8 + text_w + pad;
   const double h = pad + row * entries.size() + pad - 4;
   const double inset = 10;
-  const double xs[2] = {ax.right - inset - w, ax.left + inset};
-  const double ys[2] = {ax.top + inset, ax.bottom - inset - h};
-  // Candidates in order of preference: top right, top left, bottom right, bottom left.
-  double best_x = xs[0], best_y = ys[0];
+  const double xr = ax.right - inset - w, xl = ax.left + inset, xc = (ax.left + ax.right - w) / 2;
+  const double yt = ax.top + inset, yb = ax.bottom - inset - h, ym = (ax.top + ax.bottom - h) / 2;
+  // Candidates in order of preference: the corners, then the middles of the edges.
+  const P candidates[] = {{xr, yt}, {xl, yt}, {xr, yb}, {xl, yb},
+                          {xr, ym}, {xl, ym}, {xc, yt}, {xc, yb}};
+  double best_x = xr, best_y = yt;
   size_t best = obstacles.size() + 1;
-  for (double yy : ys) {
-    for (double xx : xs) {
-      size_t hits = 0;
-      for (const P& p : obstacles) {
-        if (p.x >= xx - 4 && p.x <= xx + w + 4 && p.y >= yy - 4 && p.y <= yy + h + 4) ++hits;
-      }
-      if (hits < best) {
-        best = hits;
-        best_x = xx;
-        best_y = yy;
-      }
+  for (const P& c : candidates) {
+    size_t hits = 0;
+    for (const P& p : obstacles) {
+      if (p.x >= c.x - 4 && p.x <= c.x + w + 4 && p.y >= c.y - 4 && p.y <= c.y + h + 4) ++hits;
+    }
+    if (hits < best) {
+      best = hits;
+      best_x = c.x;
+      best_y = c.y;
     }
   }
   const double x0 = std::floor(best_x) + 0.5, y0 = std::floor(best_y) + 0.5;

@@ -173,7 +173,7 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
     const double y1 = out.top + bar_h - i;
     cv.rect(bx, y1 - 1, bx + kBarWidth, y1, scale_color(v, plot.lo, plot.hi));
   }
-  cv.rect_outline(bx + 0.5, out.top + 0.5, bx + kBarWidth - 0.5, out.top + bar_h - 0.5,
+  cv.rect_outline(bx - 0.5, out.top - 0.5, bx + kBarWidth + 0.5, out.top + bar_h + 0.5,
                   Color{190, 190, 190}, 1);
   for (double t : bar_ticks) {
     const double y = std::floor(out.top + bar_h - (t - plot.lo) / (plot.hi - plot.lo) * bar_h) + 0.5;

@@ -1,6 +1,7 @@
 // Test helpers: a scratch folder per test, PNGs read back with OpenCV, colour lookups.
 #pragma once
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -62,7 +63,9 @@ inline bool color_near(const cv::Mat& img, double x, double y, Color c, int radi
 }
 
 inline std::string str(Color c) {
-  return "(" + std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b) + ")";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "(%d,%d,%d)", c.r, c.g, c.b);
+  return buf;
 }
 
 // Runs f and returns the std::invalid_argument message it threw ("" when it did not throw).
