@@ -19,7 +19,7 @@ constexpr Color kErr{51, 51, 51};
 
 void check(const BarPlot& plot) {
   const std::string where = "bar_plot";
-  detail::check_size(where, plot.frame.width, plot.frame.height);
+  detail::check_frame(where, plot.frame);
   if (plot.categories.empty()) fail(where, "no categories");
   if (plot.series.empty()) fail(where, "no series to draw");
   const size_t n = plot.categories.size();
@@ -47,11 +47,6 @@ void check(const BarPlot& plot) {
                     "] is not");
       }
     }
-  }
-  const auto& f = plot.frame;
-  if ((f.y_min && !std::isfinite(*f.y_min)) || (f.y_max && !std::isfinite(*f.y_max)) ||
-      (f.y_min && f.y_max && *f.y_min >= *f.y_max)) {
-    fail(where, "fixed y range is empty or not finite");
   }
 }
 

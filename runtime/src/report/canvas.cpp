@@ -161,6 +161,11 @@ double Canvas::text_width(const std::string& text, double font, bool bold) const
   return double(s.width) / kScale;
 }
 
+double Canvas::fit(const std::string& text, double font, double max_width, bool bold) const {
+  while (font > 0.3 && text_width(text, font, bold) > max_width) font -= 0.02;
+  return font;
+}
+
 double Canvas::text_height(double font) const {
   int baseline = 0;
   return double(cv::getTextSize("H", kFont, font * kScale, stroke(font, false), &baseline)

@@ -37,6 +37,8 @@ class Canvas {
 
   double text_width(const std::string& text, double font, bool bold = false) const;
   double text_height(double font) const;  // cap height
+  // The font, made smaller (down to 0.3) until text fits in max_width.
+  double fit(const std::string& text, double font, double max_width, bool bold = false) const;
   void text(const std::string& text, P at, double font, Color c, Align align = Align::left,
             VAlign valign = VAlign::baseline, bool bold = false);
   // Text turned a quarter counter-clockwise (reading upward), centred on `at`; drawn darkening

@@ -251,8 +251,9 @@ FlowLayout flow_plot(const FlowPlot& plot, const std::string& path) {
     }
   }
   if (!plot.title.empty()) {
-    cv.text(plot.title, {plot.width / 2.0, 16}, detail::kTitleFont, colors::text, Align::center,
-            VAlign::top, true);
+    cv.text(plot.title, {plot.width / 2.0, 16},
+            cv.fit(plot.title, detail::kTitleFont, plot.width - 24.0, true), colors::text,
+            Align::center, VAlign::top, true);
   }
   cv.save_png(path);
   return lay;

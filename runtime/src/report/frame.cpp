@@ -99,7 +99,8 @@ Axes draw_frame(Canvas& cv, const Frame& f, const AxisSpec& x, const AxisSpec& y
 
   const double mid_x = (ax.left + ax.right) / 2.0;
   if (!f.title.empty()) {
-    cv.text(f.title, {mid_x, 16}, kTitleFont, colors::text, Align::center, VAlign::top, true);
+    cv.text(f.title, {cv.width() / 2.0, 16}, cv.fit(f.title, kTitleFont, cv.width() - 24.0, true),
+            colors::text, Align::center, VAlign::top, true);
   }
   if (!f.x_label.empty()) {
     cv.text(f.x_label, {mid_x, cv.height() - 12.0}, kLabelFont, colors::text, Align::center,

@@ -152,8 +152,9 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
   }
   const double mid_x = (out.left + right) / 2;
   if (!plot.title.empty()) {
-    cv.text(plot.title, {mid_x, 16}, detail::kTitleFont, colors::text, Align::center,
-            VAlign::top, true);
+    cv.text(plot.title, {plot.width / 2.0, 16},
+            cv.fit(plot.title, detail::kTitleFont, plot.width - 24.0, true), colors::text,
+            Align::center, VAlign::top, true);
   }
   if (!plot.x_label.empty()) {
     cv.text(plot.x_label, {mid_x, plot.height - 12.0}, kLabelFont, colors::text, Align::center);

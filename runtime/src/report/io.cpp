@@ -58,4 +58,12 @@ void check_size(const std::string& where, int width, int height) {
   }
 }
 
+void check_frame(const std::string& where, const Frame& f) {
+  check_size(where, f.width, f.height);
+  if ((f.y_min && !std::isfinite(*f.y_min)) || (f.y_max && !std::isfinite(*f.y_max)) ||
+      (f.y_min && f.y_max && *f.y_min >= *f.y_max)) {
+    fail(where, "fixed y range is empty or not finite");
+  }
+}
+
 }  // namespace tess::report::detail

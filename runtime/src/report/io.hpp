@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "tess/report/axes.hpp"
+
 namespace tess::report::detail {
 
 // Writes bytes to a temporary name beside path, then renames it over path.
@@ -13,6 +15,8 @@ void write_file_atomic(const std::string& path, const std::string& bytes);
 void check_finite(const std::string& where, const std::string& what,
                   const std::vector<double>& values, bool allow_nan);
 void check_size(const std::string& where, int width, int height);
+// Size in range, and a fixed y range (when given) finite and not empty.
+void check_frame(const std::string& where, const Frame& frame);
 
 [[noreturn]] void fail(const std::string& where, const std::string& message);
 

@@ -20,7 +20,7 @@ std::string series_name(const Series& s, size_t i) {
 
 void check(const LinePlot& plot) {
   const std::string where = "line_plot";
-  detail::check_size(where, plot.frame.width, plot.frame.height);
+  detail::check_frame(where, plot.frame);
   if (plot.series.empty()) fail(where, "no series to draw");
   for (size_t i = 0; i < plot.series.size(); ++i) {
     const Series& s = plot.series[i];
@@ -57,11 +57,6 @@ void check(const LinePlot& plot) {
       }
     }
     if (!any) fail(w, "has no y value that is not NaN");
-  }
-  const auto& f = plot.frame;
-  if ((f.y_min && !std::isfinite(*f.y_min)) || (f.y_max && !std::isfinite(*f.y_max)) ||
-      (f.y_min && f.y_max && *f.y_min >= *f.y_max)) {
-    fail(where, "fixed y range is empty or not finite");
   }
 }
 

@@ -29,7 +29,7 @@ std::string group_name(const PointGroup& g, size_t i) {
 
 void check(const ScatterPlot& plot) {
   const std::string where = "scatter_plot";
-  detail::check_size(where, plot.frame.width, plot.frame.height);
+  detail::check_frame(where, plot.frame);
   if (plot.groups.empty()) fail(where, "no point groups to draw");
   if (!std::isfinite(plot.jitter) || plot.jitter < 0) fail(where, "jitter must be finite and >= 0");
   for (size_t i = 0; i < plot.groups.size(); ++i) {
@@ -42,11 +42,6 @@ void check(const ScatterPlot& plot) {
     }
     detail::check_finite(w, "x", g.x, false);
     detail::check_finite(w, "y", g.y, false);
-  }
-  const auto& f = plot.frame;
-  if ((f.y_min && !std::isfinite(*f.y_min)) || (f.y_max && !std::isfinite(*f.y_max)) ||
-      (f.y_min && f.y_max && *f.y_min >= *f.y_max)) {
-    fail(where, "fixed y range is empty or not finite");
   }
 }
 

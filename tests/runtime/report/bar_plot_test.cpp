@@ -13,8 +13,7 @@ namespace {
 
 BarPlot two_groups() {
   BarPlot p;
-  p.frame.y_min = 0;
-  p.frame.y_max = 100;
+  p.frame = test::percent_frame();
   p.categories = {"Cov4", "Cov9"};
   p.series.push_back({"ID", {80, 40}, {}, {}, colors::blue});
   p.series.push_back({"OOD", {20, 60}, {10, 5}, {NAN, 30}, colors::green});

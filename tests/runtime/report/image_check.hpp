@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "tess/report/axes.hpp"
 #include "tess/report/color.hpp"
 
 namespace tess::report::test {
@@ -24,6 +25,14 @@ inline std::filesystem::path scratch_dir() {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+// A frame for percentages: y fixed to [0, 100].
+inline Frame percent_frame() {
+  Frame f;
+  f.y_min = 0;
+  f.y_max = 100;
+  return f;
 }
 
 inline cv::Mat read_png(const std::filesystem::path& path) {

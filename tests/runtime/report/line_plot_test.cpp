@@ -15,9 +15,8 @@ using test::color_near;
 
 LinePlot two_series() {
   LinePlot p;
+  p.frame = test::percent_frame();
   p.frame.title = "t";
-  p.frame.y_min = 0;
-  p.frame.y_max = 100;
   p.series.push_back({"high", {0, 1, 2}, {100, 100, 100}, {}, false, colors::blue});
   p.series.push_back({"low", {0, 1, 2}, {0, 0, 0}, {}, false, colors::vermillion});
   return p;
@@ -51,14 +50,19 @@ TEST(LinePlot, SeriesColourAtItsPointsAndNotAtTheOthers) {
   EXPECT_LE(ax.py(0), ax.bottom);
 }
 
+// One series on a 0..100 frame, without markers (only the line and error bars are drawn).
+LinePlot lone(Series s) {
+  LinePlot p;
+  p.frame = test::percent_frame();
+  p.markers = false;
+  p.series.push_back(std::move(s));
+  return p;
+}
+
 TEST(LinePlot, ErrorBarsExtendAboveAndBelow) {
   const auto dir = test::scratch_dir();
-  LinePlot p;
-  p.frame.y_min = 0;
-  p.frame.y_max = 100;
-  p.markers = false;
-  p.series.push_back({"s", {0, 1}, {50, 50}, {20, 0}, false, colors::green});
-  const Axes ax = line_plot(p, (dir / "a.png").string());
+  const Axes ax = line_plot(lone({"s", {0, 1}, {50, 50}, {20, 0}, false, colors::green}),
+                            (dir / "a.png").string());
   const cv::Mat img = test::read_png(dir / "a.png");
   const double x0 = ax.px(0);
   for (double y : {62.0, 68.0, 32.0, 38.0}) {
@@ -72,12 +76,8 @@ TEST(LinePlot, ErrorBarsExtendAboveAndBelow) {
 
 TEST(LinePlot, NaNBreaksTheLine) {
   const auto dir = test::scratch_dir();
-  LinePlot p;
-  p.frame.y_min = 0;
-  p.frame.y_max = 100;
-  p.markers = false;
-  p.series.push_back({"s", {0, 1, 2, 3}, {50, 50, NAN, 50}, {}, false, colors::blue});
-  const Axes ax = line_plot(p, (dir / "a.png").string());
+  const Axes ax = line_plot(lone({"s", {0, 1, 2, 3}, {50, 50, NAN, 50}, {}, false, colors::blue}),
+                            (dir / "a.png").string());
   const cv::Mat img = test::read_png(dir / "a.png");
   EXPECT_TRUE(color_near(img, ax.px(0.5), ax.py(50), colors::blue));
   EXPECT_FALSE(color_near(img, ax.px(1.5), ax.py(50), colors::blue, 2, 40));
@@ -163,6 +163,11 @@ TEST(LinePlot, BadInputNamesTheSeriesAndIndex) {
   p = two_series();
   p.series.clear();
   EXPECT_EQ(msg(p), "line_plot: no series to draw");
+
+  p = two_series();
+  p.frame.y_min = 50;
+  p.frame.y_max = 10;
+  EXPECT_EQ(msg(p), "line_plot: fixed y range is empty or not finite");
 
   p = two_series();
   p.frame.width = 10;

@@ -13,8 +13,7 @@ namespace {
 
 ScatterPlot counts() {
   ScatterPlot p;
-  p.frame.y_min = 0;
-  p.frame.y_max = 100;
+  p.frame = test::percent_frame();
   p.integer_x = true;
   p.jitter = 0.15;
   p.seed = 3;
