@@ -43,8 +43,8 @@ void check(const BarPlot& plot) {
     for (size_t k = 0; k < s.err.size(); ++k) {
       if (s.err[k] < 0) fail(w, "err[" + std::to_string(k) + "] is negative");
       if (std::isnan(s.err[k]) && !std::isnan(s.values[k])) {
-        fail(w, "err[" + std::to_string(k) + "] is NaN but values[" + std::to_string(k) +
-                    "] is not");
+        fail(w,
+             "err[" + std::to_string(k) + "] is NaN but values[" + std::to_string(k) + "] is not");
       }
     }
   }
@@ -77,8 +77,8 @@ BarLayout bar_plot(const BarPlot& plot, const std::string& path) {
   detail::Canvas cv(plot.frame.width, plot.frame.height);
   const detail::AxisSpec xs = detail::category_axis(plot.categories);
   const double y_floor = plot.frame.y_min.value_or(lo);
-  const detail::AxisSpec ys = detail::numeric_axis(lo, hi, plot.frame.y_min, plot.frame.y_max,
-                                                   false, y_floor < 0, true);
+  const detail::AxisSpec ys =
+      detail::numeric_axis(lo, hi, plot.frame.y_min, plot.frame.y_max, false, y_floor < 0, true);
   BarLayout out;
   out.axes = detail::draw_frame(cv, plot.frame, xs, ys, false);
   out.n_series = static_cast<int>(plot.series.size());

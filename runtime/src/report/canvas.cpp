@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -13,8 +12,8 @@
 namespace tess::report::detail {
 namespace {
 
-constexpr int kScale = 2;   // supersampling factor
-constexpr int kShift = 4;   // sub-pixel bits of OpenCV coordinates
+constexpr int kScale = 2;  // supersampling factor
+constexpr int kShift = 4;  // sub-pixel bits of OpenCV coordinates
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 cv::Scalar bgr(Color c) { return cv::Scalar(c.b, c.g, c.r); }
@@ -27,7 +26,8 @@ int stroke(double font, bool bold) {
 }  // namespace
 
 Canvas::Canvas(int width, int height, Color background)
-    : width_(width), height_(height),
+    : width_(width),
+      height_(height),
       big_(height * kScale, width * kScale, CV_8UC3, bgr(background)) {}
 
 // Logical pixel centre (i + 0.5) lands between the two supersampled pixels it covers.
@@ -156,8 +156,8 @@ void Canvas::marker(P p, Marker shape, double r, Color c, bool hollow) {
 
 double Canvas::text_width(const std::string& text, double font, bool bold) const {
   int baseline = 0;
-  const cv::Size s = cv::getTextSize(ascii(text), kFont, font * kScale, stroke(font, bold),
-                                     &baseline);
+  const cv::Size s =
+      cv::getTextSize(ascii(text), kFont, font * kScale, stroke(font, bold), &baseline);
   return double(s.width) / kScale;
 }
 
@@ -168,12 +168,12 @@ double Canvas::fit(const std::string& text, double font, double max_width, bool 
 
 double Canvas::text_height(double font) const {
   int baseline = 0;
-  return double(cv::getTextSize("H", kFont, font * kScale, stroke(font, false), &baseline)
-                    .height) / kScale;
+  return double(cv::getTextSize("H", kFont, font * kScale, stroke(font, false), &baseline).height) /
+         kScale;
 }
 
-void Canvas::text(const std::string& text, P p, double font, Color c, Align align,
-                  VAlign valign, bool bold) {
+void Canvas::text(const std::string& text, P p, double font, Color c, Align align, VAlign valign,
+                  bool bold) {
   const std::string s = ascii(text);
   const double w = text_width(s, font, bold), h = text_height(font);
   double x = p.x, y = p.y;
@@ -201,8 +201,8 @@ void Canvas::vertical_text(const std::string& text, P p, double font, Color c) {
   // Centre the glyphs (not the descender room) on p.
   const int cx = static_cast<int>(std::lround(p.x * kScale)) - (pad + size.height / 2);
   const int cy = static_cast<int>(std::lround(p.y * kScale)) - turned.rows / 2;
-  const cv::Rect dst = cv::Rect(cx, cy, turned.cols, turned.rows) &
-                       cv::Rect(0, 0, big_.cols, big_.rows);
+  const cv::Rect dst =
+      cv::Rect(cx, cy, turned.cols, turned.rows) & cv::Rect(0, 0, big_.cols, big_.rows);
   if (dst.empty()) return;
   cv::Mat area = big_(dst);
   cv::min(area, turned(cv::Rect(dst.x - cx, dst.y - cy, dst.width, dst.height)), area);
@@ -227,8 +227,8 @@ void Canvas::save_png(const std::string& path) const {
 
 std::string ascii(const std::string& text) {
   static const std::pair<const char*, const char*> spelled[] = {
-      {"\xC3\x97", "x"},     {"\xE2\x80\x93", "-"}, {"\xE2\x80\x94", "-"},
-      {"\xC2\xB1", "+/-"},   {"\xC2\xB0", " deg"},  {"\xE2\x80\x99", "'"},
+      {"\xC3\x97", "x"},      {"\xE2\x80\x93", "-"},  {"\xE2\x80\x94", "-"},
+      {"\xC2\xB1", "+/-"},    {"\xC2\xB0", " deg"},   {"\xE2\x80\x99", "'"},
       {"\xE2\x80\x9C", "\""}, {"\xE2\x80\x9D", "\""}, {"\xE2\x86\x92", "->"},
       {"\xE2\x89\xA4", "<="}, {"\xE2\x89\xA5", ">="}};
   std::string out;

@@ -1,10 +1,9 @@
 // Drawing surface of every plot: OpenCV primitives in logical pixel coordinates, rendered at
 // twice the size and averaged down, so lines and Hershey text come out smooth.
 #pragma once
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "tess/report/color.hpp"
 

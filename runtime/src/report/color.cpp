@@ -1,11 +1,11 @@
 // The series palette and the heatmap colour scale (OpenCV's viridis map).
+#include "tess/report/color.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
-#include "tess/report/color.hpp"
 #include "tess/report/grid_plot.hpp"
 
 namespace tess::report {

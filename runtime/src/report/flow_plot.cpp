@@ -28,8 +28,8 @@ void check(const FlowPlot& plot) {
   int columns = 0;
   for (int i = 0; i < n; ++i) {
     if (plot.nodes[i].column < 0) {
-      fail(where, "node " + std::to_string(i) + " ('" + plot.nodes[i].label +
-                      "') has a negative column");
+      fail(where,
+           "node " + std::to_string(i) + " ('" + plot.nodes[i].label + "') has a negative column");
     }
     columns = std::max(columns, plot.nodes[i].column + 1);
   }
@@ -63,8 +63,10 @@ void check(const FlowPlot& plot) {
 
 std::string count_text(double v) {
   char buf[48];
-  if (v == std::round(v)) std::snprintf(buf, sizeof buf, "%.0f", v);
-  else std::snprintf(buf, sizeof buf, "%.1f", v);
+  if (v == std::round(v))
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f", v);
   return buf;
 }
 
@@ -168,8 +170,9 @@ FlowLayout flow_plot(const FlowPlot& plot, const std::string& path) {
   }
   lay.nodes.resize(n);
   for (int i = 0; i < n; ++i) {
-    lay.nodes[i] = Rect{int(node_x[i]), int(std::lround(node_y[i])), int(kNodeWidth),
-                        std::max(1, int(std::lround(node_y[i] + node_h[i]) - std::lround(node_y[i])))};
+    lay.nodes[i] =
+        Rect{int(node_x[i]), int(std::lround(node_y[i])), int(kNodeWidth),
+             std::max(1, int(std::lround(node_y[i] + node_h[i]) - std::lround(node_y[i])))};
   }
 
   // Bands leave a node in the order of their targets' heights and enter in their sources'.

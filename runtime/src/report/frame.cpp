@@ -59,23 +59,22 @@ Axes draw_frame(Canvas& cv, const Frame& f, const AxisSpec& x, const AxisSpec& y
   ax.x_hi = x.hi;
   ax.y_lo = y.lo;
   ax.y_hi = y.hi;
-  ax.left = static_cast<int>(std::ceil(12 + (f.y_label.empty() ? 0 : lh + 14) + ylab_w + kTick +
-                                       6));
+  ax.left =
+      static_cast<int>(std::ceil(12 + (f.y_label.empty() ? 0 : lh + 14) + ylab_w + kTick + 6));
   ax.right = cv.width() - 24;
   // Labels that would touch their neighbours go on two staggered rows.
   bool stagger = false;
   const double px_per = (ax.right - ax.left) / (x.hi - x.lo);
   for (size_t i = 0; i + 1 < x.ticks.size(); ++i) {
     const double room = (x.ticks[i + 1] - x.ticks[i]) * px_per;
-    const double need = (cv.text_width(x.labels[i], kTickFont) +
-                         cv.text_width(x.labels[i + 1], kTickFont)) / 2 + 8;
+    const double need =
+        (cv.text_width(x.labels[i], kTickFont) + cv.text_width(x.labels[i + 1], kTickFont)) / 2 + 8;
     if (need > room) stagger = true;
   }
   const double xrow = th + 8;
   ax.top = static_cast<int>(f.title.empty() ? 16 : 16 + cv.text_height(kTitleFont) + 18);
-  ax.bottom = cv.height() - static_cast<int>(std::ceil(
-                                10 + kTick + 6 + xrow * (stagger ? 2 : 1) +
-                                (f.x_label.empty() ? 0 : lh + 12)));
+  ax.bottom = cv.height() - static_cast<int>(std::ceil(10 + kTick + 6 + xrow * (stagger ? 2 : 1) +
+                                                       (f.x_label.empty() ? 0 : lh + 12)));
 
   // Grid lines sit on pixel centres so they stay crisp.
   auto crisp = [](double v) { return std::floor(v) + 0.5; };

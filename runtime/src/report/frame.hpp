@@ -10,9 +10,9 @@
 namespace tess::report::detail {
 
 struct AxisSpec {
-  double lo = 0, hi = 1;             // data range shown
+  double lo = 0, hi = 1;  // data range shown
   std::vector<double> ticks;
-  std::vector<std::string> labels;   // parallel to ticks
+  std::vector<std::string> labels;  // parallel to ticks
 };
 
 // Ticks at round numbers over the data range [lo, hi] (or the fixed range), padded a little

@@ -34,8 +34,8 @@ void check(const GridPlot& plot) {
   for (size_t r = 0; r < R; ++r) {
     const std::string row = "values[" + std::to_string(r) + "]";
     if (plot.values[r].size() != C) {
-      fail(where, row + " has " + std::to_string(plot.values[r].size()) +
-                      " cells but there are " + std::to_string(C) + " columns");
+      fail(where, row + " has " + std::to_string(plot.values[r].size()) + " cells but there are " +
+                      std::to_string(C) + " columns");
     }
     detail::check_finite(where, row, plot.values[r], true);
     for (size_t c = 0; c < C; ++c) {
@@ -97,17 +97,18 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
   const std::vector<double> bar_ticks = nice_ticks(plot.lo, plot.hi, 5);
   const double bar_step = bar_ticks.size() > 1 ? bar_ticks[1] - bar_ticks[0] : 1;
   double tick_w = 0;
-  for (double t : bar_ticks) tick_w = std::max(tick_w, cv.text_width(tick_label(t, bar_step), kTickFont));
+  for (double t : bar_ticks)
+    tick_w = std::max(tick_w, cv.text_width(tick_label(t, bar_step), kTickFont));
   double legend_w = 0;
   if (any_marked) legend_w = std::max(legend_w, cv.text_width(plot.marked_label, kTickFont));
   if (any_nan) legend_w = std::max(legend_w, cv.text_width("not evaluated", kTickFont));
-  const double bar_block =
-      kBarWidth + 6 + tick_w + (plot.scale_label.empty() ? 0 : 10 + lh);
+  const double bar_block = kBarWidth + 6 + tick_w + (plot.scale_label.empty() ? 0 : 10 + lh);
   const double right_w = 22 + std::max(bar_block, legend_w > 0 ? 20 + legend_w : 0.0) + 14;
 
   GridLayout out;
   out.left = static_cast<int>(std::ceil(12 + (plot.y_label.empty() ? 0 : lh + 14) + row_w + 8));
-  out.top = static_cast<int>(plot.title.empty() ? 16 : 16 + cv.text_height(detail::kTitleFont) + 18);
+  out.top =
+      static_cast<int>(plot.title.empty() ? 16 : 16 + cv.text_height(detail::kTitleFont) + 18);
   const double right = plot.width - right_w;
   const double bottom = plot.height - (10 + th + 10 + (plot.x_label.empty() ? 0 : lh + 14));
   if (right - out.left < 4 * C || bottom - out.top < 4 * R) {
@@ -135,8 +136,8 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
         cv.text(buf, {k.x + k.w / 2.0, k.y + k.h / 2.0}, font, tc, Align::center, VAlign::middle);
       }
       if (!plot.marked.empty() && plot.marked[r][c]) {
-        cv.rect_outline(k.x + 1.25, k.y + 1.25, k.x + k.w - 1.25, k.y + k.h - 1.25,
-                        colors::text, 2.5);
+        cv.rect_outline(k.x + 1.25, k.y + 1.25, k.x + k.w - 1.25, k.y + k.h - 1.25, colors::text,
+                        2.5);
       }
     }
   }
@@ -147,8 +148,8 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
             colors::text, Align::right, VAlign::middle);
   }
   for (int c = 0; c < C; ++c) {
-    cv.text(plot.cols[c], {out.left + (c + 0.5) * out.cell_w, bottom + 8}, kTickFont,
-            colors::text, Align::center, VAlign::top);
+    cv.text(plot.cols[c], {out.left + (c + 0.5) * out.cell_w, bottom + 8}, kTickFont, colors::text,
+            Align::center, VAlign::top);
   }
   const double mid_x = (out.left + right) / 2;
   if (!plot.title.empty()) {
@@ -160,8 +161,7 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
     cv.text(plot.x_label, {mid_x, plot.height - 12.0}, kLabelFont, colors::text, Align::center);
   }
   if (!plot.y_label.empty()) {
-    cv.vertical_text(plot.y_label, {12 + lh / 2, (out.top + bottom) / 2}, kLabelFont,
-                     colors::text);
+    cv.vertical_text(plot.y_label, {12 + lh / 2, (out.top + bottom) / 2}, kLabelFont, colors::text);
   }
 
   // Colour bar: lo at the bottom, ticks at round values.
@@ -177,21 +177,24 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
   cv.rect_outline(bx - 0.5, out.top - 0.5, bx + kBarWidth + 0.5, out.top + bar_h + 0.5,
                   Color{190, 190, 190}, 1);
   for (double t : bar_ticks) {
-    const double y = std::floor(out.top + bar_h - (t - plot.lo) / (plot.hi - plot.lo) * bar_h) + 0.5;
+    const double y =
+        std::floor(out.top + bar_h - (t - plot.lo) / (plot.hi - plot.lo) * bar_h) + 0.5;
     cv.line({bx + kBarWidth, y}, {bx + kBarWidth + 3, y}, Color{150, 150, 150}, 1);
-    cv.text(tick_label(t, bar_step), {bx + kBarWidth + 6, y}, kTickFont, colors::text,
-            Align::left, VAlign::middle);
+    cv.text(tick_label(t, bar_step), {bx + kBarWidth + 6, y}, kTickFont, colors::text, Align::left,
+            VAlign::middle);
   }
   if (!plot.scale_label.empty()) {
-    cv.vertical_text(plot.scale_label, {bx + kBarWidth + 6 + tick_w + 10 + lh / 2,
-                                        out.top + bar_h / 2}, kLabelFont, colors::text);
+    cv.vertical_text(plot.scale_label,
+                     {bx + kBarWidth + 6 + tick_w + 10 + lh / 2, out.top + bar_h / 2}, kLabelFont,
+                     colors::text);
   }
 
   // Legend of the two cell kinds that are not values.
   double ly = out.top + bar_h + 22;
   if (any_nan) {
     cv.rect(bx, ly, bx + 14, ly + 14, colors::not_evaluated);
-    cv.text("not evaluated", {bx + 20, ly + 7}, kTickFont, colors::text, Align::left, VAlign::middle);
+    cv.text("not evaluated", {bx + 20, ly + 7}, kTickFont, colors::text, Align::left,
+            VAlign::middle);
     ly += 22;
   }
   if (any_marked) {

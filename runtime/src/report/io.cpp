@@ -1,14 +1,14 @@
 // Atomic writes (temporary file + rename) and shared input checks.
 #include "io.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-
-#include <unistd.h>
 
 namespace tess::report::detail {
 

@@ -43,8 +43,7 @@ void check(const LinePlot& plot) {
       if (!s.err.empty()) {
         if (s.err[k] < 0) fail(w, "err[" + std::to_string(k) + "] is negative");
         if (std::isnan(s.err[k]) && !std::isnan(s.y[k])) {
-          fail(w, "err[" + std::to_string(k) + "] is NaN but y[" + std::to_string(k) +
-                      "] is not");
+          fail(w, "err[" + std::to_string(k) + "] is NaN but y[" + std::to_string(k) + "] is not");
         }
       }
       if (!plot.x_categories.empty()) {
@@ -104,7 +103,8 @@ Axes line_plot(const LinePlot& plot, const std::string& path) {
     std::vector<P> run;
     auto flush = [&] {
       cv.polyline(run, c, s.reference ? 1.8 : 2.2, s.reference);
-      for (size_t k = 0; k + 1 < run.size(); ++k) detail::sample_segment(run[k], run[k + 1], obstacles);
+      for (size_t k = 0; k + 1 < run.size(); ++k)
+        detail::sample_segment(run[k], run[k + 1], obstacles);
       run.clear();
     };
     for (size_t k = 0; k < s.x.size(); ++k) {
@@ -124,8 +124,8 @@ Axes line_plot(const LinePlot& plot, const std::string& path) {
       }
     }
     if (!s.name.empty()) {
-      legend.push_back({detail::LegendEntry::line, s.name, c, s.reference, s.reference,
-                        plot.markers, m});
+      legend.push_back(
+          {detail::LegendEntry::line, s.name, c, s.reference, s.reference, plot.markers, m});
     }
   }
   detail::draw_legend(cv, ax, legend, obstacles);

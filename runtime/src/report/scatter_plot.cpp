@@ -107,8 +107,8 @@ Axes scatter_plot(const ScatterPlot& plot, const std::string& path) {
         detail::sample_segment(line[k], line[k + 1], obstacles);
       }
       legend.push_back({detail::LegendEntry::line,
-                        (g.name.empty() ? std::string("mean") : g.name + " mean"), dc, false,
-                        false, true, detail::Marker::diamond});
+                        (g.name.empty() ? std::string("mean") : g.name + " mean"), dc, false, false,
+                        true, detail::Marker::diamond});
     }
   }
   detail::draw_legend(cv, ax, legend, obstacles);

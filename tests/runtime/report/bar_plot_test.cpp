@@ -2,9 +2,9 @@
 // the layout says, bad series are named.
 #include "tess/report/bar_plot.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "image_check.hpp"
 

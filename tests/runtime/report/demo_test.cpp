@@ -1,9 +1,9 @@
 // Renders every plot kind and a page into build/tests/runtime/report/demo/ with data shaped
 // like the experiments', for people to look at; checks each file decodes at its size.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
-
-#include <gtest/gtest.h>
 
 #include "image_check.hpp"
 #include "tess/report/report.hpp"
@@ -22,13 +22,13 @@ LinePlot budget_plot() {
   p.frame.y_max = 100;
   p.x_categories = {"diag 4", "B=6", "B=8", "B=12", "orth 16", "full 64"};
   const std::vector<double> x = {0, 1, 2, 3, 4, 5};
-  p.series.push_back({"tessera ID", x, {88, 85, 86, 84, 83, 82}, {3, 4, 3.5, 2, 2.5, 1.5}, false,
-                      colors::blue});
-  p.series.push_back({"tessera OOD", x, {1.5, 9, 28, 55, 72, 80}, {1, 3, 5, 6, 4, 2}, false,
-                      colors::vermillion});
+  p.series.push_back(
+      {"tessera ID", x, {88, 85, 86, 84, 83, 82}, {3, 4, 3.5, 2, 2.5, 1.5}, false, colors::blue});
+  p.series.push_back(
+      {"tessera OOD", x, {1.5, 9, 28, 55, 72, 80}, {1, 3, 5, 6, 4, 2}, false, colors::vermillion});
   p.series.push_back({"paper ID", x, {83.3, 84.6, 83.6, 80.6, 80.4, NAN}, {}, true, colors::blue});
-  p.series.push_back({"paper OOD", x, {0.4, 6.2, 32.4, 64.4, 78.2, NAN}, {}, true,
-                      colors::vermillion});
+  p.series.push_back(
+      {"paper OOD", x, {0.4, 6.2, 32.4, 64.4, 78.2, NAN}, {}, true, colors::vermillion});
   return p;
 }
 
@@ -104,10 +104,13 @@ BarPlot covk_bars() {
   p.frame.y_label = "success (%)";
   p.frame.y_min = 0;
   p.categories = {"Cov4", "Cov6", "Cov9", "Cov12", "full"};
-  p.series.push_back({"ID", {41, 33, 35, 30, 38}, {3, 6, 1, 2, 1}, {39.7, 30.6, 34.4, 31.7, 37.4},
-                      colors::blue});
-  p.series.push_back({"OOD", {2, 9, 15, 21, NAN}, {1, 1.5, 0.5, 3, NAN},
-                      {1.25, 7.2, 16.1, 18.5, NAN}, colors::vermillion});
+  p.series.push_back(
+      {"ID", {41, 33, 35, 30, 38}, {3, 6, 1, 2, 1}, {39.7, 30.6, 34.4, 31.7, 37.4}, colors::blue});
+  p.series.push_back({"OOD",
+                      {2, 9, 15, 21, NAN},
+                      {1, 1.5, 0.5, 3, NAN},
+                      {1.25, 7.2, 16.1, 18.5, NAN},
+                      colors::vermillion});
   p.show_values = true;
   return p;
 }
@@ -136,13 +139,54 @@ TEST(ReportDemo, RendersEveryPlotKind) {
   page.links({{"cube / mug / red, trial 0", "videos/cube_mug_red_0.mp4"}});
   page.write((kDir / "index.html").string());
 
-  for (const char* f : {"success_vs_budget.png", "seen_pairs.png", "failure_flow.png",
-                        "covk_bars.png"}) {
+  for (const char* f :
+       {"success_vs_budget.png", "seen_pairs.png", "failure_flow.png", "covk_bars.png"}) {
     const cv::Mat img = test::read_png(kDir / f);
     EXPECT_EQ(img.cols, 800) << f;
     EXPECT_EQ(img.rows, 500) << f;
   }
   EXPECT_EQ(test::read_png(kDir / "tuple_grid.png").rows, 640);
+}
+
+// Harder layouts: numeric x with a reference, crowded long category labels, a zero-count
+// flow node, a small image.
+TEST(ReportDemo, RendersHardLayouts) {
+  std::filesystem::create_directories(kDir);
+  LinePlot demos;
+  demos.frame.title = "Finetuning the diagonal-pretrained policy: OOD success vs demos";
+  demos.frame.x_label = "finetuning demos";
+  demos.frame.y_label = "OOD success (%)";
+  const std::vector<double> n = {64, 128, 256, 512};
+  demos.series.push_back(
+      {.name = "full, tessera", .x = n, .y = {50, 61, 66, 70}, .err = {4, 3, 2, 2}});
+  demos.series.push_back(
+      {.name = "full, paper", .x = n, .y = {57.7, 68.4, 71.3, 73.1}, .reference = true});
+  demos.series.push_back({.name = "scratch", .x = n, .y = {12, 25, 41, 55}, .err = {3, 3, 4, 2}});
+  line_plot(demos, (kDir / "hard_numeric_x.png").string());
+
+  LinePlot crowded;
+  crowded.frame.title = "crowded categories";
+  crowded.frame.width = 520;
+  crowded.frame.height = 320;
+  for (int i = 0; i < 9; ++i) crowded.x_categories.push_back("random B=" + std::to_string(4 + i));
+  Series s{.name = "s"};
+  for (int i = 0; i < 9; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(10.0 * i);
+  }
+  crowded.series.push_back(s);
+  line_plot(crowded, (kDir / "hard_crowded.png").string());
+
+  FlowPlot flow = failure_flow();
+  flow.title = "no same-receptacle violations";
+  flow.links[3].count = 0;
+  flow.width = 640;
+  flow.height = 360;
+  flow_plot(flow, (kDir / "hard_flow_zero.png").string());
+
+  for (const char* f : {"hard_numeric_x.png", "hard_crowded.png", "hard_flow_zero.png"}) {
+    EXPECT_FALSE(test::read_png(kDir / f).empty()) << f;
+  }
 }
 
 }  // namespace

@@ -2,9 +2,9 @@
 // blended colour of their target, nodes stack, bad links are named.
 #include "tess/report/flow_plot.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "image_check.hpp"
 
@@ -13,7 +13,8 @@ namespace {
 
 FlowPlot split() {
   FlowPlot p;
-  p.nodes = {{"all", 0, Color{120, 120, 120}}, {"done", 1, colors::blue}, {"failed", 1, colors::orange}};
+  p.nodes = {
+      {"all", 0, Color{120, 120, 120}}, {"done", 1, colors::blue}, {"failed", 1, colors::orange}};
   p.links = {{0, 1, 70}, {0, 2, 30}};
   return p;
 }
@@ -95,8 +96,9 @@ TEST(FlowPlot, BadLinksAreNamed) {
   EXPECT_EQ(msg(p), "flow_plot: link 1: to = 5 is not a node index (0..2)");
   p = split();
   p.links.push_back({1, 2, 3});
-  EXPECT_EQ(msg(p),
-            "flow_plot: link 2: goes from 'done' (column 1) to 'failed' (column 1); links must go right");
+  EXPECT_EQ(
+      msg(p),
+      "flow_plot: link 2: goes from 'done' (column 1) to 'failed' (column 1); links must go right");
   p = split();
   p.links[0].count = NAN;
   EXPECT_EQ(msg(p), "flow_plot: link 0: count is NaN");

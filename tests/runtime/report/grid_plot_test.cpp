@@ -2,9 +2,9 @@
 // marked cells an outline; values outside the scale are rejected with their index.
 #include "tess/report/grid_plot.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "image_check.hpp"
 
@@ -45,8 +45,8 @@ TEST(GridPlot, CellsTakeTheirValuesColour) {
   const Rect& bar = lay.colorbar;
   EXPECT_TRUE(test::near(test::pixel(img, bar.x + bar.w / 2.0, bar.y + bar.h - 3),
                          scale_color(0, 0, 100), 12));
-  EXPECT_TRUE(test::near(test::pixel(img, bar.x + bar.w / 2.0, bar.y + 3),
-                         scale_color(100, 0, 100), 12));
+  EXPECT_TRUE(
+      test::near(test::pixel(img, bar.x + bar.w / 2.0, bar.y + 3), scale_color(100, 0, 100), 12));
 }
 
 TEST(GridPlot, MarkedCellsAreOutlined) {

@@ -1,15 +1,15 @@
 // Test helpers: a scratch folder per test, PNGs read back with OpenCV, colour lookups.
 #pragma once
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "tess/report/axes.hpp"
 #include "tess/report/color.hpp"
@@ -19,9 +19,9 @@ namespace tess::report::test {
 // A fresh folder under the system temp dir, named after the running test.
 inline std::filesystem::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("tess_report_" + std::string(info->test_suite_name()) + "_" +
-                                     info->name());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("tess_report_" + std::string(info->test_suite_name()) + "_" + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -49,8 +49,8 @@ inline std::string read_bytes(const std::filesystem::path& path) {
 }
 
 inline Color pixel(const cv::Mat& img, double x, double y) {
-  const cv::Vec3b v = img.at<cv::Vec3b>(static_cast<int>(std::floor(y)),
-                                        static_cast<int>(std::floor(x)));
+  const cv::Vec3b v =
+      img.at<cv::Vec3b>(static_cast<int>(std::floor(y)), static_cast<int>(std::floor(x)));
   return Color{v[2], v[1], v[0]};
 }
 

@@ -2,9 +2,9 @@
 // line, bytes are deterministic, and bad series are named in the error.
 #include "tess/report/line_plot.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "image_check.hpp"
 

@@ -53,7 +53,9 @@ TEST(Page, MoviesGetAPlayer) {
 
 TEST(Page, RejectsRaggedTablesAndBadHeadings) {
   Page p("r");
-  EXPECT_EQ(test::invalid_message([&] { p.table({"a", "b"}, {{"1", "2"}, {"3"}}); }),
+  EXPECT_EQ(test::invalid_message([&] {
+              p.table({"a", "b"}, {{"1", "2"}, {"3"}});
+            }),
             "Page::table: row 1 has 1 cells, the header has 2");
   EXPECT_NE(test::invalid_message([&] { p.heading("x", 1); }), "");
 }
@@ -92,7 +94,9 @@ TEST(Csv, QuotingRoundTrips) {
 TEST(Csv, RejectsRaggedRowsAndBrokenFiles) {
   const auto dir = test::scratch_dir();
   const std::string path = (dir / "t.csv").string();
-  EXPECT_EQ(test::invalid_message([&] { write_csv(path, {"a", "b"}, {{"1"}}); }),
+  EXPECT_EQ(test::invalid_message([&] {
+              write_csv(path, {"a", "b"}, {{"1"}});
+            }),
             "write_csv '" + path + "': row 0 has 1 cells, the header has 2");
   EXPECT_FALSE(std::filesystem::exists(path));
   {

@@ -2,9 +2,9 @@
 // mean line passes through each x's mean, bad groups are named.
 #include "tess/report/scatter_plot.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "image_check.hpp"
 
@@ -44,8 +44,8 @@ TEST(ScatterPlot, PointsAtTheirJitteredPositions) {
   const Axes ax = scatter_plot(p, (dir / "a.png").string());
   const cv::Mat img = test::read_png(dir / "a.png");
   for (int i = 0; i < 5; ++i) {
-    EXPECT_TRUE(test::color_near(img, ax.px(jittered_x(p, 0, i)), ax.py(p.groups[0].y[i]),
-                                 colors::purple))
+    EXPECT_TRUE(
+        test::color_near(img, ax.px(jittered_x(p, 0, i)), ax.py(p.groups[0].y[i]), colors::purple))
         << "point " << i;
   }
   // Ticks are whole numbers, so 0 and 2 are inside the range with room for the jitter.

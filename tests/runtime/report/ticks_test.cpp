@@ -1,7 +1,7 @@
 // nice_ticks and tick_label: round steps covering the range, labels with just enough decimals.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "tess/report/axes.hpp"
 

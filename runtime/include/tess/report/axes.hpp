@@ -8,9 +8,10 @@
 namespace tess::report {
 
 struct Frame {
-  std::string title, x_label, y_label;
-  int width = 800, height = 500;     // pixels of the PNG
-  std::optional<double> y_min, y_max;  // fixed y range (e.g. 0 and 100), else from the data
+  std::string title = {}, x_label = {}, y_label = {};
+  int width = 800, height = 500;  // pixels of the PNG
+  std::optional<double> y_min = {},
+                        y_max = {};  // fixed y range (e.g. 0 and 100), else from the data
 };
 
 // A pixel rectangle: columns x..x+w-1, rows y..y+h-1.

@@ -7,11 +7,11 @@
 namespace tess::report {
 
 struct CsvTable {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> header = {};
+  std::vector<std::vector<std::string>> rows = {};
   // Index of a header column; throws naming the column and the file when absent.
   int column(const std::string& name) const;
-  std::string source;  // the file it was read from
+  std::string source = {};  // the file it was read from
 };
 
 // Every row must have header.size() cells.

@@ -10,14 +10,14 @@
 namespace tess::report {
 
 struct GridPlot {
-  std::string title, x_label, y_label;
+  std::string title = {}, x_label = {}, y_label = {};
   int width = 800, height = 500;
-  std::vector<std::string> rows, cols;           // labels
-  std::vector<std::vector<double>> values;       // rows x cols; NaN = not evaluated
-  std::vector<std::vector<bool>> marked;         // empty or rows x cols
-  std::string marked_label = "training tuple";   // legend entry of the outline
-  double lo = 0, hi = 100;                       // colour scale; values must lie inside
-  int decimals = 0;                              // of the printed values
+  std::vector<std::string> rows = {}, cols = {};  // labels
+  std::vector<std::vector<double>> values = {};   // rows x cols; NaN = not evaluated
+  std::vector<std::vector<bool>> marked = {};     // empty or rows x cols
+  std::string marked_label = "training tuple";    // legend entry of the outline
+  double lo = 0, hi = 100;                        // colour scale; values must lie inside
+  int decimals = 0;                               // of the printed values
   std::string scale_label = "success %";
 };
 
@@ -26,7 +26,7 @@ struct GridLayout {
   double cell_w = 0, cell_h = 0;
   // The pixels of cell (r, c), gaps excluded.
   Rect cell(int r, int c) const;
-  Rect colorbar;  // the gradient, lo at the bottom
+  Rect colorbar = {};  // the gradient, lo at the bottom
 };
 
 GridLayout grid_plot(const GridPlot& plot, const std::string& path);

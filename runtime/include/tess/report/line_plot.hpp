@@ -11,19 +11,19 @@
 namespace tess::report {
 
 struct Series {
-  std::string name;              // legend entry; named in error messages
-  std::vector<double> x, y;      // y may be NaN: a missing point (the line breaks there)
-  std::vector<double> err;       // empty, or one half-length (e.g. standard error) per point
-  bool reference = false;        // dashed line and hollow markers
-  std::optional<Color> color;    // else the palette colour of the series' index
+  std::string name = {};               // legend entry; named in error messages
+  std::vector<double> x = {}, y = {};  // y may be NaN: a missing point (the line breaks there)
+  std::vector<double> err = {};        // empty, or one half-length (e.g. standard error) per point
+  bool reference = false;              // dashed line and hollow markers
+  std::optional<Color> color = {};     // else the palette colour of the series' index
 };
 
 struct LinePlot {
-  Frame frame;
-  std::vector<Series> series;
+  Frame frame = {};
+  std::vector<Series> series = {};
   // Categorical x: when not empty, x values are indices 0..n-1 into these labels
   // (e.g. "diag 4", "B=8", "orth 16", "full 64").
-  std::vector<std::string> x_categories;
+  std::vector<std::string> x_categories = {};
   bool markers = true;
 };
 

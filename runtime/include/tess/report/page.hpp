@@ -8,7 +8,8 @@
 namespace tess::report {
 
 struct Link {
-  std::string label, href;  // href: relative, or absolute (made relative to the page on write)
+  std::string label = {},
+              href = {};  // href: relative, or absolute (made relative to the page on write)
 };
 
 class Page {
@@ -31,13 +32,13 @@ class Page {
   struct Block {
     enum Kind { heading, paragraph, image, table, links } kind = heading;
     int level = 0;
-    std::string text, path;
-    std::vector<std::string> header;
-    std::vector<std::vector<std::string>> rows;
-    std::vector<Link> items;
+    std::string text = {}, path = {};
+    std::vector<std::string> header = {};
+    std::vector<std::vector<std::string>> rows = {};
+    std::vector<Link> items = {};
   };
-  std::string title_;
-  std::vector<Block> blocks_;
+  std::string title_ = {};
+  std::vector<Block> blocks_ = {};
 };
 
 // Text with & < > " ' replaced by entities.

@@ -12,18 +12,18 @@
 namespace tess::report {
 
 struct PointGroup {
-  std::string name;
-  std::vector<double> x, y;  // finite
-  std::optional<Color> color;
+  std::string name = {};
+  std::vector<double> x = {}, y = {};  // finite
+  std::optional<Color> color = {};
 };
 
 struct ScatterPlot {
-  Frame frame;
-  std::vector<PointGroup> groups;
-  double jitter = 0;         // points move by up to +-jitter in x (data units), from `seed`
+  Frame frame = {};
+  std::vector<PointGroup> groups = {};
+  double jitter = 0;  // points move by up to +-jitter in x (data units), from `seed`
   std::uint64_t seed = 0;
-  bool mean_line = false;    // per group: line through the mean y at each distinct x
-  bool integer_x = false;    // x ticks at whole numbers only (counts)
+  bool mean_line = false;  // per group: line through the mean y at each distinct x
+  bool integer_x = false;  // x ticks at whole numbers only (counts)
 };
 
 // Returns the mapping; points are drawn at their jittered x (see jittered_x).
