@@ -235,13 +235,21 @@ FlowLayout flow_plot(const FlowPlot& plot, const std::string& path) {
       const int i = col[c][k];
       const bool leftside = c == 0 && columns > 1;
       const double x = leftside ? node_x[i] - 8 : node_x[i] + kNodeWidth + 8;
-      const double w = label_w(i);
-      const double tx = leftside ? x - w : x;
-      if (c > 0 && c < columns - 1) {
-        cv.rect(tx - 3, y0[k] - 3, tx + w + 3, y0[k] + block + 4, colors::white, 0.78);
+      double name_font = kLabelFont, count_font = kTickFont;
+      const bool middle = c > 0 && c < columns - 1;
+      if (middle) {
+        // Over the bands: shrunk to end before the next column, on a veil that keeps it legible.
+        double room = plot.width - x;
+        for (int j : col[c + 1]) room = std::min(room, node_x[j] - x - 10);
+        name_font = cv.fit(name[i], name_font, room, true);
+        count_font = cv.fit(count[i], count_font, room);
       }
-      cv.text(name[i], {tx, y0[k]}, kLabelFont, colors::text, Align::left, VAlign::top, true);
-      cv.text(count[i], {tx, y0[k] + lh + 6}, kTickFont, Color{90, 90, 90}, Align::left,
+      const double w =
+          std::max(cv.text_width(name[i], name_font, true), cv.text_width(count[i], count_font));
+      const double tx = leftside ? x - w : x;
+      if (middle) cv.rect(tx - 3, y0[k] - 3, tx + w + 3, y0[k] + block + 4, colors::white, 0.7);
+      cv.text(name[i], {tx, y0[k]}, name_font, colors::text, Align::left, VAlign::top, true);
+      cv.text(count[i], {tx, y0[k] + lh + 6}, count_font, Color{90, 90, 90}, Align::left,
               VAlign::top);
     }
   }

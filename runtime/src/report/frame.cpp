@@ -71,6 +71,15 @@ Axes draw_frame(Canvas& cv, const Frame& f, const AxisSpec& x, const AxisSpec& y
         (cv.text_width(x.labels[i], kTickFont) + cv.text_width(x.labels[i + 1], kTickFont)) / 2 + 8;
     if (need > room) stagger = true;
   }
+  // Staggered labels that still meet their neighbour two ticks on are made smaller.
+  double xfont = kTickFont;
+  for (size_t i = 0; stagger && i + 2 < x.ticks.size(); ++i) {
+    const double room = (x.ticks[i + 2] - x.ticks[i]) * px_per;
+    while (xfont > 0.3 && (cv.text_width(x.labels[i], xfont) +
+                           cv.text_width(x.labels[i + 2], xfont)) / 2 + 8 > room) {
+      xfont -= 0.02;
+    }
+  }
   const double xrow = th + 8;
   ax.top = static_cast<int>(f.title.empty() ? 16 : 16 + cv.text_height(kTitleFont) + 18);
   ax.bottom = cv.height() - static_cast<int>(std::ceil(10 + kTick + 6 + xrow * (stagger ? 2 : 1) +
@@ -90,7 +99,10 @@ Axes draw_frame(Canvas& cv, const Frame& f, const AxisSpec& x, const AxisSpec& y
     if (vertical_grid) cv.line({px, double(ax.top)}, {px, double(ax.bottom)}, colors::grid, 1);
     cv.line({px, double(ax.bottom)}, {px, ax.bottom + kTick}, kSpine, 1);
     const double row = (stagger && i % 2 == 1) ? 1 : 0;
-    cv.text(x.labels[i], {px, ax.bottom + kTick + 6 + row * xrow}, kTickFont, colors::text,
+    // Centred on the tick, but kept inside the image.
+    const double half = cv.text_width(x.labels[i], xfont) / 2;
+    const double cx = std::clamp(px, 3 + half, cv.width() - 3 - half);
+    cv.text(x.labels[i], {cx, ax.bottom + kTick + 6 + row * xrow}, xfont, colors::text,
             Align::center, VAlign::top);
   }
   cv.line({ax.left + 0.5, double(ax.top)}, {ax.left + 0.5, ax.bottom + 0.5}, kSpine, 1);
