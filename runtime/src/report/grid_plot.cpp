@@ -143,8 +143,10 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
   }
 
   // Row labels left, column labels below, then the axis labels and title.
+  // Many rows: labels shrink with the rows so they do not run into each other.
+  const double row_font = std::max(0.25, std::min(kTickFont, kTickFont * (out.cell_h - 3) / th));
   for (int r = 0; r < R; ++r) {
-    cv.text(plot.rows[r], {out.left - 8.0, out.top + (r + 0.5) * out.cell_h}, kTickFont,
+    cv.text(plot.rows[r], {out.left - 8.0, out.top + (r + 0.5) * out.cell_h}, row_font,
             colors::text, Align::right, VAlign::middle);
   }
   for (int c = 0; c < C; ++c) {
