@@ -64,10 +64,10 @@ double luminance(Color c) { return (0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b) 
 }  // namespace
 
 Rect GridLayout::cell(int r, int c) const {
-  const int x0 = static_cast<int>(std::lround(left + c * cell_w)) + 1;
-  const int x1 = static_cast<int>(std::lround(left + (c + 1) * cell_w)) - 1;
-  const int y0 = static_cast<int>(std::lround(top + r * cell_h)) + 1;
-  const int y1 = static_cast<int>(std::lround(top + (r + 1) * cell_h)) - 1;
+  const int x0 = static_cast<int>(std::lround(left + c * cell_w)) + gap;
+  const int x1 = static_cast<int>(std::lround(left + (c + 1) * cell_w)) - gap;
+  const int y0 = static_cast<int>(std::lround(top + r * cell_h)) + gap;
+  const int y1 = static_cast<int>(std::lround(top + (r + 1) * cell_h)) - gap;
   return Rect{x0, y0, x1 - x0, y1 - y0};
 }
 
@@ -118,6 +118,7 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
   }
   out.cell_w = (right - out.left) / C;
   out.cell_h = (bottom - out.top) / R;
+  out.gap = (out.cell_w < 10 || out.cell_h < 10) ? 0 : 1;
 
   // Cells, their values, and outlines of the marked ones.
   char buf[64];

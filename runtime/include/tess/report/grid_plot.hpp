@@ -24,6 +24,7 @@ struct GridPlot {
 struct GridLayout {
   int left = 0, top = 0;
   double cell_w = 0, cell_h = 0;
+  int gap = 1;  // white pixels on each side of a cell (0 when cells are tiny)
   // The pixels of cell (r, c), gaps excluded.
   Rect cell(int r, int c) const;
   Rect colorbar = {};  // the gradient, lo at the bottom
