@@ -75,8 +75,9 @@ Axes draw_frame(Canvas& cv, const Frame& f, const AxisSpec& x, const AxisSpec& y
   double xfont = kTickFont;
   for (size_t i = 0; stagger && i + 2 < x.ticks.size(); ++i) {
     const double room = (x.ticks[i + 2] - x.ticks[i]) * px_per;
-    while (xfont > 0.3 && (cv.text_width(x.labels[i], xfont) +
-                           cv.text_width(x.labels[i + 2], xfont)) / 2 + 8 > room) {
+    while (xfont > 0.3 &&
+           (cv.text_width(x.labels[i], xfont) + cv.text_width(x.labels[i + 2], xfont)) / 2 + 8 >
+               room) {
       xfont -= 0.02;
     }
   }

@@ -22,6 +22,9 @@ void check(const LinePlot& plot) {
   const std::string where = "line_plot";
   detail::check_frame(where, plot.frame);
   if (plot.series.empty()) fail(where, "no series to draw");
+  if (!std::isfinite(plot.dodge) || plot.dodge < 0 || plot.dodge > 40) {
+    fail(where, "dodge must be in 0..40 pixels");
+  }
   for (size_t i = 0; i < plot.series.size(); ++i) {
     const Series& s = plot.series[i];
     const std::string w = where + ": " + series_name(s, i);
@@ -61,6 +64,10 @@ void check(const LinePlot& plot) {
 
 }  // namespace
 
+double series_offset(const LinePlot& plot, int i) {
+  return (i - (static_cast<double>(plot.series.size()) - 1) / 2) * plot.dodge;
+}
+
 Axes line_plot(const LinePlot& plot, const std::string& path) {
   check(plot);
   double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
@@ -88,10 +95,11 @@ Axes line_plot(const LinePlot& plot, const std::string& path) {
     const Series& s = plot.series[i];
     const Color c = s.color.value_or(palette(static_cast<int>(i)));
     const detail::Marker m = detail::marker_for(static_cast<int>(i));
+    const double shift = series_offset(plot, static_cast<int>(i));
     // Error bars first, so the line and markers sit on top of them.
     for (size_t k = 0; k < s.err.size(); ++k) {
       if (std::isnan(s.y[k]) || s.err[k] <= 0) continue;
-      const double px = ax.px(s.x[k]);
+      const double px = ax.px(s.x[k]) + shift;
       const P lo{px, ax.py(s.y[k] - s.err[k])}, hi{px, ax.py(s.y[k] + s.err[k])};
       cv.line(lo, hi, c, 1.5);
       cv.line({px - 4, lo.y}, {px + 4, lo.y}, c, 1.5);
@@ -112,13 +120,13 @@ Axes line_plot(const LinePlot& plot, const std::string& path) {
         flush();
         continue;
       }
-      run.push_back({ax.px(s.x[k]), ax.py(s.y[k])});
+      run.push_back({ax.px(s.x[k]) + shift, ax.py(s.y[k])});
     }
     flush();
     if (plot.markers) {
       for (size_t k = 0; k < s.x.size(); ++k) {
         if (std::isnan(s.y[k])) continue;
-        const P p{ax.px(s.x[k]), ax.py(s.y[k])};
+        const P p{ax.px(s.x[k]) + shift, ax.py(s.y[k])};
         cv.marker(p, m, 4.5, c, s.reference);
         obstacles.push_back(p);
       }

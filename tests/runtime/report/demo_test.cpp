@@ -21,6 +21,7 @@ LinePlot budget_plot() {
   p.frame.y_min = 0;
   p.frame.y_max = 100;
   p.x_categories = {"diag 4", "B=6", "B=8", "B=12", "orth 16", "full 64"};
+  p.dodge = 5;
   const std::vector<double> x = {0, 1, 2, 3, 4, 5};
   p.series.push_back(
       {"tessera ID", x, {88, 85, 86, 84, 83, 82}, {3, 4, 3.5, 2, 2.5, 1.5}, false, colors::blue});

@@ -97,6 +97,23 @@ TEST(LinePlot, CategoriesMapToTheirIndex) {
   EXPECT_LT(ax.px(0), ax.px(3));
 }
 
+TEST(LinePlot, DodgeMovesSeriesApartAtTheSameX) {
+  const auto dir = test::scratch_dir();
+  LinePlot p;
+  p.frame = test::percent_frame();
+  p.dodge = 12;
+  p.series.push_back({"a", {0, 1}, {50, 50}, {10, 10}, false, colors::blue});
+  p.series.push_back({"b", {0, 1}, {50, 50}, {10, 10}, false, colors::vermillion});
+  EXPECT_DOUBLE_EQ(series_offset(p, 0), -6);
+  EXPECT_DOUBLE_EQ(series_offset(p, 1), 6);
+  const Axes ax = line_plot(p, (dir / "a.png").string());
+  const cv::Mat img = test::read_png(dir / "a.png");
+  // Each error bar is on its own side of x = 0.
+  EXPECT_TRUE(color_near(img, ax.px(0) - 6, ax.py(58), colors::blue));
+  EXPECT_TRUE(color_near(img, ax.px(0) + 6, ax.py(58), colors::vermillion));
+  EXPECT_FALSE(color_near(img, ax.px(0) + 6, ax.py(58), colors::blue, 1, 40));
+}
+
 TEST(LinePlot, SameInputSameBytes) {
   const auto dir = test::scratch_dir();
   LinePlot p = two_series();

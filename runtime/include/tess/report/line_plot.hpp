@@ -25,7 +25,13 @@ struct LinePlot {
   // (e.g. "diag 4", "B=8", "orth 16", "full 64").
   std::vector<std::string> x_categories = {};
   bool markers = true;
+  // Pixels between neighbouring series drawn at the same x, so their error bars stay apart
+  // (series i moves by (i - (n-1)/2) * dodge).
+  double dodge = 0;
 };
+
+// The horizontal pixel shift of series i (see LinePlot::dodge).
+double series_offset(const LinePlot& plot, int i);
 
 // Draws the plot into a PNG at `path` (written atomically) and returns the mapping it used.
 // Throws std::invalid_argument naming the series and index of bad input.
