@@ -1,10 +1,9 @@
 // Drawing surface of every plot: OpenCV primitives in logical pixel coordinates, rendered at
 // twice the size and averaged down, so lines and Hershey text come out smooth.
 #pragma once
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "tess/report/color.hpp"
 
@@ -37,6 +36,8 @@ class Canvas {
 
   double text_width(const std::string& text, double font, bool bold = false) const;
   double text_height(double font) const;  // cap height
+  // The font, made smaller (down to 0.3) until text fits in max_width.
+  double fit(const std::string& text, double font, double max_width, bool bold = false) const;
   void text(const std::string& text, P at, double font, Color c, Align align = Align::left,
             VAlign valign = VAlign::baseline, bool bold = false);
   // Text turned a quarter counter-clockwise (reading upward), centred on `at`; drawn darkening

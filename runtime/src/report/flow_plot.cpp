@@ -28,8 +28,8 @@ void check(const FlowPlot& plot) {
   int columns = 0;
   for (int i = 0; i < n; ++i) {
     if (plot.nodes[i].column < 0) {
-      fail(where, "node " + std::to_string(i) + " ('" + plot.nodes[i].label +
-                      "') has a negative column");
+      fail(where,
+           "node " + std::to_string(i) + " ('" + plot.nodes[i].label + "') has a negative column");
     }
     columns = std::max(columns, plot.nodes[i].column + 1);
   }
@@ -63,8 +63,10 @@ void check(const FlowPlot& plot) {
 
 std::string count_text(double v) {
   char buf[48];
-  if (v == std::round(v)) std::snprintf(buf, sizeof buf, "%.0f", v);
-  else std::snprintf(buf, sizeof buf, "%.1f", v);
+  if (v == std::round(v))
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f", v);
   return buf;
 }
 
@@ -168,8 +170,9 @@ FlowLayout flow_plot(const FlowPlot& plot, const std::string& path) {
   }
   lay.nodes.resize(n);
   for (int i = 0; i < n; ++i) {
-    lay.nodes[i] = Rect{int(node_x[i]), int(std::lround(node_y[i])), int(kNodeWidth),
-                        std::max(1, int(std::lround(node_y[i] + node_h[i]) - std::lround(node_y[i])))};
+    lay.nodes[i] =
+        Rect{int(node_x[i]), int(std::lround(node_y[i])), int(kNodeWidth),
+             std::max(1, int(std::lround(node_y[i] + node_h[i]) - std::lround(node_y[i])))};
   }
 
   // Bands leave a node in the order of their targets' heights and enter in their sources'.
@@ -232,13 +235,21 @@ FlowLayout flow_plot(const FlowPlot& plot, const std::string& path) {
       const int i = col[c][k];
       const bool leftside = c == 0 && columns > 1;
       const double x = leftside ? node_x[i] - 8 : node_x[i] + kNodeWidth + 8;
-      const double w = label_w(i);
-      const double tx = leftside ? x - w : x;
-      if (c > 0 && c < columns - 1) {
-        cv.rect(tx - 3, y0[k] - 3, tx + w + 3, y0[k] + block + 4, colors::white, 0.78);
+      double name_font = kLabelFont, count_font = kTickFont;
+      const bool middle = c > 0 && c < columns - 1;
+      if (middle) {
+        // Over the bands: shrunk to end before the next column, on a veil that keeps it legible.
+        double room = plot.width - x;
+        for (int j : col[c + 1]) room = std::min(room, node_x[j] - x - 10);
+        name_font = cv.fit(name[i], name_font, room, true);
+        count_font = cv.fit(count[i], count_font, room);
       }
-      cv.text(name[i], {tx, y0[k]}, kLabelFont, colors::text, Align::left, VAlign::top, true);
-      cv.text(count[i], {tx, y0[k] + lh + 6}, kTickFont, Color{90, 90, 90}, Align::left,
+      const double w =
+          std::max(cv.text_width(name[i], name_font, true), cv.text_width(count[i], count_font));
+      const double tx = leftside ? x - w : x;
+      if (middle) cv.rect(tx - 3, y0[k] - 3, tx + w + 3, y0[k] + block + 4, colors::white, 0.7);
+      cv.text(name[i], {tx, y0[k]}, name_font, colors::text, Align::left, VAlign::top, true);
+      cv.text(count[i], {tx, y0[k] + lh + 6}, count_font, Color{90, 90, 90}, Align::left,
               VAlign::top);
     }
   }
@@ -251,8 +262,9 @@ FlowLayout flow_plot(const FlowPlot& plot, const std::string& path) {
     }
   }
   if (!plot.title.empty()) {
-    cv.text(plot.title, {plot.width / 2.0, 16}, detail::kTitleFont, colors::text, Align::center,
-            VAlign::top, true);
+    cv.text(plot.title, {plot.width / 2.0, 16},
+            cv.fit(plot.title, detail::kTitleFont, plot.width - 24.0, true), colors::text,
+            Align::center, VAlign::top, true);
   }
   cv.save_png(path);
   return lay;

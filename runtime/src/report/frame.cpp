@@ -59,23 +59,32 @@ Axes draw_frame(Canvas& cv, const Frame& f, const AxisSpec& x, const AxisSpec& y
   ax.x_hi = x.hi;
   ax.y_lo = y.lo;
   ax.y_hi = y.hi;
-  ax.left = static_cast<int>(std::ceil(12 + (f.y_label.empty() ? 0 : lh + 14) + ylab_w + kTick +
-                                       6));
+  ax.left =
+      static_cast<int>(std::ceil(12 + (f.y_label.empty() ? 0 : lh + 14) + ylab_w + kTick + 6));
   ax.right = cv.width() - 24;
   // Labels that would touch their neighbours go on two staggered rows.
   bool stagger = false;
   const double px_per = (ax.right - ax.left) / (x.hi - x.lo);
   for (size_t i = 0; i + 1 < x.ticks.size(); ++i) {
     const double room = (x.ticks[i + 1] - x.ticks[i]) * px_per;
-    const double need = (cv.text_width(x.labels[i], kTickFont) +
-                         cv.text_width(x.labels[i + 1], kTickFont)) / 2 + 8;
+    const double need =
+        (cv.text_width(x.labels[i], kTickFont) + cv.text_width(x.labels[i + 1], kTickFont)) / 2 + 8;
     if (need > room) stagger = true;
+  }
+  // Staggered labels that still meet their neighbour two ticks on are made smaller.
+  double xfont = kTickFont;
+  for (size_t i = 0; stagger && i + 2 < x.ticks.size(); ++i) {
+    const double room = (x.ticks[i + 2] - x.ticks[i]) * px_per;
+    while (xfont > 0.3 &&
+           (cv.text_width(x.labels[i], xfont) + cv.text_width(x.labels[i + 2], xfont)) / 2 + 8 >
+               room) {
+      xfont -= 0.02;
+    }
   }
   const double xrow = th + 8;
   ax.top = static_cast<int>(f.title.empty() ? 16 : 16 + cv.text_height(kTitleFont) + 18);
-  ax.bottom = cv.height() - static_cast<int>(std::ceil(
-                                10 + kTick + 6 + xrow * (stagger ? 2 : 1) +
-                                (f.x_label.empty() ? 0 : lh + 12)));
+  ax.bottom = cv.height() - static_cast<int>(std::ceil(10 + kTick + 6 + xrow * (stagger ? 2 : 1) +
+                                                       (f.x_label.empty() ? 0 : lh + 12)));
 
   // Grid lines sit on pixel centres so they stay crisp.
   auto crisp = [](double v) { return std::floor(v) + 0.5; };
@@ -91,7 +100,10 @@ Axes draw_frame(Canvas& cv, const Frame& f, const AxisSpec& x, const AxisSpec& y
     if (vertical_grid) cv.line({px, double(ax.top)}, {px, double(ax.bottom)}, colors::grid, 1);
     cv.line({px, double(ax.bottom)}, {px, ax.bottom + kTick}, kSpine, 1);
     const double row = (stagger && i % 2 == 1) ? 1 : 0;
-    cv.text(x.labels[i], {px, ax.bottom + kTick + 6 + row * xrow}, kTickFont, colors::text,
+    // Centred on the tick, but kept inside the image.
+    const double half = cv.text_width(x.labels[i], xfont) / 2;
+    const double cx = std::clamp(px, 3 + half, cv.width() - 3 - half);
+    cv.text(x.labels[i], {cx, ax.bottom + kTick + 6 + row * xrow}, xfont, colors::text,
             Align::center, VAlign::top);
   }
   cv.line({ax.left + 0.5, double(ax.top)}, {ax.left + 0.5, ax.bottom + 0.5}, kSpine, 1);
@@ -99,7 +111,8 @@ Axes draw_frame(Canvas& cv, const Frame& f, const AxisSpec& x, const AxisSpec& y
 
   const double mid_x = (ax.left + ax.right) / 2.0;
   if (!f.title.empty()) {
-    cv.text(f.title, {mid_x, 16}, kTitleFont, colors::text, Align::center, VAlign::top, true);
+    cv.text(f.title, {cv.width() / 2.0, 16}, cv.fit(f.title, kTitleFont, cv.width() - 24.0, true),
+            colors::text, Align::center, VAlign::top, true);
   }
   if (!f.x_label.empty()) {
     cv.text(f.x_label, {mid_x, cv.height() - 12.0}, kLabelFont, colors::text, Align::center,
@@ -121,22 +134,22 @@ void draw_legend(Canvas& cv, const Axes& ax, const std::vector<LegendEntry>& ent
   const double w = pad + sample + 8 + text_w + pad;
   const double h = pad + row * entries.size() + pad - 4;
   const double inset = 10;
-  const double xs[2] = {ax.right - inset - w, ax.left + inset};
-  const double ys[2] = {ax.top + inset, ax.bottom - inset - h};
-  // Candidates in order of preference: top right, top left, bottom right, bottom left.
-  double best_x = xs[0], best_y = ys[0];
+  const double xr = ax.right - inset - w, xl = ax.left + inset, xc = (ax.left + ax.right - w) / 2;
+  const double yt = ax.top + inset, yb = ax.bottom - inset - h, ym = (ax.top + ax.bottom - h) / 2;
+  // Candidates in order of preference: the corners, then the middles of the edges.
+  const P candidates[] = {{xr, yt}, {xl, yt}, {xr, yb}, {xl, yb},
+                          {xr, ym}, {xl, ym}, {xc, yt}, {xc, yb}};
+  double best_x = xr, best_y = yt;
   size_t best = obstacles.size() + 1;
-  for (double yy : ys) {
-    for (double xx : xs) {
-      size_t hits = 0;
-      for (const P& p : obstacles) {
-        if (p.x >= xx - 4 && p.x <= xx + w + 4 && p.y >= yy - 4 && p.y <= yy + h + 4) ++hits;
-      }
-      if (hits < best) {
-        best = hits;
-        best_x = xx;
-        best_y = yy;
-      }
+  for (const P& c : candidates) {
+    size_t hits = 0;
+    for (const P& p : obstacles) {
+      if (p.x >= c.x - 4 && p.x <= c.x + w + 4 && p.y >= c.y - 4 && p.y <= c.y + h + 4) ++hits;
+    }
+    if (hits < best) {
+      best = hits;
+      best_x = c.x;
+      best_y = c.y;
     }
   }
   const double x0 = std::floor(best_x) + 0.5, y0 = std::floor(best_y) + 0.5;

@@ -1,14 +1,14 @@
 // Atomic writes (temporary file + rename) and shared input checks.
 #include "io.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-
-#include <unistd.h>
 
 namespace tess::report::detail {
 
@@ -55,6 +55,14 @@ void check_size(const std::string& where, int width, int height) {
   if (width < 200 || height < 150 || width > 8000 || height > 8000) {
     fail(where, "image size " + std::to_string(width) + "x" + std::to_string(height) +
                     " is outside 200x150 .. 8000x8000");
+  }
+}
+
+void check_frame(const std::string& where, const Frame& f) {
+  check_size(where, f.width, f.height);
+  if ((f.y_min && !std::isfinite(*f.y_min)) || (f.y_max && !std::isfinite(*f.y_max)) ||
+      (f.y_min && f.y_max && *f.y_min >= *f.y_max)) {
+    fail(where, "fixed y range is empty or not finite");
   }
 }
 

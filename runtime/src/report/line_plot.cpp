@@ -20,8 +20,11 @@ std::string series_name(const Series& s, size_t i) {
 
 void check(const LinePlot& plot) {
   const std::string where = "line_plot";
-  detail::check_size(where, plot.frame.width, plot.frame.height);
+  detail::check_frame(where, plot.frame);
   if (plot.series.empty()) fail(where, "no series to draw");
+  if (!std::isfinite(plot.dodge) || plot.dodge < 0 || plot.dodge > 40) {
+    fail(where, "dodge must be in 0..40 pixels");
+  }
   for (size_t i = 0; i < plot.series.size(); ++i) {
     const Series& s = plot.series[i];
     const std::string w = where + ": " + series_name(s, i);
@@ -43,8 +46,7 @@ void check(const LinePlot& plot) {
       if (!s.err.empty()) {
         if (s.err[k] < 0) fail(w, "err[" + std::to_string(k) + "] is negative");
         if (std::isnan(s.err[k]) && !std::isnan(s.y[k])) {
-          fail(w, "err[" + std::to_string(k) + "] is NaN but y[" + std::to_string(k) +
-                      "] is not");
+          fail(w, "err[" + std::to_string(k) + "] is NaN but y[" + std::to_string(k) + "] is not");
         }
       }
       if (!plot.x_categories.empty()) {
@@ -58,14 +60,13 @@ void check(const LinePlot& plot) {
     }
     if (!any) fail(w, "has no y value that is not NaN");
   }
-  const auto& f = plot.frame;
-  if ((f.y_min && !std::isfinite(*f.y_min)) || (f.y_max && !std::isfinite(*f.y_max)) ||
-      (f.y_min && f.y_max && *f.y_min >= *f.y_max)) {
-    fail(where, "fixed y range is empty or not finite");
-  }
 }
 
 }  // namespace
+
+double series_offset(const LinePlot& plot, int i) {
+  return (i - (static_cast<double>(plot.series.size()) - 1) / 2) * plot.dodge;
+}
 
 Axes line_plot(const LinePlot& plot, const std::string& path) {
   check(plot);
@@ -94,10 +95,11 @@ Axes line_plot(const LinePlot& plot, const std::string& path) {
     const Series& s = plot.series[i];
     const Color c = s.color.value_or(palette(static_cast<int>(i)));
     const detail::Marker m = detail::marker_for(static_cast<int>(i));
+    const double shift = series_offset(plot, static_cast<int>(i));
     // Error bars first, so the line and markers sit on top of them.
     for (size_t k = 0; k < s.err.size(); ++k) {
       if (std::isnan(s.y[k]) || s.err[k] <= 0) continue;
-      const double px = ax.px(s.x[k]);
+      const double px = ax.px(s.x[k]) + shift;
       const P lo{px, ax.py(s.y[k] - s.err[k])}, hi{px, ax.py(s.y[k] + s.err[k])};
       cv.line(lo, hi, c, 1.5);
       cv.line({px - 4, lo.y}, {px + 4, lo.y}, c, 1.5);
@@ -109,7 +111,8 @@ Axes line_plot(const LinePlot& plot, const std::string& path) {
     std::vector<P> run;
     auto flush = [&] {
       cv.polyline(run, c, s.reference ? 1.8 : 2.2, s.reference);
-      for (size_t k = 0; k + 1 < run.size(); ++k) detail::sample_segment(run[k], run[k + 1], obstacles);
+      for (size_t k = 0; k + 1 < run.size(); ++k)
+        detail::sample_segment(run[k], run[k + 1], obstacles);
       run.clear();
     };
     for (size_t k = 0; k < s.x.size(); ++k) {
@@ -117,20 +120,20 @@ Axes line_plot(const LinePlot& plot, const std::string& path) {
         flush();
         continue;
       }
-      run.push_back({ax.px(s.x[k]), ax.py(s.y[k])});
+      run.push_back({ax.px(s.x[k]) + shift, ax.py(s.y[k])});
     }
     flush();
     if (plot.markers) {
       for (size_t k = 0; k < s.x.size(); ++k) {
         if (std::isnan(s.y[k])) continue;
-        const P p{ax.px(s.x[k]), ax.py(s.y[k])};
+        const P p{ax.px(s.x[k]) + shift, ax.py(s.y[k])};
         cv.marker(p, m, 4.5, c, s.reference);
         obstacles.push_back(p);
       }
     }
     if (!s.name.empty()) {
-      legend.push_back({detail::LegendEntry::line, s.name, c, s.reference, s.reference,
-                        plot.markers, m});
+      legend.push_back(
+          {detail::LegendEntry::line, s.name, c, s.reference, s.reference, plot.markers, m});
     }
   }
   detail::draw_legend(cv, ax, legend, obstacles);
