@@ -41,7 +41,7 @@ double horizontal_radius(const sim::ObjectSpec& o) {
 // Time to cover d at cruise speed v with the smooth profile's gentler acceleration a.
 double duration(double d, double v, double a) {
   const double t = d < v * v / a ? 2 * std::sqrt(d / a) : d / v + v / a;
-  return std::max(1.15 * t, 0.2);
+  return std::max(1.05 * t, 0.2);
 }
 
 int resolve(int index, const std::string& name, const char* kind, const sim::Stage& s) {
@@ -166,7 +166,7 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
                 : stage.kind == sim::StageKind::place ? place_waypoints(spec, stage, obs, st, rng, pb)
                                                       : press_waypoints(spec, stage, obs, st, rng, pb);
   pb.assembly = w.assembly;
-  const double speed = st.max_speed * rng.uniform(0.8, 0.95), accel = 0.5 * st.max_accel;
+  const double speed = st.max_speed * rng.uniform(0.85, 1.0), accel = 0.7 * st.max_accel;
   const auto& e = obs.robot0_eef_pos;
   const Knot start{e[0], e[1], e[2], nearest(yaw_of(obs.robot0_eef_quat.data()), 2 * kPi, w.target[3])};
 
@@ -200,7 +200,7 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   const double d_sa = std::hypot(ax, ay) + (peak - start[2]) + (peak - w.approach[2]);
   const double t_sa = std::max(duration(d_sa, speed, accel),
                                std::abs(w.target[3] - start[3]) / (0.7 * st.max_yaw_rate) + 0.2);
-  const double t_ag = 1.2 * duration(w.approach[2] - w.target[2], speed, accel);
+  const double t_ag = duration(w.approach[2] - w.target[2], speed, accel);
   const double t_gr = duration(w.retreat[2] - w.target[2], speed, accel);
   const int m0 = steps_of(t_sa + t_ag), m1 = steps_of(t_gr);
   const int total = std::max(st.knots, 10);

@@ -14,9 +14,9 @@
 namespace tess::planner {
 
 struct PlannerSettings {
-  int knots = 40;                // per stage trajectory
-  double max_speed = 0.25;       // m/s
-  double max_accel = 1.5;        // m/s^2
+  int knots = 24;                // per stage trajectory (over its legs)
+  double max_speed = 0.4;        // m/s
+  double max_accel = 2.5;        // m/s^2
   double clearance = 0.02;       // m from walls, other objects and the button panel
   double jitter = 0.01;          // m, per-demo waypoint jitter
   double approach_height = 0.10; // m above the grasp / place / press point (jittered)

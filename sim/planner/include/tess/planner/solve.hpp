@@ -20,7 +20,7 @@ struct SolveResult {
 
 struct SolveOptions {
   int max_iterations = 200;
-  double tolerance = 1e-6;
+  double tolerance = 1e-4;  // Ipopt's tol; the constraints are normalised to order one
   bool derivative_test = false;
 };
 
