@@ -81,7 +81,8 @@ struct Planner::Impl {
     st.solves = plan.solves;
     st.status = plan.result.status;
     st.iterations = plan.result.iterations;
-    st.seconds = plan.result.seconds;
+    st.seconds = plan.total_seconds;
+    st.cpu_seconds = plan.total_cpu_seconds;
     stats.push_back(st);
     cursor = 0;
     previous = obs.robot0_eef_pos;

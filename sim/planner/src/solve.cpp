@@ -7,6 +7,7 @@
 #include <IpTNLP.hpp>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <regex>
 #include <sstream>
 
@@ -90,8 +91,19 @@ class Adapter : public Ipopt::TNLP {
 
 }  // namespace
 
+namespace {
+
+double thread_cpu() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+}  // namespace
+
 SolveResult solve(const PathNlp& nlp, const SolveOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = thread_cpu();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
@@ -139,6 +151,7 @@ SolveResult solve(const PathNlp& nlp, const SolveOptions& options) {
     r.derivative_report = text;
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu_seconds = thread_cpu() - c0;
   return r;
 }
 

@@ -277,6 +277,8 @@ StagePlan plan_stage(const sim::SceneSpec& spec, const sim::Stage& stage,
     const PathNlp nlp(pb.legs, pb.limits);
     plan.result = solve(nlp, opt);
     ++plan.solves;
+    plan.total_seconds += plan.result.seconds;
+    plan.total_cpu_seconds += plan.result.cpu_seconds;
     plan.knots = nlp.knots(plan.result.x.data());
     if (plan.result.ok()) break;
     for (std::size_t l = 0; l < pb.legs.size(); ++l) {

@@ -35,6 +35,7 @@ struct SolveStats {
   int status = 0;           // Ipopt's ApplicationReturnStatus
   int iterations = 0;
   double seconds = 0;       // all of the stage's Ipopt runs
+  double cpu_seconds = 0;   // the same in this thread's CPU time
 };
 
 // A sim::Controller (like sim::Oracle) that plans each stage with Ipopt from the observation

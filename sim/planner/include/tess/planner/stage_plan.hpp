@@ -46,6 +46,7 @@ struct StagePlan {
   StageProblem problem;
   SolveResult result;             // the last solve
   int solves = 0;                 // longer durations are tried when a solve fails
+  double total_seconds = 0, total_cpu_seconds = 0;  // over all solves
   std::vector<std::vector<Knot>> knots;  // per leg, the solution
   std::vector<Reference> steps;   // one per control step
 };
