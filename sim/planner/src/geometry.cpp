@@ -13,13 +13,12 @@ namespace {
 // The lamps on the riser behind the buttons are the panel's highest point.
 constexpr double kPanelX0 = 0.26, kPanelX1 = 0.37, kPanelHalfY = 0.2, kPanelTop = 0.062;
 
-// Boxes and the cross reach their corners, a cylinder its radius.
+}  // namespace
+
 double horizontal_radius(const sim::ObjectSpec& o) {
   if (o.shape == sim::ObjectShape::cylinder) return 0.5 * o.size[0];
   return 0.5 * std::hypot(o.size[0], o.size[1]);
 }
-
-}  // namespace
 
 double yaw_of(const double* q) {
   return std::atan2(2 * (q[3] * q[2] + q[0] * q[1]), 1 - 2 * (q[1] * q[1] + q[2] * q[2]));

@@ -33,11 +33,6 @@ double nearest(double yaw, double period, double near) {
   return yaw + period * std::round((near - yaw) / period);
 }
 
-double horizontal_radius(const sim::ObjectSpec& o) {
-  if (o.shape == sim::ObjectShape::cylinder) return 0.5 * o.size[0];
-  return 0.5 * std::hypot(o.size[0], o.size[1]);
-}
-
 // Time to cover d at cruise speed v with the smooth profile's gentler acceleration a.
 double duration(double d, double v, double a) {
   const double t = d < v * v / a ? 2 * std::sqrt(d / a) : d / v + v / a;

@@ -42,6 +42,10 @@ Obstacle enclose(const Keepout& k, const Assembly& assembly);
 // obstacle does not reach over (x, y).
 double safe_height(const Obstacle& o, double x, double y, double margin = 0.05);
 
+// How far an upright object reaches from its centre across the table: boxes and the cross to
+// their corners, a cylinder to its radius.
+double horizontal_radius(const sim::ObjectSpec& o);
+
 // Yaw about z of an x, y, z, w quaternion.
 double yaw_of(const double* q);
 
