@@ -5,7 +5,7 @@
 
 #include "tess/planner/eigen.hpp"
 #include <algorithm>
-#include <cstdio>
+#include <charconv>
 #include <stdexcept>
 
 #include "tess/planner/stage_plan.hpp"
@@ -19,14 +19,24 @@ constexpr int kRepicks = 2;     // re-plans of a pick whose object stayed down
 
 }  // namespace
 
+namespace {
+
+// The shortest text that reads back as the same double: exact cache keys, readable numbers.
+std::string exact(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace
+
 std::string describe(const PlannerSettings& s) {
-  char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "knots=%d max_speed=%.17g max_accel=%.17g clearance=%.17g jitter=%.17g "
-                "approach_height=%.17g max_yaw_rate=%.17g max_attempts=%d derivative_test=%d",
-                s.knots, s.max_speed, s.max_accel, s.clearance, s.jitter, s.approach_height,
-                s.max_yaw_rate, s.max_attempts, s.derivative_test ? 1 : 0);
-  return buf;
+  return "knots=" + std::to_string(s.knots) + " max_speed=" + exact(s.max_speed) +
+         " max_accel=" + exact(s.max_accel) + " clearance=" + exact(s.clearance) +
+         " jitter=" + exact(s.jitter) + " approach_height=" + exact(s.approach_height) +
+         " max_yaw_rate=" + exact(s.max_yaw_rate) +
+         " max_attempts=" + std::to_string(s.max_attempts) +
+         " derivative_test=" + (s.derivative_test ? "1" : "0");
 }
 
 struct Planner::Impl {
