@@ -14,6 +14,8 @@ namespace tess::experiment {
 
 namespace {
 
+constexpr int kPanel = 4;  // columns per panel of Eigen's float GEMM kernel
+
 void check_normalizer(const nn::Normalizer& n, int dim, const char* what) {
   if (n.dim() != dim || n.scale.size() != dim)
     throw std::invalid_argument(std::string("policy agent: the policy's ") + what + " normalisation has " +
@@ -64,6 +66,9 @@ class PolicyAgent final : public Agent {
     policy_.norm = p.norm;
     policy_.encoder = p.encoder;
     if (p.encoder) encoder_ = std::make_unique<nn::FrozenEncoder>(*p.encoder);
+    // Parallelism is over episodes (workers, replicas): a GEMM split over threads that another
+    // process holds only waits (DEPENDENCIES.md).
+    Eigen::setNbThreads(1);
     for (int s = 1; s < opts.threads; ++s) {
       replicas_.push_back(std::make_unique<nn::Model<float>>(cfg));
       replicas_.back()->params().value = policy_.model->params().value;
@@ -136,6 +141,23 @@ class PolicyAgent final : public Agent {
       float* xb = x.data() + static_cast<Eigen::Index>(b) * A * Hc;
       for (int i = 0; i < A * Hc; ++i) xb[i] = static_cast<float>(e.rng.normal());
     }
+    // Eigen's GEMM computes a column that falls in the last, partial panel of 4 columns (and a
+    // single column, through its matrix-vector kernel) with a different rounding than the rest;
+    // padding the batch to a multiple of 4 with copies of its last item keeps every episode's
+    // actions the same whatever shares its batch.
+    const int padded = (B + kPanel - 1) / kPanel * kPanel;
+    if (padded > B) {
+      o.conservativeResize(Eigen::NoChange, padded);
+      pr.conservativeResize(Eigen::NoChange, padded);
+      x.conservativeResize(Eigen::NoChange, static_cast<Eigen::Index>(padded) * Hc);
+      const std::vector<int> last(instruction.end() - cfg.slots(), instruction.end());
+      for (int b = B; b < padded; ++b) {
+        o.col(b) = o.col(B - 1);
+        pr.col(b) = pr.col(B - 1);
+        x.middleCols(static_cast<Eigen::Index>(b) * Hc, Hc) = x.middleCols(static_cast<Eigen::Index>(B - 1) * Hc, Hc);
+        instruction.insert(instruction.end(), last.begin(), last.end());
+      }
+    }
     nn::Condition<float> c;
     nn::make_condition(cfg, policy_.norm, o, pr, instruction, c);
     sample(c, x);
@@ -155,13 +177,14 @@ class PolicyAgent final : public Agent {
   // The batch split over the model and its replicas, contiguous shards, one OpenMP thread each.
   void sample(const nn::Condition<float>& c, Eigen::MatrixXf& x) {
     const nn::PolicyConfig& cfg = policy_.config;
-    const int B = c.B, T = std::min(B, static_cast<int>(replicas_.size()) + 1), Hc = cfg.chunk;
+    // Shards of whole panels, so that sharding does not change the rounding either.
+    const int panels = c.B / kPanel, T = std::min(panels, static_cast<int>(replicas_.size()) + 1), Hc = cfg.chunk;
     if (T == 1) return integrate(*policy_.model, c, x, opts_);
     std::vector<std::exception_ptr> error(static_cast<std::size_t>(T));
 #pragma omp parallel for schedule(static, 1) num_threads(T)
     for (int s = 0; s < T; ++s) {
       try {
-        const int b0 = s * B / T, n = (s + 1) * B / T - b0;
+        const int b0 = s * panels / T * kPanel, n = (s + 1) * panels / T * kPanel - b0;
         nn::Model<float>& m = s == 0 ? *policy_.model : *replicas_[static_cast<std::size_t>(s - 1)];
         const Eigen::Index c0 = static_cast<Eigen::Index>(b0) * Hc, cn = static_cast<Eigen::Index>(n) * Hc;
         Eigen::MatrixXf xs = x.middleCols(c0, cn);
