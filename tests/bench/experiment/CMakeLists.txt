@@ -1,0 +1,5 @@
+# experiment_bench: evaluation episodes per second (oracle and random policies, 1 and 2
+# workers) and where an episode's time goes; run.sh prints the figures.
+add_executable(experiment_bench experiment_bench.cpp)
+target_link_libraries(experiment_bench PRIVATE tess_experiment)
+target_include_directories(experiment_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime/experiment)
