@@ -79,7 +79,11 @@ std::vector<sim::Outcome> run_lockstep(const EvalSpec& spec, const std::vector<E
     const EvalTuple& t = spec.tuples[static_cast<std::size_t>(eps[k].tuple)];
     worlds.emplace_back(spec.scene, eps[k].seed);
     trackers.emplace_back(spec.scene, t.task);
-    agent.reset(static_cast<int>(k), t.instruction, eps[k].seed);
+    try {
+      agent.reset(static_cast<int>(k), t.instruction, eps[k].seed);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("the agent's reset for " + episode_name(spec, eps[k]) + ": " + e.what());
+    }
   }
   std::vector<sim::Outcome> out(n);
   std::vector<int> active(n);
@@ -92,7 +96,15 @@ std::vector<sim::Outcome> run_lockstep(const EvalSpec& spec, const std::vector<E
     ptrs.clear();
     for (int k : active) obs.push_back(sim::observe(worlds[static_cast<std::size_t>(k)], camera));
     for (const sim::Observation& o : obs) ptrs.push_back(&o);
-    const std::vector<sim::Action> actions = agent.act(active, ptrs);
+    std::vector<sim::Action> actions;
+    try {
+      actions = agent.act(active, ptrs);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("the agent at step " + std::to_string(steps) + " of " +
+                               episode_name(spec, eps[static_cast<std::size_t>(active.front())]) +
+                               (active.size() > 1 ? " and " + std::to_string(active.size() - 1) + " more" : "") +
+                               ": " + e.what());
+    }
     if (actions.size() != active.size())
       throw std::runtime_error("evaluate: the agent returned " + std::to_string(actions.size()) + " actions for " +
                                std::to_string(active.size()) + " episodes");
@@ -119,7 +131,11 @@ std::vector<sim::Outcome> run_lockstep(const EvalSpec& spec, const std::vector<E
 sim::Outcome run_recorded(const EvalSpec& spec, const Episode& e, Agent& agent, sim::Renderer& renderer) {
   const EvalTuple& t = spec.tuples[static_cast<std::size_t>(e.tuple)];
   sim::World world(spec.scene, e.seed);
-  agent.reset(0, t.instruction, e.seed);
+  try {
+    agent.reset(0, t.instruction, e.seed);
+  } catch (const std::exception& ex) {
+    throw std::runtime_error("the agent's reset for " + episode_name(spec, e) + ": " + ex.what());
+  }
   sim::EpisodeOptions opts;
   opts.horizon = spec.horizon;
   opts.render = agent.needs_images();

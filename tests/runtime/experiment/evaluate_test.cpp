@@ -265,6 +265,29 @@ TEST(Evaluate, BadSpecsAreNamed) {
   EXPECT_THROW(evaluate(oracle_of(kPickPlace), spec), std::invalid_argument);
 }
 
+// An agent that fails on one episode: the error names the item, the tuple and the trial.
+TEST(Evaluate, AgentErrorsNameTheEpisode) {
+  EvalSpec spec = spec_of(kPickPlace, 2, 0);
+  spec.jobs = 2;
+  spec.batch = 1;
+  const std::uint64_t bad = episode_seed(spec.seed, 2, 1);
+  const auto make = [&] {
+    return std::make_unique<OracleAgent>(spec.scene, [&](const std::vector<int>& l, std::uint64_t seed) -> sim::Task {
+      if (seed == bad) return {sim::pick("cube"), sim::press("nowhere")};
+      return kPickPlace.task(l);
+    });
+  };
+  try {
+    evaluate(make, spec);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("item 5: the agent's reset for tuple 2 (cylinder_bin) trial 1: "),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("nowhere"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Evaluate, EpisodeSeedsDifferAndRepeat) {
   EXPECT_EQ(episode_seed(1, 2, 3), episode_seed(1, 2, 3));
   EXPECT_NE(episode_seed(1, 2, 3), episode_seed(1, 3, 2));
