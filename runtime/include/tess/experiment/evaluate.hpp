@@ -16,13 +16,16 @@
 
 namespace tess::experiment {
 
-// Acts for a batch of episodes run in lockstep: obs[k] is episode k's observation (with images
-// when needs_images()); returns one action per episode. Policy inference is batched this way.
+// Acts for a batch of episodes run in lockstep: obs[k] is the observation of the episode in
+// slots[k] (with images when needs_images()); returns one action per episode, in that order.
+// Policy inference is batched this way.
 class Agent {
  public:
   virtual ~Agent() = default;
   virtual bool needs_images() const = 0;
-  // Called once per episode before its first step: its instruction levels and episode index.
+  // Called once per episode before its first step: the slot it occupies from now on (slots are
+  // reused by later episodes), its instruction levels and its episode seed. Seed any randomness
+  // of the episode from `seed` alone, so that results do not depend on batching or workers.
   virtual void reset(int slot, const std::vector<int>& instruction, std::uint64_t seed) = 0;
   virtual std::vector<sim::Action> act(const std::vector<int>& slots,
                                        const std::vector<const sim::Observation*>& obs) = 0;
@@ -33,7 +36,9 @@ class Agent {
 // re-planning. Made in each worker from the policy (it keeps its own copy of the weights, the
 // EMA ones when the policy has them and sample.use_ema). Each episode's flow noise comes from
 // its own Rng seeded by reset()'s seed, so an episode's actions do not depend on the episodes
-// sharing its batch. `threads` > 1 splits a batch over that many model replicas (OpenMP).
+// sharing its batch: the batch is padded to whole GEMM panels (a multiple of 4 episodes), since
+// Eigen rounds a column in a partial panel differently. `threads` > 1 splits a batch over that
+// many model replicas (OpenMP), in whole panels too.
 std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute = 8, int threads = 1);
 std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute, const nn::SampleOptions& sample);
 
