@@ -231,18 +231,21 @@ EvalResult evaluate(const std::function<std::unique_ptr<Agent>()>& make_agent, c
     progress.emplace("evaluate", static_cast<long>(episodes.size()), "episodes");
   else
     progress.emplace("evaluate", static_cast<long>(episodes.size()), "episodes", false);
-  long done = 0;
-  const std::vector<std::string> results =
-      parallel_map_items(spec.jobs, static_cast<int>(items.size()), work, [&](int item, int) {
-        done += static_cast<long>(items[static_cast<std::size_t>(item)].episodes.size());
-        progress->update(done);
-      });
-  progress->finish();
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    WireReader r(results[i]);
-    for (int e : items[i].episodes) episodes[static_cast<std::size_t>(e)].outcome = get_outcome(r);
+  long done = 0, successes = 0;
+  const auto arrived = [&](int item, const std::string& bytes, int) {
+    const Item& it = items[static_cast<std::size_t>(item)];
+    WireReader r(bytes);
+    for (int e : it.episodes) {
+      sim::Outcome& o = episodes[static_cast<std::size_t>(e)].outcome;
+      o = get_outcome(r);
+      successes += o.success;
+    }
     r.expect_end();
-  }
+    done += static_cast<long>(it.episodes.size());
+    progress->update(done, "success " + std::to_string(100 * successes / done) + "%");
+  };
+  parallel_map_items(spec.jobs, static_cast<int>(items.size()), work, arrived);
+  progress->finish();
   return summarize(spec, std::move(episodes));
 }
 

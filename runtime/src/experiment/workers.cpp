@@ -196,7 +196,7 @@ bool send_item(Worker& w, int item) {
 
 std::vector<std::string> run_forked(int jobs, int items,
                                     const std::function<std::string(int)>& work,
-                                    const std::function<void(int, int)>& on_result) {
+                                    const OnResult& on_result) {
   std::vector<std::string> out(static_cast<std::size_t>(items));
   // Buffered output would otherwise be written again by every child that flushes.
   std::fflush(nullptr);
@@ -243,7 +243,7 @@ std::vector<std::string> run_forked(int jobs, int items,
         const int item = w.item;
         w.item = -1;
         ++done;
-        if (on_result) on_result(item, done);
+        if (on_result) on_result(item, out[static_cast<std::size_t>(item)], done);
         if (next < items) {
           if (!send_item(w, next++)) throw died(w);
         } else {
@@ -272,14 +272,14 @@ std::vector<std::string> run_forked(int jobs, int items,
 std::vector<std::string> parallel_map(int jobs, int items,
                                       const std::function<std::string(int item)>& work,
                                       const std::function<void(int done)>& on_done) {
-  std::function<void(int, int)> on_result;
-  if (on_done) on_result = [&](int, int done) { on_done(done); };
+  OnResult on_result;
+  if (on_done) on_result = [&](int, const std::string&, int done) { on_done(done); };
   return parallel_map_items(jobs, items, work, on_result);
 }
 
 std::vector<std::string> parallel_map_items(int jobs, int items,
                                             const std::function<std::string(int item)>& work,
-                                            const std::function<void(int item, int done)>& on_result) {
+                                            const OnResult& on_result) {
   if (items < 0) throw std::invalid_argument("parallel_map: items must be >= 0, got " + std::to_string(items));
   const int workers = std::min(jobs, items);
   if (workers > 1) return run_forked(workers, items, work, on_result);
@@ -290,7 +290,7 @@ std::vector<std::string> parallel_map_items(int jobs, int items,
     } catch (const std::exception& e) {
       throw std::runtime_error(item_error(i, e.what()));
     }
-    if (on_result) on_result(i, i + 1);
+    if (on_result) on_result(i, out[static_cast<std::size_t>(i)], i + 1);
   }
   return out;
 }

@@ -53,6 +53,11 @@ TEST(Workers, ResultsInItemOrderForAnyJobs) {
     EXPECT_TRUE(no_children()) << "jobs " << jobs;
   }
   EXPECT_TRUE(parallel_map(3, 0, slow_square).empty());
+  std::vector<std::string> arrived(25);
+  parallel_map_items(2, 25, slow_square, [&](int item, const std::string& result, int) {
+    arrived[static_cast<std::size_t>(item)] = result;
+  });
+  EXPECT_EQ(arrived, expected);
 }
 
 TEST(Workers, LargeResultsCrossThePipe) {

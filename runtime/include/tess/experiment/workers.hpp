@@ -17,10 +17,11 @@ std::vector<std::string> parallel_map(int jobs, int items,
                                       const std::function<std::string(int item)>& work,
                                       const std::function<void(int done)>& on_done = {});
 
-// The same, with on_result(item, done) naming the item whose result just arrived.
+// The same, with on_result(item, result, done) given each result as it arrives.
+using OnResult = std::function<void(int item, const std::string& result, int done)>;
 std::vector<std::string> parallel_map_items(int jobs, int items,
                                             const std::function<std::string(int item)>& work,
-                                            const std::function<void(int item, int done)>& on_result);
+                                            const OnResult& on_result);
 
 int default_jobs();  // the number of cores
 
