@@ -4,6 +4,8 @@
 // (physics, stage tracking, observation).
 #include <sys/resource.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -20,7 +22,16 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Forwards to an agent, timing its act calls (in this process; workers keep their own copy).
+// CPU seconds of this process so far: the time split below counts work done, not the waiting
+// for a core that other processes hold.
+double process_cpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Forwards to an agent, adding the CPU time of its act calls (in this process; workers keep
+// their own copy).
 class TimedAgent final : public Agent {
  public:
   TimedAgent(std::unique_ptr<Agent> inner, double& seconds) : inner_(std::move(inner)), seconds_(seconds) {}
@@ -29,9 +40,9 @@ class TimedAgent final : public Agent {
     inner_->reset(slot, instruction, seed);
   }
   std::vector<sim::Action> act(const std::vector<int>& slots, const std::vector<const sim::Observation*>& obs) override {
-    const auto t = Clock::now();
+    const double t = process_cpu();
     std::vector<sim::Action> a = inner_->act(slots, obs);
-    seconds_ += seconds_since(t);
+    seconds_ += process_cpu() - t;
     return a;
   }
 
@@ -75,12 +86,13 @@ void print_rate(const char* agent, int jobs, const Run& r) {
               r.wall, 1e3 * r.cpu / static_cast<double>(r.episodes), r.success);
 }
 
+// CPU time (jobs 1: all of it in this process) split into agent, rendering and the rest.
 void print_split(const char* agent, const Run& r, double render) {
   const double per_step = 1e3 / static_cast<double>(r.steps);
-  const double rest = r.wall - r.agent - render;
-  std::printf("%-22s %9.3f %9.3f %9.3f %9.3f   %3.0f%% / %3.0f%% / %3.0f%%\n", agent, r.wall * per_step,
-              r.agent * per_step, render * per_step, rest * per_step, 100 * r.agent / r.wall, 100 * render / r.wall,
-              100 * rest / r.wall);
+  const double rest = r.cpu - r.agent - render;
+  std::printf("%-22s %9.3f %9.3f %9.3f %9.3f   %3.0f%% / %3.0f%% / %3.0f%%\n", agent, r.cpu * per_step,
+              r.agent * per_step, render * per_step, rest * per_step, 100 * r.agent / r.cpu, 100 * render / r.cpu,
+              100 * rest / r.cpu);
 }
 
 int main_() {
@@ -137,14 +149,14 @@ int main_() {
                            std::max(spec.scene.camera.height, spec.scene.video.height));
     const int n = 300;
     for (int i = 0; i < 20; ++i) sim::observe(w, &renderer);  // llvmpipe compiles its shaders first
-    auto t = Clock::now();
+    double t = process_cpu();
     for (int i = 0; i < n; ++i) sim::observe(w, &renderer);
-    const double with = seconds_since(t);
-    t = Clock::now();
+    const double with = process_cpu() - t;
+    t = process_cpu();
     for (int i = 0; i < n; ++i) sim::observe(w, nullptr);
-    return (with - seconds_since(t)) / n;
+    return (with - (process_cpu() - t)) / n;
   }();
-  std::printf("\n# where the time goes, one process (jobs 1), ms per control step (one step of one episode)\n");
+  std::printf("\n# where the time goes, one process (jobs 1), CPU ms per control step (one step of one episode)\n");
   std::printf("%-22s %9s %9s %9s %9s   %s\n", "agent", "total", "agent", "render", "sim+rest",
               "agent / render / sim+rest");
   print_split("oracle", split[0], 0);
