@@ -53,7 +53,19 @@ void expect_honours(const StagePlan& plan, const PlannerSettings& st, const std:
             << what << " knot " << k << " at " << q[k][0] << " " << q[k][1] << " " << q[k][2];
     }
   }
-  // The 20 Hz samples the tracker follows stay within the speed limit too (cubic overshoot).
+  // The 20 Hz samples the tracker follows keep clear between the knots too, until the descent,
+  // within 2 mm of the clearance: the cubic between two knots may cut a corner a little.
+  // steps[i] is the reference at time (i + 1) * kControlDt.
+  const double via_time = pb.legs[0].corridor_from * pb.legs[0].dt;
+  for (int i = 0; (i + 1) * kControlDt < via_time; ++i)
+    for (Keepout ko : pb.keepouts) {
+      ko.a -= 0.002, ko.b -= 0.002, ko.top -= 0.002;
+      EXPECT_TRUE(outside(ko, pb.assembly, plan.steps[i].pos))
+          << what << " step " << i << " of " << via_time / kControlDt << " at " << plan.steps[i].pos[0]
+          << " " << plan.steps[i].pos[1] << " " << plan.steps[i].pos[2] << " keep-out at " << ko.cx
+          << " " << ko.cy << " top " << ko.top << " low " << pb.assembly.low;
+    }
+  // They stay within the speed limit too (cubic overshoot).
   for (std::size_t i = 1; i < plan.steps.size(); ++i) {
     const auto& a = plan.steps[i - 1].pos;
     const auto& b = plan.steps[i].pos;
