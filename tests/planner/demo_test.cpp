@@ -123,7 +123,8 @@ TEST(Demo, RenderedDemoHasBothCamerasAndVideoIsWritten) {
     ASSERT_EQ(o.robot0_eye_in_hand_image.data.size(), 84u * 84 * 3);
   }
   namespace fs = std::filesystem;
-  const fs::path video = fs::temp_directory_path() / ("tess_planner_" + std::to_string(::getpid()) + ".mp4");
+  const fs::path video =
+      fs::temp_directory_path() / ("tess_planner_" + std::to_string(::getpid()) + ".mp4");
   sim::EpisodeOptions vo;
   vo.video_path = video.string();
   const sim::Outcome o = run_planned_episode(spec, 3, {sim::pick("cylinder")}, {}, vo, &renderer);
@@ -147,12 +148,22 @@ TEST(Demo, BadInputIsNamed) {
   st.max_speed = -1;
   EXPECT_THROW(Planner(spec, kTask, st, 1), std::invalid_argument);
   EXPECT_THROW(replay(spec, 1, kTask, {}), std::invalid_argument);
+  sim::World world(spec, 1);
+  sim::Observation bad = sim::observe(world, nullptr);
+  bad.object[9] = std::nan("");
+  try {
+    Planner(spec, kTask, {}, 1).act(bad);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("object[9] is not finite"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Demo, DescribeNamesEverySetting) {
   const std::string d = describe(PlannerSettings{});
-  for (const char* key : {"knots=24", "max_speed=0.4 ", "max_accel=2.5 ", "clearance=", "jitter=",
-                          "approach_height=", "max_yaw_rate=", "max_attempts=5", "derivative_test=0"})
+  for (const char* key :
+       {"knots=24", "max_speed=0.4 ", "max_accel=2.5 ", "clearance=", "jitter=", "approach_height=",
+        "max_yaw_rate=", "max_attempts=5", "derivative_test=0"})
     EXPECT_NE(d.find(key), std::string::npos) << d;
   PlannerSettings other;
   other.jitter = 0.02;

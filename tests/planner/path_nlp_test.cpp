@@ -38,8 +38,10 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
     Eigen::VectorXd lambda(nlp.m());
     for (int i = 0; i < nlp.m(); ++i) lambda[i] = rng.uniform(-1, 1);
     const double sigma = rng.uniform(0.5, 2);
-    EXPECT_LT(relative_error(nlp.gradient(x), nlp.fd_gradient(x)), 1e-6) << test::kind_name(GetParam());
-    EXPECT_LT(relative_error(nlp.jacobian(x), nlp.fd_jacobian(x)), 1e-6) << test::kind_name(GetParam());
+    EXPECT_LT(relative_error(nlp.gradient(x), nlp.fd_gradient(x)), 1e-6)
+        << test::kind_name(GetParam());
+    EXPECT_LT(relative_error(nlp.jacobian(x), nlp.fd_jacobian(x)), 1e-6)
+        << test::kind_name(GetParam());
     EXPECT_LT(relative_error(nlp.hessian(x, sigma, lambda), nlp.fd_hessian(x, sigma, lambda)), 1e-5)
         << test::kind_name(GetParam());
   }

@@ -30,7 +30,8 @@ void expect_honours(const StagePlan& plan, const PlannerSettings& st, const std:
       EXPECT_EQ(q.back()[d], leg.end[d]) << what;
     }
     for (int k = 0; k + 1 < leg.knots; ++k) {
-      EXPECT_LE(norm3(q[k + 1], q[k]), st.max_speed * h * (1 + kTol)) << what << " leg " << l << " knot " << k;
+      EXPECT_LE(norm3(q[k + 1], q[k]), st.max_speed * h * (1 + kTol))
+          << what << " leg " << l << " knot " << k;
       EXPECT_LE(std::abs(q[k + 1][3] - q[k][3]), st.max_yaw_rate * h * (1 + kTol)) << what;
     }
     for (int k = 0; k < leg.knots; ++k) {
@@ -61,9 +62,10 @@ void expect_honours(const StagePlan& plan, const PlannerSettings& st, const std:
     for (Keepout ko : pb.keepouts) {
       ko.a -= 0.002, ko.b -= 0.002, ko.top -= 0.002;
       EXPECT_TRUE(outside(ko, pb.assembly, plan.steps[i].pos))
-          << what << " step " << i << " of " << via_time / kControlDt << " at " << plan.steps[i].pos[0]
-          << " " << plan.steps[i].pos[1] << " " << plan.steps[i].pos[2] << " keep-out at " << ko.cx
-          << " " << ko.cy << " top " << ko.top << " low " << pb.assembly.low;
+          << what << " step " << i << " of " << via_time / kControlDt << " at "
+          << plan.steps[i].pos[0] << " " << plan.steps[i].pos[1] << " " << plan.steps[i].pos[2]
+          << " keep-out at " << ko.cx << " " << ko.cy << " top " << ko.top << " low "
+          << pb.assembly.low;
     }
   // They stay within the speed limit too (cubic overshoot).
   for (std::size_t i = 1; i < plan.steps.size(); ++i) {

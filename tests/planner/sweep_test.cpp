@@ -59,7 +59,9 @@ void expect_sweep_succeeds(const char* task, const std::vector<sim::Task>& tasks
 
 class Sweep : public ::testing::TestWithParam<int> {};
 
-TEST_P(Sweep, PickPlacePressEveryTuple) { expect_sweep_succeeds("pick_place_press", ppp_tuples(), GetParam()); }
+TEST_P(Sweep, PickPlacePressEveryTuple) {
+  expect_sweep_succeeds("pick_place_press", ppp_tuples(), GetParam());
+}
 
 TEST_P(Sweep, TwoStagePickPlaceEveryTuple) {
   const std::vector<sim::Task> tasks = two_stage_tuples();

@@ -47,7 +47,8 @@ std::vector<double> world_state(const sim::World& world) {
 }
 
 std::uint64_t attempt_seed(std::uint64_t seed, int attempt) {
-  return attempt == 0 ? seed : mix(seed + 0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(attempt));
+  return attempt == 0 ? seed
+                      : mix(seed + 0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(attempt));
 }
 
 PlannedDemo plan_demo(const sim::SceneSpec& spec, const sim::Task& task, std::uint64_t seed,

@@ -25,8 +25,7 @@ double yaw_of(const double* q) {
 }
 
 std::vector<Keepout> keepouts(const sim::SceneSpec& spec, const sim::Observation& obs,
-                              const std::vector<int>& skip, const Assembly& as,
-                              double clearance) {
+                              const std::vector<int>& skip, const Assembly& as, double clearance) {
   const sim::ObjectLayout L = sim::object_layout(spec);
   const double grow = as.radius + clearance;
   std::vector<Keepout> out;
@@ -39,8 +38,8 @@ std::vector<Keepout> keepouts(const sim::SceneSpec& spec, const sim::Observation
     // An upright object reaches its half height above its centre, a toppled one at most
     // half its largest size.
     const double up = 1 - 2 * (p[3] * p[3] + p[4] * p[4]);
-    const double reach = up > 0.9 ? 0.5 * os.size[2]
-                                  : 0.5 * std::max({os.size[0], os.size[1], os.size[2]});
+    const double reach =
+        up > 0.9 ? 0.5 * os.size[2] : 0.5 * std::max({os.size[0], os.size[1], os.size[2]});
     const double radius = up > 0.9 ? horizontal_radius(os) : reach;
     out.push_back({true, p[0], p[1], 0, radius + grow, radius + grow, p[2] + reach + clearance});
   }

@@ -3,11 +3,12 @@
 // and re-plans a pick whose object did not come up.
 #include "tess/planner/planner.hpp"
 
-#include "tess/planner/eigen.hpp"
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <stdexcept>
 
+#include "tess/planner/eigen.hpp"
 #include "tess/planner/stage_plan.hpp"
 
 namespace tess::planner {
@@ -61,8 +62,8 @@ struct Planner::Impl {
     if (settings.knots < 10 || settings.knots > 200)
       throw std::invalid_argument("planner: knots must be in [10, 200], got " +
                                   std::to_string(settings.knots));
-    for (double v : {settings.max_speed, settings.max_accel, settings.max_yaw_rate,
-                     settings.approach_height})
+    for (double v :
+         {settings.max_speed, settings.max_accel, settings.max_yaw_rate, settings.approach_height})
       if (!(v > 0) || !std::isfinite(v))
         throw std::invalid_argument("planner: settings '" + describe(settings) +
                                     "' need positive finite speeds, acceleration and height");
@@ -155,6 +156,15 @@ sim::Action Planner::act(const sim::Observation& obs) {
     throw std::invalid_argument("planner: object vector has " + std::to_string(obs.object.size()) +
                                 " numbers, the scene's layout needs " +
                                 std::to_string(m.layout.size()));
+  auto check = [](const double* v, std::size_t n, const char* field) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(v[i]))
+        throw std::invalid_argument(std::string("planner: observation ") + field + "[" +
+                                    std::to_string(i) + "] is not finite");
+  };
+  check(obs.robot0_eef_pos.data(), 3, "robot0_eef_pos");
+  check(obs.robot0_eef_quat.data(), 4, "robot0_eef_quat");
+  check(obs.object.data(), obs.object.size(), "object");
   const Reference* r = m.next(obs);
   if (!r) return {0, 0, 0, 0, 0, 0, m.grip};  // done: hold still with the grip as it was
   return m.track(obs, *r);

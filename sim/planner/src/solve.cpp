@@ -32,8 +32,7 @@ class Adapter : public Ipopt::TNLP {
     style = C_STYLE;
     return true;
   }
-  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l,
-                       Number* g_u) override {
+  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
     nlp_.bounds(x_l, x_u, g_l, g_u);
     return true;
   }
@@ -69,8 +68,8 @@ class Adapter : public Ipopt::TNLP {
     }
     return true;
   }
-  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool,
-              Index, Index* rows, Index* cols, Number* values) override {
+  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index,
+              Index* rows, Index* cols, Number* values) override {
     if (!values) {
       std::copy(nlp_.hess_rows().begin(), nlp_.hess_rows().end(), rows);
       std::copy(nlp_.hess_cols().begin(), nlp_.hess_cols().end(), cols);
@@ -157,22 +156,38 @@ SolveResult solve(const PathNlp& nlp, const SolveOptions& options) {
 
 std::string status_name(int status) {
   switch (status) {
-    case 0: return "Solve_Succeeded";
-    case 1: return "Solved_To_Acceptable_Level";
-    case 2: return "Infeasible_Problem_Detected";
-    case 3: return "Search_Direction_Becomes_Too_Small";
-    case 4: return "Diverging_Iterates";
-    case 5: return "User_Requested_Stop";
-    case 6: return "Feasible_Point_Found";
-    case -1: return "Maximum_Iterations_Exceeded";
-    case -2: return "Restoration_Failed";
-    case -3: return "Error_In_Step_Computation";
-    case -4: return "Maximum_CpuTime_Exceeded";
-    case -10: return "Not_Enough_Degrees_Of_Freedom";
-    case -11: return "Invalid_Problem_Definition";
-    case -12: return "Invalid_Option";
-    case -13: return "Invalid_Number_Detected";
-    default: return "Ipopt status " + std::to_string(status);
+    case 0:
+      return "Solve_Succeeded";
+    case 1:
+      return "Solved_To_Acceptable_Level";
+    case 2:
+      return "Infeasible_Problem_Detected";
+    case 3:
+      return "Search_Direction_Becomes_Too_Small";
+    case 4:
+      return "Diverging_Iterates";
+    case 5:
+      return "User_Requested_Stop";
+    case 6:
+      return "Feasible_Point_Found";
+    case -1:
+      return "Maximum_Iterations_Exceeded";
+    case -2:
+      return "Restoration_Failed";
+    case -3:
+      return "Error_In_Step_Computation";
+    case -4:
+      return "Maximum_CpuTime_Exceeded";
+    case -10:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case -11:
+      return "Invalid_Problem_Definition";
+    case -12:
+      return "Invalid_Option";
+    case -13:
+      return "Invalid_Number_Detected";
+    default:
+      return "Ipopt status " + std::to_string(status);
   }
 }
 

@@ -15,11 +15,11 @@ namespace tess::planner {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kTop = 0.32;          // m, highest eef knot
-constexpr double kEdge = 0.04;         // m, knots stay this far inside the table's edges
-constexpr double kCorridor = 0.002;    // m, horizontal play of a vertical descent or ascent
-constexpr double kYawPlay = 0.01;      // rad, yaw play in a descent or ascent
-constexpr double kSlack = 1.35;        // legs grow by this when a solve fails
+constexpr double kTop = 0.32;        // m, highest eef knot
+constexpr double kEdge = 0.04;       // m, knots stay this far inside the table's edges
+constexpr double kCorridor = 0.002;  // m, horizontal play of a vertical descent or ascent
+constexpr double kYawPlay = 0.01;    // rad, yaw play in a descent or ascent
+constexpr double kSlack = 1.35;      // legs grow by this when a solve fails
 constexpr int kSolves = 3;
 
 struct Waypoints {
@@ -41,8 +41,8 @@ double duration(double d, double v, double a) {
 
 int resolve(int index, const std::string& name, const char* kind, const sim::Stage& s) {
   if (index < 0)
-    throw std::invalid_argument("planner: " + sim::describe(s) + ": unknown " + kind + " '" +
-                                name + "'");
+    throw std::invalid_argument("planner: " + sim::describe(s) + ": unknown " + kind + " '" + name +
+                                "'");
   return index;
 }
 
@@ -56,7 +56,7 @@ Waypoints pick_waypoints(const sim::SceneSpec& spec, const sim::Stage& s,
   const double now = yaw_of(obs.robot0_eef_quat.data());
   // Jaws across a face of a shape symmetric under quarter turns; any yaw for a cylinder.
   const double yaw = os.shape == sim::ObjectShape::cylinder ? rng.uniform(-0.15, 0.15)
-                                                              : nearest(yaw_of(p + 3), kPi / 2, now);
+                                                            : nearest(yaw_of(p + 3), kPi / 2, now);
   const double j = 0.5 * st.jitter;
   Waypoints w;
   w.target = {p[0] + rng.uniform(-j, j), p[1] + rng.uniform(-j, j),
@@ -101,9 +101,9 @@ Waypoints place_waypoints(const sim::SceneSpec& spec, const sim::Stage& s,
   const Assembly open;
   const Keepout rk = keepouts(spec, obs, {}, open, st.clearance)[L.objects + r];
   w.retreat = w.target;
-  w.retreat[2] = std::max({w.target[2] + rng.uniform(0.06, 0.09),
-                           enclose(rk, open).top + open.low + 0.008,
-                           floor + 0.5 * os.size[2] + sim::kAwayDistance + 0.01});
+  w.retreat[2] =
+      std::max({w.target[2] + rng.uniform(0.06, 0.09), enclose(rk, open).top + open.low + 0.008,
+                floor + 0.5 * os.size[2] + sim::kAwayDistance + 0.01});
   w.skip = {o};
   pb.grip_before = 1;
   pb.grip_after = -1;
@@ -140,13 +140,14 @@ Knot lerp(const Knot& a, const Knot& b, double s) {
 
 double smooth(double s) { return s * s * (3 - 2 * s); }
 
-int steps_of(double seconds) { return std::max(2, static_cast<int>(std::ceil(seconds / kControlDt))); }
+int steps_of(double seconds) {
+  return std::max(2, static_cast<int>(std::ceil(seconds / kControlDt)));
+}
 
 }  // namespace
 
 StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
-                           const sim::Observation& obs, const PlannerSettings& st,
-                           sim::Rng& rng) {
+                           const sim::Observation& obs, const PlannerSettings& st, sim::Rng& rng) {
   if (obs.object.size() != static_cast<std::size_t>(sim::object_layout(spec).size()))
     throw std::invalid_argument("planner: " + sim::describe(stage) + ": object vector has " +
                                 std::to_string(obs.object.size()) +
@@ -157,13 +158,15 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   pb.limits.max_speed = st.max_speed;
   pb.limits.max_accel = st.max_accel;
   pb.limits.max_yaw_rate = st.max_yaw_rate;
-  Waypoints w = stage.kind == sim::StageKind::pick    ? pick_waypoints(spec, stage, obs, st, rng, pb)
-                : stage.kind == sim::StageKind::place ? place_waypoints(spec, stage, obs, st, rng, pb)
-                                                      : press_waypoints(spec, stage, obs, st, rng, pb);
+  Waypoints w = stage.kind == sim::StageKind::pick ? pick_waypoints(spec, stage, obs, st, rng, pb)
+                : stage.kind == sim::StageKind::place
+                    ? place_waypoints(spec, stage, obs, st, rng, pb)
+                    : press_waypoints(spec, stage, obs, st, rng, pb);
   pb.assembly = w.assembly;
   const double speed = st.max_speed * rng.uniform(0.85, 1.0), accel = 0.7 * st.max_accel;
   const auto& e = obs.robot0_eef_pos;
-  const Knot start{e[0], e[1], e[2], nearest(yaw_of(obs.robot0_eef_quat.data()), 2 * kPi, w.target[3])};
+  const Knot start{e[0], e[1], e[2],
+                   nearest(yaw_of(obs.robot0_eef_quat.data()), 2 * kPi, w.target[3])};
 
   // Keep-outs near the straight way there; the approach point is raised above all of them.
   std::vector<Obstacle> obstacles;
@@ -171,7 +174,9 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   for (const Keepout& k : keepouts(spec, obs, w.skip, w.assembly, st.clearance)) {
     const Obstacle o = enclose(k, w.assembly);
     const double len2 = ax * ax + ay * ay;
-    const double s = len2 > 0 ? std::clamp(((k.cx - start[0]) * ax + (k.cy - start[1]) * ay) / len2, 0.0, 1.0) : 0;
+    const double s =
+        len2 > 0 ? std::clamp(((k.cx - start[0]) * ax + (k.cy - start[1]) * ay) / len2, 0.0, 1.0)
+                 : 0;
     const double reach = k.round ? o.a : std::hypot(o.a, o.b);
     if (std::hypot(start[0] + s * ax - k.cx, start[1] + s * ay - k.cy) > reach + 0.03) continue;
     if (clearance(o, {start[0], start[1], start[2]}) < 0) {
@@ -199,9 +204,11 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   const double t_gr = duration(w.retreat[2] - w.target[2], speed, accel);
   const int m0 = steps_of(t_sa + t_ag), m1 = steps_of(t_gr);
   const int total = std::max(st.knots, 10);
-  const int n0 = std::clamp(static_cast<int>(std::lround(total * double(m0) / (m0 + m1))), 6, m0 + 1);
+  const int n0 =
+      std::clamp(static_cast<int>(std::lround(total * double(m0) / (m0 + m1))), 6, m0 + 1);
   const int n1 = std::clamp(total - n0, 4, m1 + 1);
-  const int via = std::clamp(static_cast<int>(std::lround((n0 - 1) * t_sa / (t_sa + t_ag))), 1, n0 - 2);
+  const int via =
+      std::clamp(static_cast<int>(std::lround((n0 - 1) * t_sa / (t_sa + t_ag))), 1, n0 - 2);
 
   const double th = spec.table_half - kEdge;
   Leg a;
@@ -211,7 +218,8 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   a.end = w.target;
   a.corridor_from = via;
   const double g = w.target[3];
-  a.via_lo = {w.target[0] - kCorridor, w.target[1] - kCorridor, w.approach[2] - 0.004, g - kYawPlay};
+  a.via_lo = {w.target[0] - kCorridor, w.target[1] - kCorridor, w.approach[2] - 0.004,
+              g - kYawPlay};
   a.via_hi = {w.target[0] + kCorridor, w.target[1] + kCorridor, w.approach[2] + 0.01, g + kYawPlay};
   a.corridor_lo = {a.via_lo[0], a.via_lo[1], w.target[2] - 0.002, a.via_lo[3]};
   a.corridor_hi = a.via_hi;
@@ -222,7 +230,8 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
     Knot q = k <= via ? lerp(start, w.approach, smooth(double(k) / via))
                       : lerp(w.approach, w.target, smooth(double(k - via) / (n0 - 1 - via)));
     if (k > 0 && k < via) {
-      for (const Obstacle& o : obstacles) q[2] = std::max(q[2], safe_height(o, q[0], q[1], 0.1) + 0.005);
+      for (const Obstacle& o : obstacles)
+        q[2] = std::max(q[2], safe_height(o, q[0], q[1], 0.1) + 0.005);
       q[2] = std::min(q[2], kTop);
     }
     if (k >= via) q[3] = g;
@@ -234,11 +243,14 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   r.start = w.target;
   r.end = w.retreat;
   r.corridor_from = 1;
-  r.corridor_lo = {w.target[0] - kCorridor, w.target[1] - kCorridor, w.target[2] - 0.002, g - kYawPlay};
-  r.corridor_hi = {w.target[0] + kCorridor, w.target[1] + kCorridor, w.retreat[2] + 0.005, g + kYawPlay};
+  r.corridor_lo = {w.target[0] - kCorridor, w.target[1] - kCorridor, w.target[2] - 0.002,
+                   g - kYawPlay};
+  r.corridor_hi = {w.target[0] + kCorridor, w.target[1] + kCorridor, w.retreat[2] + 0.005,
+                   g + kYawPlay};
   r.via_lo = r.lo = r.corridor_lo;
   r.via_hi = r.hi = r.corridor_hi;
-  for (int k = 0; k < n1; ++k) r.guess.push_back(lerp(w.target, w.retreat, smooth(double(k) / (n1 - 1))));
+  for (int k = 0; k < n1; ++k)
+    r.guess.push_back(lerp(w.target, w.retreat, smooth(double(k) / (n1 - 1))));
   pb.legs = {a, r};
   pb.steps = {m0, m1};
   return pb;
@@ -281,6 +293,11 @@ StagePlan plan_stage(const sim::SceneSpec& spec, const sim::Stage& stage,
       pb.legs[l].dt = pb.steps[l] * kControlDt / (pb.legs[l].knots - 1);
     }
   }
+  for (double v : plan.result.x)
+    if (!std::isfinite(v))
+      throw std::runtime_error("planner: " + sim::describe(stage) +
+                               ": Ipopt returned a non-finite path (" +
+                               status_name(plan.result.status) + ")");
   auto emit = [&plan](const Knot& q, double grip, bool until_lit) {
     plan.steps.push_back({{q[0], q[1], q[2]}, q[3], grip, until_lit});
   };

@@ -69,16 +69,18 @@ int main(int argc, char** argv) {
   const double rate = demos / cpu;
   std::printf("planner: %d pick_place_press demos (16 tuples x %d), both 84x84 cameras rendered\n",
               demos, per_tuple);
-  std::printf("  demos per second per core    %.2f  (CPU %.1f s, wall %.1f s)\n", rate, cpu, elapsed);
+  std::printf("  demos per second per core    %.2f  (CPU %.1f s, wall %.1f s)\n", rate, cpu,
+              elapsed);
   std::printf("  planner success rate         %.1f%%  (%d episodes for %d demos)\n",
               100.0 * demos / attempts, attempts, demos);
   std::printf("  median episode length        %.0f steps (p90 %.0f)\n", quantile(steps, 0.5),
               quantile(steps, 0.9));
   const char* names[] = {"pick", "place", "press"};
   for (auto& [kind, v] : ipopt_cpu)
-    std::printf("  Ipopt per %-5s stage         median %.1f ms, p90 %.1f ms CPU (wall median %.1f ms)\n",
-                names[static_cast<int>(kind)], quantile(v, 0.5), quantile(v, 0.9),
-                quantile(ipopt_wall[kind], 0.5));
+    std::printf(
+        "  Ipopt per %-5s stage         median %.1f ms, p90 %.1f ms CPU (wall median %.1f ms)\n",
+        names[static_cast<int>(kind)], quantile(v, 0.5), quantile(v, 0.9),
+        quantile(ipopt_wall[kind], 0.5));
   std::printf("  projected 320-demo dataset   %.0f s on 2 cores (aim: under 300 s)\n",
               320 / (2 * rate));
   return 0;

@@ -23,8 +23,8 @@ struct Keepout {
 
 // What keeps out of the way while moving: the assembly hanging below the eef.
 struct Assembly {
-  double radius = 0.03;    // m, horizontal
-  double low = kPadHalf;   // m from the eef down to its lowest point
+  double radius = 0.03;   // m, horizontal
+  double low = kPadHalf;  // m from the eef down to its lowest point
 };
 
 // Every keep-out of the scene in `obs` except the objects listed in `skip`.

@@ -2,9 +2,10 @@
 // waypoints, minimum acceleration, speed / acceleration / yaw-rate limits and obstacle clearance,
 // with analytic derivatives and their finite-difference twins. Ipopt sees it through solve.hpp.
 #pragma once
-#include "tess/planner/eigen.hpp"
 #include <array>
 #include <vector>
+
+#include "tess/planner/eigen.hpp"
 
 namespace tess::planner {
 
@@ -33,8 +34,8 @@ void clearance_derivatives(const Obstacle& o, const std::array<double, 3>& p, do
 // the corridor box (a vertical descent or ascent), the knots between are free within the
 // workspace box and keep clear of the obstacles.
 struct Leg {
-  int knots = 0;       // >= 3
-  double dt = 0;       // s between knots
+  int knots = 0;  // >= 3
+  double dt = 0;  // s between knots
   Knot start{}, end{};
   int corridor_from = 0;
   Knot corridor_lo{}, corridor_hi{};
@@ -45,10 +46,10 @@ struct Leg {
 };
 
 struct Limits {
-  double max_speed = 0.25;     // m/s
-  double max_accel = 1.5;      // m/s^2
-  double max_yaw_rate = 1.5;   // rad/s
-  double yaw_weight = 0.05;    // objective weight of yaw acceleration against position (m/rad)^2
+  double max_speed = 0.25;    // m/s
+  double max_accel = 1.5;     // m/s^2
+  double max_yaw_rate = 1.5;  // rad/s
+  double yaw_weight = 0.05;   // objective weight of yaw acceleration against position (m/rad)^2
 };
 
 class PathNlp {
@@ -80,7 +81,8 @@ class PathNlp {
   // of the Lagrangian.
   Eigen::VectorXd gradient(const Eigen::VectorXd& x) const;
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& x) const;
-  Eigen::MatrixXd hessian(const Eigen::VectorXd& x, double sigma, const Eigen::VectorXd& lambda) const;
+  Eigen::MatrixXd hessian(const Eigen::VectorXd& x, double sigma,
+                          const Eigen::VectorXd& lambda) const;
   Eigen::VectorXd fd_gradient(const Eigen::VectorXd& x, double step = 1e-6) const;
   Eigen::MatrixXd fd_jacobian(const Eigen::VectorXd& x, double step = 1e-6) const;
   Eigen::MatrixXd fd_hessian(const Eigen::VectorXd& x, double sigma, const Eigen::VectorXd& lambda,
@@ -93,20 +95,20 @@ class PathNlp {
   // One smooth piece of f or of a constraint row over a few variables.
   struct Term {
     enum Kind { squares, linear, clear } kind = squares;
-    int row = -1;                  // constraint row, -1 for the objective
-    std::vector<int> vars;         // global variable indices
+    int row = -1;           // constraint row, -1 for the objective
+    std::vector<int> vars;  // global variable indices
     // squares: value = scale * sum over dims of (sum_j coef_j * x)^2, vars grouped by dim;
     // linear: value = sum_j coef_j * x_j.
     std::vector<double> coef;
     int dims = 1;
     double scale = 1;
-    Obstacle obstacle;             // clear: log f of knot (vars = x, y, z)
-    std::vector<int> jac_at;       // per var: its Jacobian entry
-    std::vector<int> hess_at;      // per local lower pair (i >= j): Hessian entry or -1
+    Obstacle obstacle;         // clear: log f of knot (vars = x, y, z)
+    std::vector<int> jac_at;   // per var: its Jacobian entry
+    std::vector<int> hess_at;  // per local lower pair (i >= j): Hessian entry or -1
   };
   void add_terms();
-  void add_squares(int row, const std::vector<int>& knot, const std::vector<double>& coef,
-                   int dim0, int dims, double scale);
+  void add_squares(int row, const std::vector<int>& knot, const std::vector<double>& coef, int dim0,
+                   int dims, double scale);
   void index_derivatives();
   // Local value, gradient and Hessian of a term.
   double eval(const Term& t, const double* x, Eigen::VectorXd* grad, Eigen::MatrixXd* hess) const;

@@ -14,28 +14,29 @@
 namespace tess::planner {
 
 struct PlannerSettings {
-  int knots = 24;                // per stage trajectory (over its legs)
-  double max_speed = 0.4;        // m/s
-  double max_accel = 2.5;        // m/s^2
-  double clearance = 0.02;       // m from walls, other objects and the button panel
-  double jitter = 0.01;          // m, per-demo waypoint jitter
-  double approach_height = 0.10; // m above the grasp / place / press point (jittered)
-  double max_yaw_rate = 1.5;     // rad/s
-  int max_attempts = 5;          // plan_demo retries a failed episode with a fresh sub-seed
-  bool derivative_test = false;  // run Ipopt's derivative checker on every solve (tests)
+  int knots = 24;                 // per stage trajectory (over its legs)
+  double max_speed = 0.4;         // m/s
+  double max_accel = 2.5;         // m/s^2
+  double clearance = 0.02;        // m from walls, other objects and the button panel
+  double jitter = 0.01;           // m, per-demo waypoint jitter
+  double approach_height = 0.10;  // m above the grasp / place / press point (jittered)
+  double max_yaw_rate = 1.5;      // rad/s
+  int max_attempts = 5;           // plan_demo retries a failed episode with a fresh sub-seed
+  bool derivative_test = false;   // run Ipopt's derivative checker on every solve (tests)
   bool operator==(const PlannerSettings&) const = default;
 };
-// "knots=40 max_speed=0.25 ..." : every field, for cache keys and dataset attributes.
+// "knots=24 max_speed=0.4 ..." : every field (numbers exact), for cache keys and dataset
+// attributes.
 std::string describe(const PlannerSettings& s);
 
 struct SolveStats {
   int stage = 0;
   sim::StageKind kind = sim::StageKind::pick;
-  int solves = 1;           // Ipopt runs for the stage (legs lengthened after a failure)
-  int status = 0;           // Ipopt's ApplicationReturnStatus
+  int solves = 1;  // Ipopt runs for the stage (legs lengthened after a failure)
+  int status = 0;  // Ipopt's ApplicationReturnStatus
   int iterations = 0;
-  double seconds = 0;       // all of the stage's Ipopt runs
-  double cpu_seconds = 0;   // the same in this thread's CPU time
+  double seconds = 0;      // all of the stage's Ipopt runs
+  double cpu_seconds = 0;  // the same in this thread's CPU time
 };
 
 // A sim::Controller (like sim::Oracle) that plans each stage with Ipopt from the observation

@@ -9,11 +9,11 @@
 namespace tess::planner {
 
 struct SolveResult {
-  std::vector<double> x;    // the final iterate
-  int status = 0;           // Ipopt's ApplicationReturnStatus
+  std::vector<double> x;  // the final iterate
+  int status = 0;         // Ipopt's ApplicationReturnStatus
   int iterations = 0;
-  double seconds = 0;       // wall time of the solve
-  double cpu_seconds = 0;   // this thread's CPU time in it (robust when the machine is shared)
+  double seconds = 0;          // wall time of the solve
+  double cpu_seconds = 0;      // this thread's CPU time in it (robust when the machine is shared)
   int derivative_errors = -1;  // errors Ipopt's derivative checker reported, -1 when not run
   std::string derivative_report;  // what the checker printed (warnings and above)
   bool ok() const { return status == 0 || status == 1; }  // solved, or to acceptable level
