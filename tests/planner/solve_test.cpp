@@ -30,7 +30,8 @@ void expect_honours(const StagePlan& plan, const PlannerSettings& st, const std:
       EXPECT_EQ(q.back()[d], leg.end[d]) << what;
     }
     for (int k = 0; k + 1 < leg.knots; ++k) {
-      EXPECT_LE(norm3(q[k + 1], q[k]), st.max_speed * h * (1 + kTol)) << what << " leg " << l << " knot " << k;
+      EXPECT_LE(norm3(q[k + 1], q[k]), st.max_speed * h * (1 + kTol))
+          << what << " leg " << l << " knot " << k;
       EXPECT_LE(std::abs(q[k + 1][3] - q[k][3]), st.max_yaw_rate * h * (1 + kTol)) << what;
     }
     for (int k = 0; k < leg.knots; ++k) {
@@ -53,7 +54,20 @@ void expect_honours(const StagePlan& plan, const PlannerSettings& st, const std:
             << what << " knot " << k << " at " << q[k][0] << " " << q[k][1] << " " << q[k][2];
     }
   }
-  // The 20 Hz samples the tracker follows stay within the speed limit too (cubic overshoot).
+  // The 20 Hz samples the tracker follows keep clear between the knots too, until the descent,
+  // within 2 mm of the clearance: the cubic between two knots may cut a corner a little.
+  // steps[i] is the reference at time (i + 1) * kControlDt.
+  const double via_time = pb.legs[0].corridor_from * pb.legs[0].dt;
+  for (int i = 0; (i + 1) * kControlDt < via_time; ++i)
+    for (Keepout ko : pb.keepouts) {
+      ko.a -= 0.002, ko.b -= 0.002, ko.top -= 0.002;
+      EXPECT_TRUE(outside(ko, pb.assembly, plan.steps[i].pos))
+          << what << " step " << i << " of " << via_time / kControlDt << " at "
+          << plan.steps[i].pos[0] << " " << plan.steps[i].pos[1] << " " << plan.steps[i].pos[2]
+          << " keep-out at " << ko.cx << " " << ko.cy << " top " << ko.top << " low "
+          << pb.assembly.low;
+    }
+  // They stay within the speed limit too (cubic overshoot).
   for (std::size_t i = 1; i < plan.steps.size(); ++i) {
     const auto& a = plan.steps[i - 1].pos;
     const auto& b = plan.steps[i].pos;
