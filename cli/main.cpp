@@ -1,5 +1,6 @@
 // The tessera command line: run, -e, repl, check, test, docs, --help, --version.
 // Exit codes: 0 success, 1 script error, 2 usage error.
+#include <dlfcn.h>
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
@@ -198,6 +199,10 @@ void* main_thread(void* p) {
 // Scripts recurse; evaluation runs on a thread with a large stack so that the interpreter's own
 // depth limit, not the C++ stack, decides when recursion is too deep.
 int main(int argc, char** argv) {
+  // Ipopt's MUMPS calls the system BLAS on tiny matrices, where OpenBLAS's threads (when it is
+  // the BLAS installed) only cost time; parallelism comes from worker processes instead.
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
   MainArgs m;
   m.args.assign(argv + 1, argv + argc);
   m.exe_dir = executable_dir(argv[0]);

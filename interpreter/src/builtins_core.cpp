@@ -568,6 +568,15 @@ void define_files(Interpreter& in) {
     std::error_code ec;
     return Value::boolean(std::filesystem::exists(a.get_string(0, "path"), ec));
   });
+  def(in, "files", "out(name)", "The path of name inside the run's --out folder (default out/), created if needed.",
+      [](Interpreter& in, CallArgs& a) {
+        a.expect_count(1, 1);
+        const std::filesystem::path dir = in.options().out_dir;
+        std::error_code ec;
+        std::filesystem::create_directories(dir, ec);
+        if (ec) throw Error("out(): cannot create '" + dir.string() + "': " + ec.message());
+        return make_string((dir / a.get_string(0, "name")).string());
+      });
   def(in, "files", "param(name, default)",
       "The value given by `tessera run --set name=value`, read as the type of default; else default.",
       [](Interpreter& in, CallArgs& a) {

@@ -199,6 +199,7 @@ std::shared_ptr<const data::Dataset> make_demos(Interpreter& in, const DemosRequ
   const std::string key = cache_key(describe(r));
   const fs::path path = cache_dir(in) / ("demos-" + r.task + "-" + key + ".hdf5");
   if (fs::exists(path)) return std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
+  data::remove_stale_temporaries(path.string());  // left by a run killed while merging
 
   data::DatasetInfo info;
   info.env_args = env_args(r).dump();

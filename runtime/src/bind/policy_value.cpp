@@ -196,11 +196,15 @@ void show_progress(nn::TrainOptions& o, experiment::Progress& progress) {
   };
 }
 
-Value cached_or_train(Interpreter& in, const std::string& kind, const json& describe,
+// The cached policy of this description, or a new one from `train` (which trains with `opts`,
+// its progress shown on the terminal).
+Value cached_or_train(Interpreter& in, const std::string& kind, const json& describe, nn::TrainOptions& opts,
                       const std::function<PolicyValue*()>& train) {
   const std::string key = cache_key(describe.dump());
   const fs::path path = cache_dir(in) / (kind + "-" + key + ".tpol");
   if (fs::exists(path) && fs::exists(path.string() + ".json")) return load_policy_value(path.string());
+  experiment::Progress progress(kind == "policy" ? "train" : kind, opts.steps, "steps");
+  show_progress(opts, progress);
   PolicyValue* p = train();
   Value result(p);
   p->key = key;
@@ -287,9 +291,7 @@ void define_policy_builtins(Interpreter& in) {
                                                     : nn::state_config(entities_of(*d.data), levels);
                 apply_model(a, cfg);
                 describe["model"] = cfg.describe();
-                return cached_or_train(in, "policy", describe, [&] {
-                  experiment::Progress progress("train", opts.steps, "steps");
-                  show_progress(opts, progress);
+                return cached_or_train(in, "policy", describe, opts, [&] {
                   auto p = new PolicyValue();
                   auto trained = std::make_shared<nn::Policy>(nn::train_policy(td->data, cfg, opts));
                   if (obs == "rgb") trained->encoder = encoder_for(*d.data);
@@ -322,9 +324,7 @@ void define_policy_builtins(Interpreter& in) {
                 auto td = training_data(*d.data, base.obs);
                 if (td->instructions.vocab != base.vocab)
                   throw lang::Error("finetune(): the dataset's instruction levels differ from the policy's");
-                return cached_or_train(in, "finetune", describe, [&] {
-                  experiment::Progress progress("finetune", opts.steps, "steps");
-                  show_progress(opts, progress);
+                return cached_or_train(in, "finetune", describe, opts, [&] {
                   const nn::Policy& src = *base.policy;
                   auto copy = std::make_shared<nn::Policy>(src.config);
                   copy->model->params().value = src.model->params().value;

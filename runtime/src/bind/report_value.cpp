@@ -195,7 +195,8 @@ void failure_flow(report::Page& page, const ResultData& r, size_t index, const f
   std::vector<int> reached_node(stages + 1, 0);
   for (int s = 1; s <= stages; ++s) {
     const std::string& n = r.stage_names[s - 1];
-    plot.nodes.push_back({n.substr(n.find(':') + 2), s, report::colors::green});
+    const std::string kind = n.substr(n.find(':') + 2);
+    plot.nodes.push_back({kind + (kind.back() == 'e' ? "d" : "ed"), s, report::colors::green});
     reached_node[s] = static_cast<int>(plot.nodes.size()) - 1;
   }
   std::vector<double> reached(stages + 1, 0.0);

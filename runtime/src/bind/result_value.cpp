@@ -157,9 +157,12 @@ EvalRequest eval_request(Interpreter& in, const CallArgs& a) {
     ts.seen = cov.rows[i].seen;
     b.tuples.push_back(ts);
     tuples.push_back({et.levels, et.in_train});
+    // Stages by kind ("stage 2: place"): the objects they name differ from tuple to tuple.
     if (i == 0)
-      for (size_t k = 0; k < et.task.size(); ++k)
-        b.stage_names.push_back("stage " + std::to_string(k + 1) + ": " + sim::describe(et.task[k]));
+      for (size_t k = 0; k < et.task.size(); ++k) {
+        const std::string d = sim::describe(et.task[k]);
+        b.stage_names.push_back("stage " + std::to_string(k + 1) + ": " + d.substr(0, d.find('(')));
+      }
     s.tuples.push_back(std::move(et));
   }
   r.describe = {{"policies", policy_keys}, {"task", t.name}, {"tuples", tuples}, {"trials", s.trials},

@@ -137,7 +137,7 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
         cv.text(buf, {k.x + k.w / 2.0, k.y + k.h / 2.0}, font, tc, Align::center, VAlign::middle);
       }
       if (!plot.marked.empty() && plot.marked[r][c]) {
-        cv.rect_outline(k.x + 1.25, k.y + 1.25, k.x + k.w - 1.25, k.y + k.h - 1.25, colors::text,
+        cv.rect_outline(k.x + 1.25, k.y + 1.25, k.x + k.w - 1.25, k.y + k.h - 1.25, colors::marked,
                         2.5);
       }
     }
@@ -201,7 +201,7 @@ GridLayout grid_plot(const GridPlot& plot, const std::string& path) {
     ly += 22;
   }
   if (any_marked) {
-    cv.rect_outline(bx + 1.25, ly + 1.25, bx + 12.75, ly + 12.75, colors::text, 2.5);
+    cv.rect_outline(bx + 1.25, ly + 1.25, bx + 12.75, ly + 12.75, colors::marked, 2.5);
     cv.text(plot.marked_label, {bx + 20, ly + 7}, kTickFont, colors::text, Align::left,
             VAlign::middle);
   }

@@ -54,8 +54,8 @@ TEST(GridPlot, MarkedCellsAreOutlined) {
   const GridLayout lay = grid_plot(small_grid(), (dir / "a.png").string());
   const cv::Mat img = test::read_png(dir / "a.png");
   const Rect m = lay.cell(0, 0), u = lay.cell(1, 1);
-  EXPECT_TRUE(test::color_near(img, m.x + 1, m.y + m.h / 2.0, colors::text, 1, 20));
-  EXPECT_FALSE(test::color_near(img, u.x + 1, u.y + u.h / 2.0, colors::text, 1, 40));
+  EXPECT_TRUE(test::color_near(img, m.x + 1, m.y + m.h / 2.0, colors::marked, 1, 20));
+  EXPECT_FALSE(test::color_near(img, u.x + 1, u.y + u.h / 2.0, colors::marked, 1, 40));
 }
 
 TEST(GridPlot, ValuesOutsideTheScaleAndBadShapesAreNamed) {

@@ -27,6 +27,8 @@ inline constexpr Color white{255, 255, 255};
 inline constexpr Color text{34, 34, 34};
 inline constexpr Color grid{228, 228, 228};
 inline constexpr Color axis{120, 120, 120};
+// The outline of marked heatmap cells (training tuples): visible on every viridis colour.
+inline constexpr Color marked{213, 94, 0};
 // Heatmap cells that were not evaluated.
 inline constexpr Color not_evaluated{214, 214, 214};
 }  // namespace colors
