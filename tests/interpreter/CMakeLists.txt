@@ -7,5 +7,5 @@ gtest_discover_tests(interpreter_tests PROPERTIES LABELS interpreter)
 if(TARGET tessera)
   add_test(NAME interpreter/repl_interrupt
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repl_interrupt_test.sh $<TARGET_FILE:tessera>)
-  set_tests_properties(interpreter/repl_interrupt PROPERTIES LABELS interpreter)
+  set_tests_properties(interpreter/repl_interrupt PROPERTIES LABELS interpreter TIMEOUT 180)
 endif()

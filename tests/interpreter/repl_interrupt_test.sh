@@ -12,7 +12,13 @@ exec 3> "$dir/in"
 echo 'let before = 41' >&3
 echo 'var i = 0' >&3
 echo 'while true { i = i + 1 }' >&3
-sleep 1
+# Interrupt only once the loop runs: a Ctrl-C at the prompt would drop a line instead. The REPL
+# never waits for input before the loop (every line is already written), and starting takes well
+# under a second of CPU, so 1.5 s of CPU time means it is looping, however loaded the machine.
+for _ in $(seq 1 1200); do
+  [ "$(awk '{print $14 + $15}' "/proc/$pid/stat")" -gt "$(( $(getconf CLK_TCK) * 3 / 2 ))" ] && break
+  sleep 0.05
+done
 kill -INT "$pid"
 sleep 0.5
 echo 'before + 1' >&3
