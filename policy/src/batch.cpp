@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "tess/nn/relative.hpp"
 #include "tess/nn/train.hpp"
 
 namespace tess::nn {
@@ -26,7 +27,9 @@ void make_condition(const PolicyConfig& cfg, const Normalization& norm, const Ei
                                       " has a non-finite value at item " + std::to_string(b) + ", dim " + std::to_string(i));
   c.B = static_cast<int>(B);
   // (To*F, B) and (F, B*To) share one column-major layout: token t of item b is column b*To + t.
-  c.obs = Eigen::Map<const Eigen::MatrixXf>(obs.data(), cfg.obs_dim, B * cfg.obs_tokens);
+  Eigen::MatrixXf raw = obs;
+  make_relative(cfg, raw, proprio);
+  c.obs = Eigen::Map<const Eigen::MatrixXf>(raw.data(), cfg.obs_dim, B * cfg.obs_tokens);
   norm.obs.apply(c.obs);
   c.proprio = proprio;
   norm.proprio.apply(c.proprio);

@@ -84,9 +84,11 @@ void write_config(Writer& w, const PolicyConfig& c) {
     w.pod<int32_t>(v);
   w.pod<uint32_t>(static_cast<uint32_t>(c.levels.size()));
   for (int l : c.levels) w.pod<int32_t>(l);
+  w.pod<uint8_t>(c.relative_positions ? 1 : 0);
 }
 
-PolicyConfig read_config(Reader& r) {
+// Version 1 checkpoints predate relative_positions (always off there).
+PolicyConfig read_config(Reader& r, uint32_t version) {
   PolicyConfig c;
   for (int* f : {&c.obs_tokens, &c.obs_dim, &c.proprio_dim, &c.action_dim, &c.chunk, &c.width, &c.heads, &c.qformer_layers,
                  &c.head_layers, &c.mlp_ratio})
@@ -94,6 +96,11 @@ PolicyConfig read_config(Reader& r) {
   const uint32_t n = r.pod<uint32_t>();
   if (n > 1024) r.fail("implausible number of instruction slots " + std::to_string(n));
   for (uint32_t i = 0; i < n; ++i) c.levels.push_back(r.pod<int32_t>());
+  if (version >= 2) {
+    const uint8_t rel = r.pod<uint8_t>();
+    if (rel > 1) r.fail("relative_positions flag is " + std::to_string(rel) + ", expected 0 or 1");
+    c.relative_positions = rel == 1;
+  }
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {
@@ -183,8 +190,8 @@ Policy load_policy(const std::string& path) {
   uint64_t size, sum;
   std::memcpy(&version, file.data() + sizeof kMagic, sizeof version);
   std::memcpy(&size, file.data() + sizeof kMagic + sizeof version, sizeof size);
-  if (version != kCheckpointVersion)
-    head.fail("version " + std::to_string(version) + ", this build reads version " + std::to_string(kCheckpointVersion));
+  if (version < 1 || version > kCheckpointVersion)
+    head.fail("version " + std::to_string(version) + ", this build reads versions 1 to " + std::to_string(kCheckpointVersion));
   if (size != file.size() - header - sizeof(uint64_t))
     head.fail("payload size " + std::to_string(size) + " does not match the file size " + std::to_string(file.size()) +
               " (truncated or padded)");
@@ -192,7 +199,7 @@ Policy load_policy(const std::string& path) {
   if (fnv1a(file.data() + header, size) != sum) head.fail("checksum mismatch (the file is corrupt)");
 
   Reader r(path, file.data() + header, size);
-  const PolicyConfig cfg = read_config(r);
+  const PolicyConfig cfg = read_config(r, version);
   Policy policy(cfg);
   policy.norm.obs = read_normalizer(r, cfg.obs_dim, "obs");
   policy.norm.proprio = read_normalizer(r, cfg.proprio_dim, "proprio");

@@ -27,6 +27,9 @@ void PolicyConfig::validate() const {
   for (size_t s = 0; s < levels.size(); ++s)
     if (levels[s] <= 0)
       throw std::invalid_argument("policy config: levels[" + std::to_string(s) + "] must be positive, got " + std::to_string(levels[s]));
+  if (relative_positions && (obs_dim < 3 || proprio_dim < 3))
+    throw std::invalid_argument("policy config: relative_positions needs obs_dim and proprio_dim of at least 3, got " +
+                                std::to_string(obs_dim) + " and " + std::to_string(proprio_dim));
   if (width % heads != 0 || width % 2 != 0)
     throw std::invalid_argument("policy config: width " + std::to_string(width) + " must be even and a multiple of heads " +
                                 std::to_string(heads));
@@ -38,6 +41,7 @@ std::string PolicyConfig::describe() const {
   for (size_t s = 0; s < levels.size(); ++s) os << (s ? " " : "") << levels[s];
   os << "], proprio " << proprio_dim << ", chunk " << chunk << "x" << action_dim << ", width " << width << ", heads "
      << heads << ", qformer " << qformer_layers << ", head " << head_layers << ", mlp x" << mlp_ratio;
+  if (relative_positions) os << ", relative positions";
   return os.str();
 }
 

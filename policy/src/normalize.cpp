@@ -1,6 +1,8 @@
 // Normalisation statistics and their application.
 #include "tess/nn/normalize.hpp"
 
+#include "tess/nn/relative.hpp"
+
 namespace tess::nn {
 
 void Normalizer::apply(Eigen::Ref<Eigen::MatrixXf> x) const {
@@ -41,7 +43,9 @@ Normalization compute_normalization(const Dataset& data, const PolicyConfig& cfg
   Normalization n;
   // (To*F, T) viewed as (F, To*T): one column per token.
   n.obs = stats(data, [&](const Demo& d) {
-    return Eigen::Map<const Eigen::MatrixXf>(d.obs.data(), cfg.obs_dim, d.obs.size() / cfg.obs_dim);
+    Eigen::MatrixXf obs = d.obs;
+    make_relative(cfg, obs, d.proprio);
+    return Eigen::MatrixXf(Eigen::Map<const Eigen::MatrixXf>(obs.data(), cfg.obs_dim, obs.size() / cfg.obs_dim));
   });
   n.proprio = stats(data, [](const Demo& d) { return Eigen::Map<const Eigen::MatrixXf>(d.proprio.data(), d.proprio.rows(), d.proprio.cols()); });
   n.action = stats(data, [](const Demo& d) { return Eigen::Map<const Eigen::MatrixXf>(d.actions.data(), d.actions.rows(), d.actions.cols()); });

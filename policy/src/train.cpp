@@ -33,6 +33,9 @@ void check_options(const TrainOptions& o) {
   if (!(o.lr > 0) || !std::isfinite(o.lr)) throw std::invalid_argument("train: lr must be positive and finite");
   if (o.ema < 0 || o.ema >= 1) throw std::invalid_argument("train: ema decay must be in [0, 1)");
   if (o.clip < 0) throw std::invalid_argument("train: clip must be >= 0");
+  if (o.start_steps < 0 || o.start_repeat < 1)
+    throw std::invalid_argument("train: start_steps must be >= 0 and start_repeat >= 1, got " + std::to_string(o.start_steps) +
+                                " and " + std::to_string(o.start_repeat));
 }
 
 // Names the first parameter tensor whose gradient is NaN or Inf.
@@ -45,7 +48,11 @@ std::string first_bad_gradient(const Params<float>& p) {
 void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
   set_threads(o.threads);
   Model<float>& model = *policy.model;
-  const std::vector<Window> all = windows(data);
+  std::vector<Window> all = windows(data);
+  const size_t plain = all.size();
+  for (int r = 1; r < o.start_repeat; ++r)
+    for (size_t i = 0; i < plain; ++i)
+      if (all[i].start < o.start_steps) all.push_back(all[i]);
   std::vector<size_t> order(all.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   size_t cursor = order.size();  // forces a shuffle before the first batch

@@ -149,10 +149,37 @@ TEST(Demo, BadInputIsNamed) {
   EXPECT_THROW(replay(spec, 1, kTask, {}), std::invalid_argument);
 }
 
+TEST(Demo, NoisyDemoIsSeededReplaysExactlyAndLabelsTheTrackersActions) {
+  const sim::SceneSpec spec = sim::default_scene();
+  const sim::Task task = {sim::pick("cube"), sim::place("cube", "bin")};
+  PlannerSettings st;
+  st.noise = 0.1;
+  st.noise_corr = 0.5;
+  const PlannedDemo a = plan_demo(spec, task, 31, st, {}, nullptr);
+  const PlannedDemo b = plan_demo(spec, task, 31, st, {}, nullptr);
+  ASSERT_TRUE(a.recording.outcome.success);
+  expect_same(a.recording, b.recording);
+  expect_same(a.recording, replay(spec, a.seed, task, a.recording.actions));
+  ASSERT_EQ(a.recording.labels.size(), a.recording.actions.size());
+  // The perturbation moves the position part only; the labels are what the tracker asked for.
+  int differ = 0;
+  for (std::size_t t = 0; t < a.recording.actions.size(); ++t) {
+    for (int k = 3; k < 7; ++k) EXPECT_EQ(a.recording.actions[t][k], a.recording.labels[t][k]) << t;
+    differ += a.recording.actions[t][0] != a.recording.labels[t][0];
+  }
+  EXPECT_GT(differ, static_cast<int>(a.recording.actions.size()) / 2);
+  const PlannedDemo clean = plan_demo(spec, task, 31, {}, {}, nullptr);
+  EXPECT_TRUE(test::same_actions(clean.recording.actions, clean.recording.labels));
+  EXPECT_FALSE(test::same_actions(clean.recording.actions, a.recording.actions));
+  st.noise = 1.5;
+  EXPECT_THROW(Planner(spec, task, st, 1), std::invalid_argument);
+}
+
 TEST(Demo, DescribeNamesEverySetting) {
   const std::string d = describe(PlannerSettings{});
   for (const char* key : {"knots=24", "max_speed=0.4 ", "max_accel=2.5 ", "clearance=", "jitter=",
-                          "approach_height=", "max_yaw_rate=", "max_attempts=5", "derivative_test=0"})
+                          "approach_height=", "max_yaw_rate=", "max_attempts=5", "derivative_test=0",
+                          "noise=0 ", "noise_corr=0"})
     EXPECT_NE(d.find(key), std::string::npos) << d;
   PlannerSettings other;
   other.jitter = 0.02;

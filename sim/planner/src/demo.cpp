@@ -1,5 +1,6 @@
 // Recorded planned episodes: the state vector, demos retried from derived sub-seeds, single
 // episodes with video, and open-loop replay of recorded actions.
+#include <functional>
 #include <stdexcept>
 
 #include "tess/planner/planner.hpp"
@@ -15,9 +16,11 @@ std::uint64_t mix(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-// Runs one episode recording observations, actions and the state before every action.
+// Runs one episode recording observations, actions and the state before every action; `label`
+// gives the label of the action just taken (the action itself when null).
 Recording record(sim::World& world, const sim::Task& task, const sim::Controller& controller,
-                 const sim::EpisodeOptions& options, sim::Renderer* renderer) {
+                 const sim::EpisodeOptions& options, sim::Renderer* renderer,
+                 const std::function<sim::Action()>& label = nullptr) {
   Recording rec;
   rec.outcome = sim::run_episode(
       world, task,
@@ -27,6 +30,7 @@ Recording record(sim::World& world, const sim::Task& task, const sim::Controller
         const sim::Action a = controller(obs);
         sim::check_action(a);
         rec.actions.push_back(a);
+        rec.labels.push_back(label ? label() : a);
         return a;
       },
       options, renderer);
@@ -64,7 +68,8 @@ PlannedDemo plan_demo(const sim::SceneSpec& spec, const sim::Task& task, std::ui
     sim::World world(spec, demo.seed);
     Planner planner(spec, task, settings, demo.seed);
     demo.recording = record(
-        world, task, [&](const sim::Observation& o) { return planner.act(o); }, options, renderer);
+        world, task, [&](const sim::Observation& o) { return planner.act(o); }, options, renderer,
+        [&] { return planner.label(); });
     demo.stats = planner.stats();
     if (demo.recording.outcome.success) return demo;
     if (!tried.empty()) tried += ", ";

@@ -6,6 +6,7 @@
 #include "tess/planner/eigen.hpp"
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <stdexcept>
 
 #include "tess/planner/stage_plan.hpp"
@@ -16,6 +17,8 @@ namespace {
 
 constexpr double kLead = 0.15;  // fraction of the reference's step added ahead (impedance lag)
 constexpr int kRepicks = 2;     // re-plans of a pick whose object stayed down
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::uint64_t kNoiseStream = 0x6a09e667f3bcc908ull;  // seed offset of the noise stream
 
 }  // namespace
 
@@ -36,7 +39,8 @@ std::string describe(const PlannerSettings& s) {
          " jitter=" + exact(s.jitter) + " approach_height=" + exact(s.approach_height) +
          " max_yaw_rate=" + exact(s.max_yaw_rate) +
          " max_attempts=" + std::to_string(s.max_attempts) +
-         " derivative_test=" + (s.derivative_test ? "1" : "0");
+         " derivative_test=" + (s.derivative_test ? "1" : "0") + " noise=" + exact(s.noise) +
+         " noise_corr=" + exact(s.noise_corr);
 }
 
 struct Planner::Impl {
@@ -54,9 +58,14 @@ struct Planner::Impl {
   double pick_z = 0;  // the picked object's height when its stage was planned
   int repicks = 0;
   std::vector<SolveStats> stats;
+  // The perturbation has its own stream, so that noise leaves the plans' jitter draws alone.
+  sim::Rng noise_rng;
+  std::array<double, 3> noise{};
+  sim::Action label{};
 
   Impl(const sim::SceneSpec& s, sim::Task t, const PlannerSettings& st, std::uint64_t seed)
-      : spec(s), task(std::move(t)), settings(st), rng(seed), layout(sim::object_layout(s)) {
+      : spec(s), task(std::move(t)), settings(st), rng(seed), layout(sim::object_layout(s)),
+        noise_rng(seed ^ kNoiseStream) {
     sim::StageTracker check(spec, task);  // throws naming the stage and the unknown name
     if (settings.knots < 10 || settings.knots > 200)
       throw std::invalid_argument("planner: knots must be in [10, 200], got " +
@@ -66,6 +75,27 @@ struct Planner::Impl {
       if (!(v > 0) || !std::isfinite(v))
         throw std::invalid_argument("planner: settings '" + describe(settings) +
                                     "' need positive finite speeds, acceleration and height");
+    if (!(settings.noise >= 0 && settings.noise <= 1) || !(settings.noise_corr >= 0 && settings.noise_corr < 1))
+      throw std::invalid_argument("planner: settings '" + describe(settings) +
+                                  "' need noise in [0, 1] and noise_corr in [0, 1)");
+  }
+
+  // A standard normal number by Box-Muller from the noise stream's portable uniforms.
+  double normal() {
+    const double u = 1.0 - noise_rng.uniform(), v = noise_rng.uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * kPi * v);
+  }
+
+  // The clean action with the AR(1) perturbation added to its position part.
+  sim::Action perturb(const sim::Action& clean) {
+    sim::Action a = clean;
+    if (settings.noise <= 0) return a;
+    const double rho = settings.noise_corr, fresh = std::sqrt(1.0 - rho * rho) * settings.noise;
+    for (int k = 0; k < 3; ++k) {
+      noise[k] = rho * noise[k] + fresh * normal();
+      a[k] = std::clamp(a[k] + noise[k], -1.0, 1.0);
+    }
+    return a;
   }
 
   double object_z(const sim::Observation& obs, int o) const {
@@ -156,9 +186,12 @@ sim::Action Planner::act(const sim::Observation& obs) {
                                 " numbers, the scene's layout needs " +
                                 std::to_string(m.layout.size()));
   const Reference* r = m.next(obs);
-  if (!r) return {0, 0, 0, 0, 0, 0, m.grip};  // done: hold still with the grip as it was
-  return m.track(obs, *r);
+  // Done: hold still with the grip as it was.
+  m.label = r ? m.track(obs, *r) : sim::Action{0, 0, 0, 0, 0, 0, m.grip};
+  return r ? m.perturb(m.label) : m.label;
 }
+
+const sim::Action& Planner::label() const { return impl_->label; }
 
 const std::vector<SolveStats>& Planner::stats() const { return impl_->stats; }
 bool Planner::finished() const { return impl_->stage >= impl_->task.size(); }

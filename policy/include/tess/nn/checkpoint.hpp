@@ -10,7 +10,8 @@
 
 namespace tess::nn {
 
-inline constexpr uint32_t kCheckpointVersion = 1;
+// Version 2 added PolicyConfig::relative_positions; version 1 files still load (flag off).
+inline constexpr uint32_t kCheckpointVersion = 2;
 
 // Every rejected checkpoint: what() starts with "checkpoint '<path>': ".
 class CheckpointError : public std::runtime_error {

@@ -17,6 +17,10 @@ struct PolicyConfig {
   int qformer_layers = 2;
   int head_layers = 4;
   int mlp_ratio = 4;
+  // State mode: every observation token's first 3 features (its position) are taken relative to
+  // the eef position (proprio 0..2) before normalisation, so that "where is it from the hand",
+  // which the actions depend on, is the same function in every layout (see relative.hpp).
+  bool relative_positions = false;
 
   int slots() const { return static_cast<int>(levels.size()); }
   int total_levels() const;

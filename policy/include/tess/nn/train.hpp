@@ -28,6 +28,11 @@ struct TrainOptions {
   TimeSampling time = TimeSampling::Uniform;
   uint64_t seed = 0;       // data order, flow noise, flow time and (for training) the initial weights
   int threads = 1;
+  // Windows starting in a demo's first start_steps steps are drawn start_repeat times per epoch:
+  // every demo of a task begins from the same pose, so the instruction alone decides where those
+  // chunks go, and they are a small share of all windows.
+  int start_steps = 0;
+  int start_repeat = 1;
   std::vector<std::string> freeze;  // parameter-name prefixes kept fixed, e.g. "obs.", "qformer."
   int progress_every = 100;
   std::function<void(const TrainProgress&)> progress;  // called every progress_every steps and at the end

@@ -23,6 +23,12 @@ struct PlannerSettings {
   double max_yaw_rate = 1.5;     // rad/s
   int max_attempts = 5;          // plan_demo retries a failed episode with a fresh sub-seed
   bool derivative_test = false;  // run Ipopt's derivative checker on every solve (tests)
+  // DART-style perturbation of the executed position action (action units, 1.0 = 5 cm): an
+  // AR(1) process per axis with this standard deviation and step-to-step correlation. The
+  // tracker corrects it on the next step, so demos visit states off the nominal path together
+  // with the action that leads back. 0 leaves the demos unperturbed.
+  double noise = 0;
+  double noise_corr = 0;
   bool operator==(const PlannerSettings&) const = default;
 };
 // "knots=40 max_speed=0.25 ..." : every field, for cache keys and dataset attributes.
@@ -46,7 +52,10 @@ class Planner {
           std::uint64_t seed);
   ~Planner();
   Planner(Planner&&) noexcept;
+  // The executed action: the tracker's action plus the perturbation (settings.noise).
   sim::Action act(const sim::Observation& obs);
+  // The tracker's own action at the last act(), before the perturbation: the corrective label.
+  const sim::Action& label() const;
   const std::vector<SolveStats>& stats() const;
   bool finished() const;  // every stage's plan has been tracked to its end
 
@@ -59,7 +68,8 @@ class Planner {
 // actions[t]. state = eef pos 3, eef quat 4, gripper qpos 2, then the object vector.
 struct Recording {
   std::vector<sim::Observation> observations;
-  std::vector<sim::Action> actions;
+  std::vector<sim::Action> actions;  // executed: replayed open loop they reproduce the recording
+  std::vector<sim::Action> labels;   // the planner's unperturbed actions (= actions without noise)
   std::vector<std::vector<double>> states;
   sim::Outcome outcome;
 };

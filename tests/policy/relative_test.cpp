@@ -1,0 +1,121 @@
+// Relative token positions: tokens move with the eef, normalisation sees the relative numbers,
+// a layout shifted together with the hand gives the network identical inputs, and the flag
+// survives checkpoints (version 1 files load with it off).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "synthetic.hpp"
+#include "test_util.hpp"
+#include "tess/nn/batch.hpp"
+#include "tess/nn/checkpoint.hpp"
+#include "tess/nn/relative.hpp"
+#include "tess/nn/train.hpp"
+
+namespace tess::nn {
+namespace {
+
+PolicyConfig relative_config() {
+  PolicyConfig c = test::small_config(3, 7, {2});
+  c.relative_positions = true;
+  return c;
+}
+
+TEST(Relative, SubtractsTheEefFromEveryTokenPositionOnly) {
+  const PolicyConfig c = relative_config();
+  Eigen::MatrixXf obs = Eigen::MatrixXf::Random(21, 2), proprio = Eigen::MatrixXf::Random(9, 2);
+  const Eigen::MatrixXf before = obs;
+  make_relative(c, obs, proprio);
+  for (int b = 0; b < 2; ++b)
+    for (int t = 0; t < 3; ++t)
+      for (int k = 0; k < 7; ++k)
+        EXPECT_FLOAT_EQ(obs(t * 7 + k, b), before(t * 7 + k, b) - (k < 3 ? proprio(k, b) : 0.0f)) << b << " " << t << " " << k;
+  PolicyConfig off = c;
+  off.relative_positions = false;
+  Eigen::MatrixXf same = before;
+  make_relative(off, same, proprio);
+  EXPECT_EQ(same, before);
+  Eigen::MatrixXf wrong = Eigen::MatrixXf::Zero(14, 2);
+  test::expect_error<std::invalid_argument>([&] { make_relative(c, wrong, proprio); }, "relative positions: obs is 14x2");
+}
+
+TEST(Relative, ConfigNeedsThreePositionFeatures) {
+  PolicyConfig c = test::small_config(3, 2, {2});
+  c.relative_positions = true;
+  test::expect_error<std::invalid_argument>([&] { c.validate(); }, "relative_positions needs obs_dim");
+}
+
+TEST(Relative, ShiftingLayoutAndHandTogetherLeavesTheInputsUnchanged) {
+  const PolicyConfig c = relative_config();
+  const Dataset data = test::smooth_demos(c, 3, 10, 4);
+  Dataset moved = data;
+  for (Demo& d : moved.demos) {
+    for (int t = 0; t < 3; ++t) d.obs.middleRows(t * 7, 3).array() += 0.25f;
+    d.proprio.topRows(3).array() += 0.25f;
+  }
+  const Normalization n = compute_normalization(data, c), m = compute_normalization(moved, c);
+  EXPECT_TRUE(n.obs.mean.isApprox(m.obs.mean, 1e-5f)) << n.obs.mean.transpose() << " vs " << m.obs.mean.transpose();
+  EXPECT_TRUE(n.obs.scale.isApprox(m.obs.scale, 1e-4f));
+  Condition<float> a, b;
+  make_condition(c, n, data.demos[0].obs, data.demos[0].proprio, std::vector<int>(10, 0), a);
+  make_condition(c, n, moved.demos[0].obs, moved.demos[0].proprio, std::vector<int>(10, 0), b);
+  EXPECT_TRUE(a.obs.isApprox(b.obs, 1e-4f));
+  // Without the flag the shift shows in the obs tokens.
+  PolicyConfig off = c;
+  off.relative_positions = false;
+  make_condition(off, n, data.demos[0].obs, data.demos[0].proprio, std::vector<int>(10, 0), a);
+  make_condition(off, n, moved.demos[0].obs, moved.demos[0].proprio, std::vector<int>(10, 0), b);
+  EXPECT_FALSE(a.obs.isApprox(b.obs, 1e-4f));
+}
+
+TEST(Relative, FlagSurvivesCheckpointsAndVersionOneLoadsWithItOff) {
+  const PolicyConfig c = relative_config();
+  const Dataset data = test::smooth_demos(c, 2, 8, 5);
+  TrainOptions o;
+  o.steps = 3;
+  o.batch = 4;
+  const Policy p = train_policy(data, c, o);
+  const std::string path = (std::filesystem::temp_directory_path() / ("tess_rel_" + std::to_string(::getpid()) + ".ckpt")).string();
+  save_policy(p, path);
+  EXPECT_TRUE(load_policy(path, c).config.relative_positions);
+  // A version 1 file: the same payload without the flag byte (after the levels), checksum redone.
+  std::ifstream in(path, std::ios::binary);
+  std::string file((std::istreambuf_iterator<char>(in)), {});
+  in.close();
+  const size_t header = 8 + 4 + 8, flag = header + 10 * 4 + 4 + 4 * c.levels.size();
+  ASSERT_EQ(file[flag], 1);
+  std::string payload = file.substr(header, file.size() - header - 8);
+  payload.erase(flag - header, 1);
+  uint64_t h = 1469598103934665603ull;
+  for (char ch : payload) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  const uint32_t version = 1;
+  const uint64_t size = payload.size();
+  std::string old = file.substr(0, 8);
+  old.append(reinterpret_cast<const char*>(&version), 4).append(reinterpret_cast<const char*>(&size), 8);
+  old += payload;
+  old.append(reinterpret_cast<const char*>(&h), 8);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << old;
+  const Policy q = load_policy(path);
+  EXPECT_FALSE(q.config.relative_positions);
+  EXPECT_EQ(q.model->params().value, p.model->params().value);
+  std::filesystem::remove(path);
+}
+
+TEST(StartWindows, RepeatedStartWindowsChangeTrainingAndBadValuesAreNamed) {
+  const PolicyConfig c = test::small_config(2, 4, {2});
+  const Dataset data = test::smooth_demos(c, 3, 12, 6);
+  TrainOptions o;
+  o.steps = 4;
+  o.batch = 4;
+  const Policy plain = train_policy(data, c, o);
+  o.start_steps = 3;
+  o.start_repeat = 4;
+  const Policy weighted = train_policy(data, c, o);
+  EXPECT_NE(plain.losses, weighted.losses);
+  o.start_repeat = 0;
+  test::expect_error<std::invalid_argument>([&] { train_policy(data, c, o); }, "start_repeat");
+}
+
+}  // namespace
+}  // namespace tess::nn
