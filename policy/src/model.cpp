@@ -29,12 +29,12 @@ Model<S>::Model(const PolicyConfig& cfg) : cfg_(cfg) {
 }
 
 template <class S>
-void Model<S>::init(Rng& rng) {
+void Model<S>::init(Rng& rng, double identity_scale) {
   obs_in_.init(rng);
-  obs_pos_.init(rng);
+  obs_pos_.init(rng, identity_scale);
   obs_ln_.init();
-  level_emb_.init(rng);
-  slot_emb_.init(rng);
+  level_emb_.init(rng, identity_scale);
+  slot_emb_.init(rng, identity_scale);
   for (auto& b : qformer_) b.init(rng);
   proprio_in_.init(rng);
   cond_ln_.init();

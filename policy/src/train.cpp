@@ -33,6 +33,8 @@ void check_options(const TrainOptions& o) {
   if (!(o.lr > 0) || !std::isfinite(o.lr)) throw std::invalid_argument("train: lr must be positive and finite");
   if (o.ema < 0 || o.ema >= 1) throw std::invalid_argument("train: ema decay must be in [0, 1)");
   if (o.clip < 0) throw std::invalid_argument("train: clip must be >= 0");
+  if (!(o.identity_init > 0) || !std::isfinite(o.identity_init))
+    throw std::invalid_argument("train: identity_init must be positive and finite");
   if (o.start_steps < 0 || o.start_repeat < 1)
     throw std::invalid_argument("train: start_steps must be >= 0 and start_repeat >= 1, got " + std::to_string(o.start_steps) +
                                 " and " + std::to_string(o.start_repeat));
@@ -116,7 +118,7 @@ Policy train_policy(const Dataset& data, const PolicyConfig& cfg, const TrainOpt
   policy.norm = compute_normalization(data, cfg);
   Rng rng(opts.seed);
   Rng init_rng = rng.split();
-  policy.model->init(init_rng);
+  policy.model->init(init_rng, opts.identity_init);
   run(policy, data, opts, rng);
   return policy;
 }

@@ -14,10 +14,10 @@ class Embedding {
   Embedding() = default;
   Embedding(Params<S>& p, const std::string& name, int C, int n) : p_(&p), n_(n), t_(p.add(name, C, n, false)) {}
 
-  // Normal with std 0.02, the usual transformer embedding scale.
-  void init(Rng& rng) {
+  // Normal with std `scale`; 0.02 is the usual transformer embedding scale.
+  void init(Rng& rng, double scale = 0.02) {
     auto T = p_->w(t_);
-    for (Eigen::Index i = 0; i < T.size(); ++i) T.data()[i] = static_cast<S>(0.02 * rng.normal());
+    for (Eigen::Index i = 0; i < T.size(); ++i) T.data()[i] = static_cast<S>(scale * rng.normal());
   }
 
   // Y.col(i) += table.col(idx[i]): adds, so that several embeddings sum into one token.

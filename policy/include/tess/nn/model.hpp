@@ -46,7 +46,9 @@ class Model {
   Model(const Model&) = delete;
   Model& operator=(const Model&) = delete;
 
-  void init(Rng& rng);
+  // identity_scale: std of the entity-token and instruction embeddings (obs.pos, instr.*), the
+  // features the Q-Former must match to find the instructed entity (TrainOptions::identity_init).
+  void init(Rng& rng, double identity_scale = 0.02);
   const PolicyConfig& config() const { return cfg_; }
   Params<S>& params() { return p_; }
   const Params<S>& params() const { return p_; }

@@ -33,6 +33,10 @@ struct TrainOptions {
   // chunks go, and they are a small share of all windows.
   int start_steps = 0;
   int start_repeat = 1;
+  // Initial std of the entity-token and instruction embeddings (train_policy only). At 0.02 the
+  // projected token content outweighs a token's identity ~30x and the instruction queries take
+  // many thousands of steps to single out their entity; 1.0 starts them comparable.
+  double identity_init = 0.02;
   std::vector<std::string> freeze;  // parameter-name prefixes kept fixed, e.g. "obs.", "qformer."
   int progress_every = 100;
   std::function<void(const TrainProgress&)> progress;  // called every progress_every steps and at the end

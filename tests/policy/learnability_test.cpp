@@ -1,8 +1,9 @@
-// Relative token positions: tokens move with the eef, normalisation sees the relative numbers,
-// a layout shifted together with the hand gives the network identical inputs, and the flag
-// survives checkpoints (version 1 files load with it off).
+// What makes planned demos learnable: relative token positions (tokens move with the eef, a
+// layout shifted with the hand gives identical inputs, the flag survives checkpoints and version
+// 1 files load with it off), repeated start windows, and the identity embeddings' initial scale.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -115,6 +116,30 @@ TEST(StartWindows, RepeatedStartWindowsChangeTrainingAndBadValuesAreNamed) {
   EXPECT_NE(plain.losses, weighted.losses);
   o.start_repeat = 0;
   test::expect_error<std::invalid_argument>([&] { train_policy(data, c, o); }, "start_repeat");
+}
+
+TEST(IdentityInit, ScalesTheEntityAndInstructionEmbeddingsOnly) {
+  const PolicyConfig c = test::small_config(4, 4, {3, 3});
+  const Dataset data = test::smooth_demos(c, 2, 8, 7);
+  TrainOptions o;
+  o.steps = 0;
+  const Policy small = train_policy(data, c, o);
+  o.identity_init = 1.0;
+  const Policy big = train_policy(data, c, o);
+  auto rms = [](const Policy& p, const std::string& name) {
+    const Params<float>& ps = p.model->params();
+    for (const ParamEntry& e : ps.entries())
+      if (e.name == name) return std::sqrt(ps.value.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())).squaredNorm() / e.size());
+    ADD_FAILURE() << "no parameter " << name;
+    return 0.0f;
+  };
+  for (const char* name : {"obs.pos", "instr.level", "instr.slot"}) {
+    EXPECT_LT(rms(small, name), 0.05f) << name;
+    EXPECT_GT(rms(big, name), 0.5f) << name;
+  }
+  EXPECT_FLOAT_EQ(rms(small, "head.pos"), rms(big, "head.pos"));
+  o.identity_init = 0;
+  test::expect_error<std::invalid_argument>([&] { train_policy(data, c, o); }, "identity_init");
 }
 
 }  // namespace
