@@ -28,6 +28,15 @@ struct TrainOptions {
   TimeSampling time = TimeSampling::Uniform;
   uint64_t seed = 0;       // data order, flow noise, flow time and (for training) the initial weights
   int threads = 1;
+  // Windows starting in a demo's first start_steps steps are drawn start_repeat times per epoch:
+  // every demo of a task begins from the same pose, so the instruction alone decides where those
+  // chunks go, and they are a small share of all windows.
+  int start_steps = 0;
+  int start_repeat = 1;
+  // Initial std of the entity-token and instruction embeddings (train_policy only). At 0.02 the
+  // projected token content outweighs a token's identity ~30x and the instruction queries take
+  // many thousands of steps to single out their entity; 1.0 starts them comparable.
+  double identity_init = 0.02;
   std::vector<std::string> freeze;  // parameter-name prefixes kept fixed, e.g. "obs.", "qformer."
   int progress_every = 100;
   std::function<void(const TrainProgress&)> progress;  // called every progress_every steps and at the end
