@@ -18,7 +18,7 @@ if(TARGET tessera)
   set_tests_properties(scripts/quickstart_clean PROPERTIES FIXTURES_SETUP quickstart_out)
   add_test(NAME scripts/quickstart_smoke
            COMMAND tessera run ${PROJECT_SOURCE_DIR}/scripts/quickstart.tess --out ${CMAKE_CURRENT_BINARY_DIR}/quickstart_smoke
-                   --set steps=10 --set trials=1 --set per_tuple=1)
+                   --set steps=10 --set trials=1 --set demos=4)
   set_tests_properties(scripts/quickstart_smoke PROPERTIES PASS_REGULAR_EXPRESSION "report: .*index.html"
                                                      FIXTURES_REQUIRED quickstart_out)
 endif()

@@ -170,11 +170,19 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   o.ema = a.get_number(CallArgs::keyword_only, "ema", 0.0);
   o.threads = static_cast<int>(a.get_int(CallArgs::keyword_only, "threads", 1));
   o.seed = seed_of(in, a);
+  // Planned demos all start from one pose, so only their first steps say which object the
+  // instruction names: those windows are drawn more often, and the entity and instruction
+  // embeddings start at unit scale so their identity is not drowned by the pose features.
+  o.start_steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_steps", 16));
+  o.start_repeat = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_repeat", 4));
+  o.identity_init = a.get_number(CallArgs::keyword_only, "identity_init", 1.0);
   std::string time = a.get_string(CallArgs::keyword_only, "time", "uniform");
   if (time == "beta") o.time = nn::TimeSampling::Beta;
   else if (time != "uniform") throw lang::Error(a.function() + "(): time must be \"uniform\" or \"beta\"");
-  if (o.steps < 1 || o.batch < 1 || o.threads < 1 || o.warmup < 0 || !(o.lr > 0) || o.ema < 0 || o.ema >= 1)
-    throw lang::Error(a.function() + "(): steps, batch and threads must be 1 or more, lr above 0, ema in [0, 1)");
+  if (o.steps < 1 || o.batch < 1 || o.threads < 1 || o.warmup < 0 || !(o.lr > 0) || o.ema < 0 || o.ema >= 1 ||
+      o.start_steps < 0 || o.start_repeat < 1 || !(o.identity_init > 0))
+    throw lang::Error(a.function() + "(): steps, batch, threads and start_repeat must be 1 or more, start_steps 0 or "
+                      "more, lr and identity_init above 0, ema in [0, 1)");
   describe["steps"] = o.steps;
   describe["batch"] = o.batch;
   describe["lr"] = o.lr;
@@ -183,6 +191,8 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   describe["threads"] = o.threads;
   describe["seed"] = o.seed;
   describe["time"] = time;
+  describe["start"] = {o.start_steps, o.start_repeat};
+  describe["identity_init"] = o.identity_init;
   return o;
 }
 
@@ -274,7 +284,8 @@ Value load_policy_value(const std::string& path) {
 void define_policy_builtins(Interpreter& in) {
   in.define("experiments",
             "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
-            "time: \"uniform\", threads: 1, seed: nil, model: nil)",
+            "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, start_repeat: 4, "
+            "identity_init: 1.0)",
             "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss curve.",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(1, 1);
@@ -289,6 +300,8 @@ void define_policy_builtins(Interpreter& in) {
                 for (const auto& slot : td->instructions.vocab) levels.push_back(static_cast<int>(slot.size()));
                 nn::PolicyConfig cfg = obs == "rgb" ? nn::rgb_config(nn::FrozenEncoder(encoder_for(*d.data)), levels)
                                                     : nn::state_config(entities_of(*d.data), levels);
+                // Object positions seen from the hand: the same function in every layout.
+                cfg.relative_positions = a.get_bool(CallArgs::keyword_only, "relative", obs == "state");
                 apply_model(a, cfg);
                 describe["model"] = cfg.describe();
                 return cached_or_train(in, "policy", describe, opts, [&] {
@@ -304,7 +317,7 @@ void define_policy_builtins(Interpreter& in) {
             });
   in.define("experiments",
             "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: \"uniform\", "
-            "threads: 1, freeze: [], seed: nil)",
+            "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 4)",
             "Continues training a policy on new data from its weights, optimizer and normalisation (cached).",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(2, 2);
