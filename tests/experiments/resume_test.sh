@@ -33,7 +33,7 @@ dataset="$(ls "$work"/train/cache/demos-*.hdf5)"
 before="$(stat -c %Y.%i "$dataset")"
 "$tessera" run "$here/kill_train.tess" --out "$work/train" > /dev/null 2>&1 &
 pid=$!
-sleep 1.5
+sleep 2  # the dataset is cached, so this is well inside the 6000 training steps (about 15 s)
 kill -9 "$pid" 2>/dev/null || { echo "FAIL: training finished before it could be killed"; exit 1; }
 wait "$pid" 2>/dev/null || true
 for f in "$work"/train/cache/policy-*.tpol; do
@@ -41,6 +41,6 @@ for f in "$work"/train/cache/policy-*.tpol; do
   "$tessera" -e "print(load(\"$f\").steps)" | grep -qx 20 || { echo "FAIL: a policy file other than the finished 20-step one exists: $f"; exit 1; }
 done
 out="$("$tessera" run "$here/kill_train.tess" --out "$work/train")"
-[ "$out" = "400" ] || { echo "FAIL: the rerun printed '$out', not 400"; exit 1; }
+[ "$out" = "6000" ] || { echo "FAIL: the rerun printed '$out', not 6000"; exit 1; }
 [ "$(stat -c %Y.%i "$dataset")" = "$before" ] || { echo "FAIL: the dataset was made again"; exit 1; }
 echo "PASS"
