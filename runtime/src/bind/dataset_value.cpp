@@ -30,12 +30,6 @@ namespace {
 
 constexpr int kShardDemos = 8;  // demos per worker shard: the unit of resuming an interrupted run
 
-Value string_list(const std::vector<std::string>& names) {
-  std::vector<Value> items;
-  for (const auto& n : names) items.push_back(lang::make_string(n));
-  return lang::make_list(std::move(items));
-}
-
 // One demo to plan: tuple i of the design, its k-th demonstration.
 struct DemoJob {
   std::vector<std::string> tuple;
@@ -251,11 +245,7 @@ std::shared_ptr<const data::Dataset> make_demos(Interpreter& in, const DemosRequ
       [&](int done) { progress.update(std::min(n, already + done * kShardDemos)); });
   progress.finish();
 
-  info.attempts = 0;
-  for (const auto& p : shard_paths) {
-    data::Dataset shard = data::Dataset::open(p);
-    for (int i = 0; i < shard.size(); ++i) info.attempts += shard.read(i, false).attempts;
-  }
+  info.attempts = 0;  // merge sums the shards' own counts
   data::merge(shard_paths, path.string(), info);
   fs::remove_all(parts);
   return std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
@@ -284,20 +274,11 @@ void write_demo_video(const data::DemoRecord& d, const std::string& path) {
 
 // FNV-1a over a demo's actions, states and low-dimensional observations: equal demos, equal text.
 std::string demo_checksum(const data::DemoRecord& d) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const auto& v) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
-    for (size_t i = 0; i < v.size() * sizeof(v[0]); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
-  };
-  mix(d.actions);
-  mix(d.states);
-  mix(d.robot0_eef_pos);
-  mix(d.robot0_eef_quat);
-  mix(d.robot0_gripper_qpos);
-  mix(d.object);
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
+  Fnv1a h;
+  h.add(d.actions.data(), d.actions.size() * sizeof(float));
+  for (const auto* v : {&d.states, &d.robot0_eef_pos, &d.robot0_eef_quat, &d.robot0_gripper_qpos, &d.object})
+    h.add(v->data(), v->size() * sizeof(double));
+  return h.hex();
 }
 
 }  // namespace

@@ -69,11 +69,15 @@ std::vector<design::Tuple> rows_arg(const design::Space& s, const CallArgs& a, s
   return rows;
 }
 
+}  // namespace
+
 lang::Value string_list(const std::vector<std::string>& xs) {
   std::vector<Value> out;
   for (const std::string& x : xs) out.push_back(lang::make_string(x));
   return lang::make_list(std::move(out));
 }
+
+namespace {
 
 std::vector<std::string> factor_names(const design::Space& s, const std::vector<int>& factors) {
   std::vector<std::string> out;

@@ -247,12 +247,6 @@ ResultData run_evaluation(Interpreter& in, EvalRequest& r) {
 
 Value number_value(double x) { return std::isfinite(x) ? Value::number(x) : Value(); }
 
-Value names_value(const std::vector<std::string>& names) {
-  std::vector<Value> items;
-  for (const auto& n : names) items.push_back(lang::make_string(n));
-  return lang::make_list(std::move(items));
-}
-
 std::string percent(double x) {
   if (!std::isfinite(x)) return "-";
   char buf[32];
@@ -360,7 +354,7 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
   auto tuple_list = [&](bool in_train) {
     std::vector<Value> items;
     for (const TupleSummary& t : r.tuples)
-      if (t.in_train == in_train) items.push_back(names_value(t.tuple));
+      if (t.in_train == in_train) items.push_back(string_list(t.tuple));
     return lang::make_list(std::move(items));
   };
   if (name == "total") out = number_value(r.total);
@@ -377,7 +371,7 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
   else if (name == "episodes") out = Value::integer(r.episodes);
   else if (name == "label") out = lang::make_string(r.label);
   else if (name == "task") out = lang::make_string(r.task);
-  else if (name == "videos") out = names_value(r.videos);
+  else if (name == "videos") out = string_list(r.videos);
   else if (name == "id_tuples") out = tuple_list(true);
   else if (name == "ood_tuples") out = tuple_list(false);
   else if (name == "runs") {
@@ -395,7 +389,7 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
     for (const TupleSummary& t : r.tuples) {
       Value rec = lang::make_record();
       auto* x = rec.as<lang::RecordObj>();
-      x->set("tuple", names_value(t.tuple));
+      x->set("tuple", string_list(t.tuple));
       x->set("in_train", Value::boolean(t.in_train));
       x->set("seen", Value::integer(t.seen));
       x->set("success", Value::number(t.success()));

@@ -26,6 +26,9 @@ class DesignValue : public lang::NativeObject {
   design::Design design;
 };
 
+// A list value of strings (level names, notes, paths).
+lang::Value string_list(const std::vector<std::string>& xs);
+
 // The script form of a tuple: a record {factor: level} in factor order.
 lang::Value tuple_value(const design::Space& s, const design::Tuple& t);
 
