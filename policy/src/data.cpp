@@ -57,4 +57,11 @@ std::vector<Window> windows(const Dataset& data) {
   return w;
 }
 
+std::vector<int> stage_starts(const Demo& demo) {
+  std::vector<int> starts{0};
+  for (int t = 1; t < demo.steps(); ++t)
+    if (demo.actions(6, t - 1) > 0 && demo.actions(6, t) <= 0) starts.push_back(t);
+  return starts;
+}
+
 }  // namespace tess::nn

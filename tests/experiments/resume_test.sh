@@ -43,4 +43,7 @@ done
 out="$("$tessera" run "$here/kill_train.tess" --out "$work/train")"
 [ "$out" = "6000" ] || { echo "FAIL: the rerun printed '$out', not 6000"; exit 1; }
 [ "$(stat -c %Y.%i "$dataset")" = "$before" ] || { echo "FAIL: the dataset was made again"; exit 1; }
+# The stage log says so too: the last run found its dataset cached and trained all 6000 steps.
+tail -n 2 "$work/train/stages.csv" | grep -q '^demos,demos-.*,cached,0,,' || { echo "FAIL: stages.csv lacks the cached dataset"; cat "$work/train/stages.csv"; exit 1; }
+tail -n 1 "$work/train/stages.csv" | grep -q '^train,policy-.*,made,6000,steps,' || { echo "FAIL: stages.csv lacks the training run"; cat "$work/train/stages.csv"; exit 1; }
 echo "PASS"

@@ -43,6 +43,23 @@ std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_
   return h;
 }
 
+StageTimer::StageTimer(const lang::Interpreter& in, std::string stage, std::filesystem::path file)
+    : log_(std::filesystem::path(in.options().out_dir) / "stages.csv"),
+      file_(std::move(file)),
+      stage_(std::move(stage)),
+      start_(std::chrono::steady_clock::now()) {}
+
+void StageTimer::write(const char* status, long items, const std::string& unit) const {
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const bool fresh = !std::filesystem::exists(log_);
+  std::FILE* f = std::fopen(log_.string().c_str(), "a");
+  if (!f) return;  // the log is a convenience; a read-only --out must not fail the run
+  if (fresh) std::fputs("stage,file,status,items,unit,seconds\n", f);
+  std::fprintf(f, "%s,%s,%s,%ld,%s,%.2f\n", stage_.c_str(), file_.filename().string().c_str(), status, items, unit.c_str(),
+               seconds);
+  std::fclose(f);
+}
+
 int jobs_of(const lang::Interpreter& in) {
   return in.options().jobs > 0 ? in.options().jobs : experiment::default_jobs();
 }

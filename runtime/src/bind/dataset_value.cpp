@@ -192,7 +192,12 @@ std::string describe(const DemosRequest& r) {
 std::shared_ptr<const data::Dataset> make_demos(Interpreter& in, const DemosRequest& r) {
   const std::string key = cache_key(describe(r));
   const fs::path path = cache_dir(in) / ("demos-" + r.task + "-" + key + ".hdf5");
-  if (fs::exists(path)) return std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
+  const StageTimer timer(in, "demos", path);
+  if (fs::exists(path)) {
+    auto cached = std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
+    timer.cached();
+    return cached;
+  }
   data::remove_stale_temporaries(path.string());  // left by a run killed while merging
 
   data::DatasetInfo info;
@@ -248,7 +253,9 @@ std::shared_ptr<const data::Dataset> make_demos(Interpreter& in, const DemosRequ
   info.attempts = 0;  // merge sums the shards' own counts
   data::merge(shard_paths, path.string(), info);
   fs::remove_all(parts);
-  return std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
+  auto made = std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
+  timer.made(n - already, "demos");
+  return made;
 }
 
 // Demo i's frames as an MP4: agentview and eye-in-hand side by side, scaled up for viewing.

@@ -221,11 +221,14 @@ void finish(ResultData& r) {
 ResultData run_evaluation(Interpreter& in, EvalRequest& r) {
   const std::string key = cache_key(r.describe.dump());
   const fs::path path = cache_dir(in) / ("result-" + key + ".json");
+  const StageTimer timer(in, "evaluate", path);
   if (fs::exists(path)) {
     std::ifstream file(path);
     std::stringstream text;
     text << file.rdbuf();
-    return result_from_json(text.str(), path.string());
+    ResultData cached = result_from_json(text.str(), path.string());
+    timer.cached();
+    return cached;
   }
   r.spec.video_dir = (fs::path(in.options().out_dir) / "videos" / key).string();
   if (r.spec.videos > 0) fs::create_directories(r.spec.video_dir);
@@ -242,6 +245,7 @@ ResultData run_evaluation(Interpreter& in, EvalRequest& r) {
   }
   finish(out);
   design::write_text_file(path.string(), to_json(out) + "\n");
+  timer.made(static_cast<long>(out.runs.size() * r.spec.tuples.size()) * r.spec.trials, "episodes");
   return out;
 }
 

@@ -34,4 +34,9 @@ struct Window {
 };
 std::vector<Window> windows(const Dataset& data);
 
+// The steps where a demo's next choice begins: step 0, and every step whose gripper command
+// (action dim 6, robosuite's sign: > 0 closes) opens after closing, i.e. an object was just let go
+// and the next stage (another object, a button) is about to be chosen.
+std::vector<int> stage_starts(const Demo& demo);
+
 }  // namespace tess::nn

@@ -28,9 +28,10 @@ struct TrainOptions {
   TimeSampling time = TimeSampling::Uniform;
   uint64_t seed = 0;       // data order, flow noise, flow time and (for training) the initial weights
   int threads = 1;
-  // Windows starting in a demo's first start_steps steps are drawn start_repeat times per epoch:
-  // every demo of a task begins from the same pose, so the instruction alone decides where those
-  // chunks go, and they are a small share of all windows.
+  // Windows starting in the first start_steps steps of each stage (see stage_starts) are drawn
+  // start_repeat times per epoch: every demo begins from the same pose, and each later stage from
+  // a similar one, so the instruction alone decides where those chunks go, and they are a small
+  // share of all windows.
   int start_steps = 0;
   int start_repeat = 1;
   // Initial std of the entity-token and instruction embeddings (train_policy only). At 0.02 the
