@@ -58,9 +58,13 @@ std::vector<Window> windows(const Dataset& data) {
 }
 
 std::vector<int> stage_starts(const Demo& demo) {
+  auto closed = [&](int t) { return demo.actions(6, t) > 0; };
   std::vector<int> starts{0};
+  int last_grasp = -1;
   for (int t = 1; t < demo.steps(); ++t)
-    if (demo.actions(6, t - 1) > 0 && demo.actions(6, t) <= 0) starts.push_back(t);
+    if (closed(t) && !closed(t - 1)) last_grasp = t;
+  for (int t = 1; t < last_grasp; ++t)
+    if (closed(t - 1) && !closed(t)) starts.push_back(t);
   return starts;
 }
 

@@ -32,11 +32,12 @@ TEST(Data, WindowsCoverEveryStepAndPadWithTheLastAction) {
   EXPECT_LT(fb.t[0], 1.0f);
 }
 
-TEST(Data, StageStartsAreTheFirstStepAndEveryRelease) {
+TEST(Data, StageStartsAreTheFirstStepAndEveryReleaseBeforeAnotherGrasp) {
   const PolicyConfig c = test::small_config(2, 4, {2});
-  Demo d = test::smooth_demos(c, 1, 12, 1).demos[0];
-  const float grip[12] = {-1, -1, 1, 1, 1, -1, -1, 1, 1, -0.5f, -1, -1};  // close, open at 5, close, open at 9
-  for (int t = 0; t < 12; ++t) d.actions(6, t) = grip[t];
+  Demo d = test::smooth_demos(c, 1, 14, 1).demos[0];
+  // Grasps at 2, 7 and 12; releases at 5 and 9 start stages, the last one at 13 ends the task.
+  const float grip[14] = {-1, -1, 1, 1, 1, -1, -1, 0.5f, 1, -0.5f, -1, -1, 1, -1};
+  for (int t = 0; t < 14; ++t) d.actions(6, t) = grip[t];
   EXPECT_EQ(stage_starts(d), (std::vector<int>{0, 5, 9}));
   d.actions.row(6).setConstant(1.0f);  // never lets go
   EXPECT_EQ(stage_starts(d), (std::vector<int>{0}));

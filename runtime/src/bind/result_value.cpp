@@ -65,7 +65,7 @@ std::pair<double, double> mean_sem(const std::vector<double>& xs) {
   double m = 0;
   for (double x : v) m += x;
   m /= v.size();
-  if (v.size() < 2) return {m, 0.0};
+  if (v.size() < 2) return {m, kNaN};  // one policy: no spread to estimate
   double ss = 0;
   for (double x : v) ss += (x - m) * (x - m);
   return {m, std::sqrt(ss / (v.size() - 1) / v.size())};
@@ -310,15 +310,6 @@ ResultData result_from_json(const std::string& text, const std::string& path) {
     for (const json& s : j.at("runs"))
       r.runs.push_back({number(s.at("total")), number(s.at("id")), number(s.at("ood")), number(s.at("same_receptacle")),
                         number(s.at("same_receptacle_id")), number(s.at("same_receptacle_ood"))});
-    r.total = number(j.at("total"));
-    r.id = number(j.at("id"));
-    r.ood = number(j.at("ood"));
-    r.same_receptacle = number(j.at("same_receptacle"));
-    r.same_receptacle_id = number(j.at("same_receptacle_id"));
-    r.same_receptacle_ood = number(j.at("same_receptacle_ood"));
-    r.total_sem = number(j.at("total_sem"));
-    r.id_sem = number(j.at("id_sem"));
-    r.ood_sem = number(j.at("ood_sem"));
     for (const json& t : j.at("tuples"))
       r.tuples.push_back({t.at("tuple").get<std::vector<std::string>>(), t.at("in_train"), t.at("seen"),
                           t.at("episodes"), t.at("successes")});
@@ -326,8 +317,8 @@ ResultData result_from_json(const std::string& text, const std::string& path) {
     r.failures = j.at("failures").get<std::map<std::string, int>>();
     r.flow = j.at("flow").get<std::map<std::string, int>>();
     r.episodes = j.at("episodes");
-    r.seen_correlation = number(j.at("seen_correlation"));
     r.videos = j.at("videos").get<std::vector<std::string>>();
+    finish(r);  // the summary (means, standard errors, seen-pair correlation) follows from runs and tuples
     return r;
   } catch (const std::exception& e) {
     throw std::runtime_error("result '" + path + "': " + e.what());

@@ -34,9 +34,10 @@ struct Window {
 };
 std::vector<Window> windows(const Dataset& data);
 
-// The steps where a demo's next choice begins: step 0, and every step whose gripper command
-// (action dim 6, robosuite's sign: > 0 closes) opens after closing, i.e. an object was just let go
-// and the next stage (another object, a button) is about to be chosen.
+// The steps where a demo's next choice begins: step 0, and every step where the gripper command
+// (action dim 6, robosuite's sign: > 0 closes) opens after closing and closes again later, i.e. an
+// object was just let go and another stage (an object, a button) follows. The last release ends
+// the task, and the windows after it are mostly padding, so it is not one.
 std::vector<int> stage_starts(const Demo& demo);
 
 }  // namespace tess::nn
