@@ -1,6 +1,7 @@
 // Validation of training data and the list of action windows.
 #include "tess/nn/data.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -66,6 +67,21 @@ std::vector<int> stage_starts(const Demo& demo) {
   for (int t = 1; t < last_grasp; ++t)
     if (closed(t - 1) && !closed(t)) starts.push_back(t);
   return starts;
+}
+
+std::vector<Window> stage_start_windows(const Dataset& data, int start_steps) {
+  std::vector<Window> w;
+  for (size_t d = 0; d < data.demos.size(); ++d) {
+    const int steps = data.demos[d].steps();
+    std::vector<char> taken(static_cast<size_t>(steps), 0);  // stages closer than start_steps share windows
+    for (int s : stage_starts(data.demos[d]))
+      for (int t = s; t < std::min(s + start_steps, steps); ++t)
+        if (!taken[static_cast<size_t>(t)]) {
+          taken[static_cast<size_t>(t)] = 1;
+          w.push_back({static_cast<int>(d), t});
+        }
+  }
+  return w;
 }
 
 }  // namespace tess::nn

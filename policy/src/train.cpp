@@ -51,13 +51,7 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
   set_threads(o.threads);
   Model<float>& model = *policy.model;
   std::vector<Window> all = windows(data);
-  std::vector<Window> decisive;
-  for (size_t d = 0; d < data.demos.size(); ++d) {
-    int next = 0;  // first step not yet taken, so overlapping stage starts add a window once
-    for (int s : stage_starts(data.demos[d]))
-      for (int t = std::max(s, next); t < std::min(s + o.start_steps, data.demos[d].steps()); next = ++t)
-        decisive.push_back({static_cast<int>(d), t});
-  }
+  const std::vector<Window> decisive = stage_start_windows(data, o.start_steps);
   for (int r = 1; r < o.start_repeat; ++r) all.insert(all.end(), decisive.begin(), decisive.end());
   std::vector<size_t> order(all.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;

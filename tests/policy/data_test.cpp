@@ -43,6 +43,18 @@ TEST(Data, StageStartsAreTheFirstStepAndEveryReleaseBeforeAnotherGrasp) {
   EXPECT_EQ(stage_starts(d), (std::vector<int>{0}));
 }
 
+TEST(Data, StageStartWindowsTakeEachStepOnce) {
+  const PolicyConfig c = test::small_config(2, 4, {2});
+  Dataset data = test::smooth_demos(c, 2, 10, 1);
+  const float grip[10] = {-1, 1, -1, -1, 1, 1, 1, 1, 1, -1};  // stages start at 0 and 2 (release before the grasp at 4)
+  for (Demo& d : data.demos)
+    for (int t = 0; t < 10; ++t) d.actions(6, t) = grip[t];
+  std::vector<std::pair<int, int>> got;
+  for (const Window& w : stage_start_windows(data, 3)) got.push_back({w.demo, w.start});
+  const std::vector<std::pair<int, int>> want = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}};
+  EXPECT_EQ(got, want);
+}
+
 TEST(Data, NormalisationStatistics) {
   const PolicyConfig c = test::small_config(2, 4, {2});
   Dataset data = test::smooth_demos(c, 2, 6, 2);

@@ -1,5 +1,6 @@
 // `report(results, path)`: an HTML page of PNG plots (success vs budget, seen pairs vs OOD
 // success, per-tuple grids, failure flows) with the CSV tables behind them and video links.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -82,7 +83,6 @@ void budget_plot(report::Page& page, const std::vector<const ResultData*>& rs, c
   report::Series ood{"OOD", {}, {}, {}, false, report::colors::vermillion};
   report::Series ref_id{"paper ID", {}, {}, {}, true, report::colors::blue};
   report::Series ref_ood{"paper OOD", {}, {}, {}, true, report::colors::vermillion};
-  bool any_ref = false;
   for (size_t i = 0; i < rs.size(); ++i) {
     const ResultData& r = *rs[i];
     plot.x_categories.push_back(name_of(r, i) + " (" + std::to_string(r.budget) + ")");
@@ -93,10 +93,14 @@ void budget_plot(report::Page& page, const std::vector<const ResultData*>& rs, c
       s->y.push_back(y);
       s->err.push_back(std::isfinite(e) ? e : 0.0);
     }
-    any_ref = any_ref || std::isfinite(refs[i].id) || std::isfinite(refs[i].ood);
   }
-  plot.series = {id, ood};
-  if (any_ref) plot.series.insert(plot.series.end(), {ref_id, ref_ood});
+  // A series with no value at all (no OOD tuples, a reference without ID numbers) is left out.
+  auto has_values = [](const report::Series& s) {
+    return std::any_of(s.y.begin(), s.y.end(), [](double y) { return std::isfinite(y); });
+  };
+  for (const report::Series* s : {&id, &ood, &ref_id, &ref_ood})
+    if (has_values(*s)) plot.series.push_back(*s);
+  const bool any_ref = has_values(ref_id) || has_values(ref_ood);
   report::line_plot(plot, (dir / "success_vs_budget.png").string());
   page.heading("Success versus training set");
   page.image("success_vs_budget.png", "ID and OOD success (mean and standard error over policies)" +

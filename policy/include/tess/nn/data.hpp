@@ -40,4 +40,7 @@ std::vector<Window> windows(const Dataset& data);
 // the task, and the windows after it are mostly padding, so it is not one.
 std::vector<int> stage_starts(const Demo& demo);
 
+// The windows starting in the first start_steps steps of every stage, each once, demo by demo.
+std::vector<Window> stage_start_windows(const Dataset& data, int start_steps);
+
 }  // namespace tess::nn
