@@ -212,13 +212,14 @@ Value cached_or_train(Interpreter& in, const std::string& kind, const json& desc
                       const std::function<PolicyValue*()>& train) {
   const std::string key = cache_key(describe.dump());
   const fs::path path = cache_dir(in) / (kind + "-" + key + ".tpol");
-  const StageTimer timer(in, kind == "policy" ? "train" : kind, path);
+  const std::string stage = kind == "policy" ? "train" : kind;  // what the log and progress line call it
+  const StageTimer timer(in, stage, path);
   if (fs::exists(path) && fs::exists(path.string() + ".json")) {
     Value cached = load_policy_value(path.string());
     timer.cached();
     return cached;
   }
-  experiment::Progress progress(kind == "policy" ? "train" : kind, opts.steps, "steps");
+  experiment::Progress progress(stage, opts.steps, "steps");
   show_progress(opts, progress);
   PolicyValue* p = train();
   Value result(p);
