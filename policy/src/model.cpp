@@ -173,23 +173,19 @@ S Model<S>::loss(const FlowBatch<S>& batch) {
 }
 
 template <class S>
-void Model<S>::backward(const FlowBatch<S>& batch) {
+void Model<S>::backward(const FlowBatch<S>& batch, S scale) {
   const int B = B_, Hc = cfg_.chunk, Sl = cfg_.slots(), C = cfg_.width;
   // Gradient buffers are members, reused from step to step.
-  Mat<S>&dpred = g_pred_, &dhn = g_hn_, &dh = g_h_, &dprev = g_prev_, &dcond = g_cond_, &dtemb = g_temb_,
+  Mat<S>&dpred = g_pred_, &dhn = g_hn_, &dh = g_h_, &dcond = g_cond_, &dtemb = g_temb_,
          &dcond_raw = g_cond_raw_, &dq = g_q_, &dprop = g_prop_, &dctx = g_ctx_, &dobs = g_obs_;
-  mse_backward(pred_, target_, dpred);
+  mse_backward(pred_, target_, dpred, scale);
   act_out_.backward(hn_, dpred, &dhn, true);
   dh.setZero(C, dpred.cols());
   out_ln_.backward(dhn, dh);
 
   // Head blocks, last to first; every block adds into the context gradient.
   dcond.setZero(C, cond_.cols());
-  for (size_t l = head_.size(); l-- > 0;) {
-    dprev.setZero(C, dh.cols());
-    head_[l].backward(cond_, B, dh, dprev, dcond);
-    dh.swap(dprev);
-  }
+  for (size_t l = head_.size(); l-- > 0;) head_[l].backward(cond_, B, dh, dcond);
   dtemb.resize(C, B);
   for (int b = 0; b < B; ++b) dtemb.col(b) = dh.middleCols(static_cast<Eigen::Index>(b) * Hc, Hc).rowwise().sum();
   time_.backward(dtemb);
@@ -208,11 +204,7 @@ void Model<S>::backward(const FlowBatch<S>& batch) {
   proprio_in_.backward(batch.cond.proprio, dprop, nullptr);
 
   dctx.setZero(C, ctx_.cols());
-  for (size_t l = qformer_.size(); l-- > 0;) {
-    dprev.setZero(C, dq.cols());
-    qformer_[l].backward(ctx_, B, dq, dprev, dctx);
-    dq.swap(dprev);
-  }
+  for (size_t l = qformer_.size(); l-- > 0;) qformer_[l].backward(ctx_, B, dq, dctx);
   level_emb_.backward(level_idx_, dq);
   slot_emb_.backward(slot_idx_, dq);
 

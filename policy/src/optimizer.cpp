@@ -26,7 +26,8 @@ double grad_norm(const Params<float>& p, const std::vector<char>& trainable) {
   for (size_t i = 0; i < p.entries().size(); ++i) {
     if (!trainable[i]) continue;
     const ParamEntry& e = p.entries()[i];
-    sum += p.grad.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())).cast<double>().squaredNorm();
+    // Each tensor's sum in float (vectorised), the sum over tensors in double.
+    sum += static_cast<double>(p.grad.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())).squaredNorm());
   }
   return std::sqrt(sum);
 }

@@ -1,6 +1,7 @@
 // Data-parallel loss and gradient over model replicas (see sharded.hpp).
 #include "tess/nn/sharded.hpp"
 
+#include <algorithm>
 #include <exception>
 
 namespace tess::nn {
@@ -28,27 +29,39 @@ ShardedGradient::ShardedGradient(Model<float>& main, int threads) : main_(main) 
   shards_.resize(static_cast<size_t>(threads));
 }
 
+float ShardedGradient::accumulate(Model<float>& m, const FlowBatch<float>& batch, int b0, int b1,
+                                  FlowBatch<float>& scratch) const {
+  const int B = batch.cond.B;
+  float loss = 0;
+  for (int m0 = b0; m0 < b1; m0 += kMicroBatch) {
+    const int n = std::min(kMicroBatch, b1 - m0);
+    const float share = static_cast<float>(n) / static_cast<float>(B);
+    const bool whole = n == B;  // the batch itself, no copy
+    if (!whole) slice_batch(batch, main_.config(), m0, n, scratch);
+    const FlowBatch<float>& part = whole ? batch : scratch;
+    const float l = m.loss(part);
+    loss += share * l;
+    if (std::isfinite(l)) m.backward(part, share);
+  }
+  return loss;
+}
+
 float ShardedGradient::compute(const FlowBatch<float>& batch) {
   const int T = static_cast<int>(shards_.size()), B = batch.cond.B;
   if (T == 1 || B < T) {
     main_.params().grad.setZero();
-    const float loss = main_.loss(batch);
-    if (std::isfinite(loss)) main_.backward(batch);
-    return loss;
+    return accumulate(main_, batch, 0, B, shards_[0]);
   }
-  // Shard s holds items [s*B/T, (s+1)*B/T); its mean loss is weighted by its share of the batch.
+  // Shard s holds items [s*B/T, (s+1)*B/T).
   std::vector<float> loss(static_cast<size_t>(T));
   std::vector<std::exception_ptr> error(static_cast<size_t>(T));
   for (auto& r : replicas_) r->params().value = main_.params().value;
 #pragma omp parallel for schedule(static, 1) num_threads(T)
   for (int s = 0; s < T; ++s) {
     try {
-      const int b0 = s * B / T, b1 = (s + 1) * B / T;
       Model<float>& m = s == 0 ? main_ : *replicas_[static_cast<size_t>(s - 1)];
-      slice_batch(batch, main_.config(), b0, b1 - b0, shards_[static_cast<size_t>(s)]);
       m.params().grad.setZero();
-      loss[static_cast<size_t>(s)] = m.loss(shards_[static_cast<size_t>(s)]);
-      if (std::isfinite(loss[static_cast<size_t>(s)])) m.backward(shards_[static_cast<size_t>(s)]);
+      loss[static_cast<size_t>(s)] = accumulate(m, batch, s * B / T, (s + 1) * B / T, shards_[static_cast<size_t>(s)]);
     } catch (...) {
       error[static_cast<size_t>(s)] = std::current_exception();
     }
@@ -56,14 +69,10 @@ float ShardedGradient::compute(const FlowBatch<float>& batch) {
   for (const auto& e : error)
     if (e) std::rethrow_exception(e);
   // Fixed summation order: shard 0, 1, ...
-  float total = 0;
-  for (int s = 0; s < T; ++s) {
-    const float w = static_cast<float>((s + 1) * B / T - s * B / T) / static_cast<float>(B);
-    total += w * loss[static_cast<size_t>(s)];
-    if (s == 0)
-      main_.params().grad *= w;
-    else
-      main_.params().grad += w * replicas_[static_cast<size_t>(s - 1)]->params().grad;
+  float total = loss[0];
+  for (int s = 1; s < T; ++s) {
+    total += loss[static_cast<size_t>(s)];
+    main_.params().grad += replicas_[static_cast<size_t>(s - 1)]->params().grad;
   }
   return total;
 }

@@ -179,6 +179,40 @@ TEST(Layers, AttentionRejectsFullyMaskedItem) {
   EXPECT_THROW(Attention<double>(q, "bad", 6, 6, 4), std::invalid_argument);
 }
 
+// The blocks use the residual forms (forward_add) and overwrite a gradient instead of adding to
+// a zeroed one; both must agree with the plain forms checked above.
+TEST(Layers, ResidualAndOverwriteFormsMatchPlainForms) {
+  Rng rng(11);
+  Params<double> p;
+  Linear<double> lin(p, "lin", 8, 8);
+  Mlp<double> mlp(p, "mlp", 8, 16, 8);
+  Attention<double> att(p, "att", 8, 8, 2);
+  p.allocate();
+  randomize(p, rng);
+  const int B = 2;
+  const MatD X = random_mat(rng, 8, B * 3), dY = random_mat(rng, 8, B * 3), Y0 = random_mat(rng, 8, B * 3);
+  using Fwd = std::function<void(MatD&, bool)>;
+  using Bwd = std::function<void(MatD&, bool)>;
+  const std::vector<std::pair<Fwd, Bwd>> layers = {
+      {[&](MatD& y, bool add) { add ? lin.forward_add(X, y) : lin.forward(X, y); },
+       [&](MatD& dx, bool over) { lin.backward(X, dY, &dx, over); }},
+      {[&](MatD& y, bool add) { add ? mlp.forward_add(X, y) : mlp.forward(X, y); },
+       [&](MatD& dx, bool over) { mlp.backward(X, dY, dx, over); }},
+      {[&](MatD& y, bool add) { add ? att.forward_add(X, X, B, nullptr, y) : att.forward(X, X, B, nullptr, y); },
+       [&](MatD& dx, bool over) { att.backward(X, X, B, dY, dx, dx, over); }},
+  };
+  for (size_t i = 0; i < layers.size(); ++i) {
+    MatD plain, added = Y0;
+    layers[i].first(plain, false);
+    layers[i].first(added, true);
+    EXPECT_LT((added - Y0 - plain).norm(), 1e-12 * plain.norm()) << "layer " << i;
+    MatD accumulated = MatD::Zero(X.rows(), X.cols()), overwritten = random_mat(rng, X.rows(), X.cols());
+    layers[i].second(accumulated, false);
+    layers[i].second(overwritten, true);
+    EXPECT_LT((overwritten - accumulated).norm(), 1e-12 * accumulated.norm()) << "layer " << i;
+  }
+}
+
 TEST(Layers, EmbeddingGradient) {
   Rng rng(9);
   Params<double> p;
@@ -230,7 +264,10 @@ TEST(Layers, BlockGradient) {
   const std::vector<unsigned char> mask = {1, 1, 0, 1, 0, 1, 1, 1};
   MatD dctx = MatD::Zero(8, B * Tk);
   check_layer(p, X, R, [&](const MatD& x, MatD& y) { block.forward(x, ctx, B, mask.data(), y); },
-              [&](const MatD&, const MatD& dy, MatD& dx) { block.backward(ctx, B, dy, dx, dctx); });
+              [&](const MatD&, const MatD& dy, MatD& dx) {
+                dx = dy;  // the block's backward is in place
+                block.backward(ctx, B, dx, dctx);
+              });
   auto loss = [&] {
     MatD y;
     block.forward(X, ctx, B, mask.data(), y);

@@ -179,6 +179,23 @@ TEST(Train, ShardedGradientMatchesOneThread) {
   EXPECT_GT(one.params().grad.norm(), 0.0f);
 }
 
+TEST(Train, MicroBatchesMatchOnePass) {
+  const PolicyConfig c = small_config(3, 4, {2, 3});
+  Model<float> whole(c), split(c);
+  Rng rng(32);
+  whole.init(rng);
+  split.params().value = whole.params().value;
+  // Two full micro-batches and a short one.
+  const FlowBatch<float> fb = test::to_float(test::random_batch(c, 2 * ShardedGradient::kMicroBatch + 5, rng));
+  whole.params().grad.setZero();
+  const float l1 = whole.loss(fb);
+  whole.backward(fb);
+  const float l2 = ShardedGradient(split, 1).compute(fb);
+  EXPECT_NEAR(l1, l2, 1e-5 * l1);
+  EXPECT_LT((whole.params().grad - split.params().grad).norm(), 1e-5 * whole.params().grad.norm());
+  EXPECT_GT(whole.params().grad.norm(), 0.0f);
+}
+
 TEST(Train, TwoThreadsAreReproducible) {
   const PolicyConfig c = small_config(2, 4, {2});
   const Dataset data = smooth_demos(c, 3, 10, 8);

@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
   std::printf("# tessera policy: %s, %zu parameters, %.1f MFLOP per training sample\n", c.describe().c_str(),
               Model<float>(c).params().size(), bench::train_flops(c) / 1e6);
   for (int batch : {64, 256}) {
-    const Timing rate = train_rate(data, c, batch, batch == 64 ? 16 : 4, threads);
+    const Timing rate = train_rate(data, c, batch, batch == 64 ? 32 : 8, threads);
     std::printf("train %d %d %.1f %.1f %.1f\n", batch, threads, rate.wall, rate.wall * bench::train_flops(c) / 1e9, rate.cpu);
     std::fflush(stdout);
   }

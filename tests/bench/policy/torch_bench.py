@@ -80,7 +80,7 @@ def main():
     print("# pytorch %s, %d threads, BLAS config: %s" % (torch.__version__, threads,
           " ".join(l.strip() for l in torch.__config__.show().splitlines() if "BLAS" in l)[:120]))
     for B in (64, 256):
-        wall, cpu = train_rate(CFG, B, 16 if B == 64 else 4)
+        wall, cpu = train_rate(CFG, B, 32 if B == 64 else 8)
         print("train %d %d %.1f - %.1f" % (B, threads, wall, cpu), flush=True)
     for B in (1, 64):
         wall, cpu = chunk_ms(CFG, B, 30 if B == 1 else 3)

@@ -26,32 +26,27 @@ class Block {
     mlp_.init(rng);
   }
 
-  // x1 = x + SA(LN1 x); x2 = x1 + CA(LN2 x1, ctx); y = x2 + MLP(LN3 x2)
+  // x1 = x + SA(LN1 x); x2 = x1 + CA(LN2 x1, ctx); y = x2 + MLP(LN3 x2). Each sublayer adds
+  // its output into Y, which holds x1, then x2, then y.
   void forward(const Mat<S>& X, const Mat<S>& ctx, int B, const unsigned char* key_mask, Mat<S>& Y) {
     ln1_.forward(X, a1_);
-    sa_.forward(a1_, a1_, B, nullptr, t_);
-    Y = X + t_;
+    Y = X;
+    sa_.forward_add(a1_, a1_, B, nullptr, Y);
     ln2_.forward(Y, a2_);
-    ca_.forward(a2_, ctx, B, key_mask, t_);
-    Y += t_;
+    ca_.forward_add(a2_, ctx, B, key_mask, Y);
     ln3_.forward(Y, a3_);
-    mlp_.forward(a3_, t_);
-    Y += t_;
+    mlp_.forward_add(a3_, Y);
   }
 
-  // dX += dL/dX, dctx += dL/dctx
-  void backward(const Mat<S>& ctx, int B, const Mat<S>& dY, Mat<S>& dX, Mat<S>& dctx) {
-    d_ = dY;  // dL/dx2
-    t_.setZero(a3_.rows(), a3_.cols());
-    mlp_.backward(a3_, dY, t_);
-    ln3_.backward(t_, d_);
-    t_.setZero(a2_.rows(), a2_.cols());  // d_ is now dL/dx1
-    ca_.backward(a2_, ctx, B, d_, t_, dctx);
-    ln2_.backward(t_, d_);
-    t_.setZero(a1_.rows(), a1_.cols());
-    sa_.backward(a1_, a1_, B, d_, t_, t_);
-    ln1_.backward(t_, d_);
-    dX += d_;
+  // In place: d holds dL/dY on entry and dL/dX on return; dctx += dL/dctx. Each residual passes
+  // d through unchanged and the sublayer's input gradient is added to it.
+  void backward(const Mat<S>& ctx, int B, Mat<S>& d, Mat<S>& dctx) {
+    mlp_.backward(a3_, d, t_, true);
+    ln3_.backward(t_, d);  // d = dL/dx2
+    ca_.backward(a2_, ctx, B, d, t_, dctx, true);
+    ln2_.backward(t_, d);  // d = dL/dx1
+    sa_.backward(a1_, a1_, B, d, t_, t_, true);
+    ln1_.backward(t_, d);  // d = dL/dx
   }
 
  private:
@@ -61,7 +56,7 @@ class Block {
   Attention<S> ca_;
   LayerNorm<S> ln3_;
   Mlp<S> mlp_;
-  Mat<S> a1_, a2_, a3_, t_, d_;
+  Mat<S> a1_, a2_, a3_, t_;
 };
 
 }  // namespace tess::nn

@@ -22,11 +22,19 @@ class Linear {
     if (bias_) p_->w(b_).setZero();
   }
 
-  // Y = W X + b
+  // Y = W X + b. The bias is written first and the product added to it: Eigen clears the
+  // destination of `Y = W * X` before accumulating into it, so this saves two passes over Y.
   void forward(const Mat<S>& X, Mat<S>& Y) const {
     Y.resize(out_, X.cols());
-    Y.noalias() = p_->w(w_) * X;
+    if (bias_) Y.colwise() = p_->w(b_).col(0);
+    else Y.setZero();
+    Y.noalias() += p_->w(w_) * X;
+  }
+
+  // Y += W X + b: the residual form, with no temporary for the layer's output.
+  void forward_add(const Mat<S>& X, Mat<S>& Y) const {
     if (bias_) Y.colwise() += p_->w(b_).col(0);
+    Y.noalias() += p_->w(w_) * X;
   }
 
   // dW += dY X^T, db += sum_n dY, dX += W^T dY (dX may be null when the input is data).

@@ -24,12 +24,18 @@ class Mlp {
     fc2_.forward(A_, Y);
   }
 
-  // dX += dL/dX; X must be the input given to the last forward.
-  void backward(const Mat<S>& X, const Mat<S>& dY, Mat<S>& dX) {
+  // Y += the same: the residual form used by the transformer blocks.
+  void forward_add(const Mat<S>& X, Mat<S>& Y) {
+    fc1_.forward(X, H_);
+    gelu_forward(H_, A_);
+    fc2_.forward_add(A_, Y);
+  }
+
+  // dX += dL/dX (with overwrite, dX = dL/dX); X must be the input given to the last forward.
+  void backward(const Mat<S>& X, const Mat<S>& dY, Mat<S>& dX, bool overwrite = false) {
     fc2_.backward(A_, dY, &dA_, true);
-    dH_.setZero(H_.rows(), H_.cols());
     gelu_backward(H_, dA_, dH_);
-    fc1_.backward(X, dH_, &dX);
+    fc1_.backward(X, dH_, &dX, overwrite);
   }
 
  private:

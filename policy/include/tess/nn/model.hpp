@@ -60,8 +60,8 @@ class Model {
 
   // Mean squared error of the predicted velocity against actions - noise.
   S loss(const FlowBatch<S>& batch);
-  // Accumulates dloss/dparams into params().grad for the last loss() call.
-  void backward(const FlowBatch<S>& batch);
+  // Accumulates scale * dloss/dparams into params().grad for the last loss() call.
+  void backward(const FlowBatch<S>& batch, S scale = S(1));
 
   // Check every intermediate for NaN/Inf (costly; used to locate a bad value after the fact).
   void set_check_finite(bool on) { check_ = on; }
@@ -99,7 +99,7 @@ class Model {
   std::vector<Mat<S>> h_;                // head_layers + 1 of (C, B*Hc)
   Mat<S> hn_, pred_, target_;            // (C, B*Hc), (A, B*Hc), (A, B*Hc)
   // Gradients of the activations above, named after them.
-  Mat<S> g_pred_, g_hn_, g_h_, g_prev_, g_cond_, g_temb_, g_cond_raw_, g_q_, g_prop_, g_ctx_, g_obs_;
+  Mat<S> g_pred_, g_hn_, g_h_, g_cond_, g_temb_, g_cond_raw_, g_q_, g_prop_, g_ctx_, g_obs_;
 };
 
 }  // namespace tess::nn
