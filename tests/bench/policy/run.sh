@@ -16,12 +16,15 @@ out="$(mktemp)"
 trap 'rm -f "$out"' EXIT
 for round in $(seq "$rounds"); do
   for threads in 1 2; do
-    OMP_NUM_THREADS=$threads "$bench" $threads | sed 's/^/tessera /' >>"$out"
+    # Both programs on the same cores: the two cores of this machine differ by up to 10%.
+    cores="$(seq -s, 0 $((threads - 1)))"
+    pin="taskset -c $cores"
+    OMP_NUM_THREADS=$threads $pin "$bench" $threads | sed 's/^/tessera /' >>"$out"
     # PyTorch's best configuration here (DEPENDENCIES.md): the OpenMP OpenBLAS, with the variables
     # that force AVX2 kernels unset for this command only.
     if /usr/bin/python3 -c "import torch" 2>/dev/null; then
       env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OMP_NUM_THREADS=$threads \
-        /usr/bin/python3 "$here/torch_bench.py" $threads | sed 's/^/pytorch /' >>"$out"
+        $pin /usr/bin/python3 "$here/torch_bench.py" $threads | sed 's/^/pytorch /' >>"$out"
     else
       echo "pytorch # not available: /usr/bin/python3 cannot import torch" >>"$out"
     fi
