@@ -166,6 +166,13 @@ TEST(Train, NonFiniteWeightsAreReportedWithLayerAndStep) {
   expect_error<NonFiniteError>([&] { finetune(p, data, o); }, "training step 0: non-finite value nan in qformer.0 output");
 }
 
+// Two models with the same weights; b's loss and gradient must match a's.
+void expect_same_gradient(const Model<float>& a, float la, const Model<float>& b, float lb) {
+  EXPECT_NEAR(la, lb, 1e-5 * la);
+  EXPECT_LT((a.params().grad - b.params().grad).norm(), 1e-5 * a.params().grad.norm());
+  EXPECT_GT(a.params().grad.norm(), 0.0f);
+}
+
 TEST(Train, ShardedGradientMatchesOneThread) {
   const PolicyConfig c = small_config(3, 4, {2, 3});
   Model<float> one(c), two(c);
@@ -174,26 +181,22 @@ TEST(Train, ShardedGradientMatchesOneThread) {
   two.params().value = one.params().value;
   const FlowBatch<float> fb = test::to_float(test::random_batch(c, 7, rng));  // unequal shards of 3 and 4
   const float l1 = ShardedGradient(one, 1).compute(fb), l2 = ShardedGradient(two, 2).compute(fb);
-  EXPECT_NEAR(l1, l2, 1e-5 * l1);
-  EXPECT_LT((one.params().grad - two.params().grad).norm(), 1e-5 * one.params().grad.norm());
-  EXPECT_GT(one.params().grad.norm(), 0.0f);
+  expect_same_gradient(one, l1, two, l2);
 }
 
 TEST(Train, MicroBatchesMatchOnePass) {
   const PolicyConfig c = small_config(3, 4, {2, 3});
-  Model<float> whole(c), split(c);
+  Model<float> whole(c), one(c), two(c);
   Rng rng(32);
   whole.init(rng);
-  split.params().value = whole.params().value;
-  // Two full micro-batches and a short one.
+  one.params().value = two.params().value = whole.params().value;
+  // One thread: two full micro-batches and a short one; two threads: a full and a short one each.
   const FlowBatch<float> fb = test::to_float(test::random_batch(c, 2 * ShardedGradient::kMicroBatch + 5, rng));
   whole.params().grad.setZero();
-  const float l1 = whole.loss(fb);
+  const float l = whole.loss(fb);
   whole.backward(fb);
-  const float l2 = ShardedGradient(split, 1).compute(fb);
-  EXPECT_NEAR(l1, l2, 1e-5 * l1);
-  EXPECT_LT((whole.params().grad - split.params().grad).norm(), 1e-5 * whole.params().grad.norm());
-  EXPECT_GT(whole.params().grad.norm(), 0.0f);
+  expect_same_gradient(whole, l, one, ShardedGradient(one, 1).compute(fb));
+  expect_same_gradient(whole, l, two, ShardedGradient(two, 2).compute(fb));
 }
 
 TEST(Train, TwoThreadsAreReproducible) {
