@@ -19,15 +19,13 @@ class Mlp {
   }
 
   void forward(const Mat<S>& X, Mat<S>& Y) {
-    fc1_.forward(X, H_);
-    gelu_forward(H_, A_);
+    hidden(X);
     fc2_.forward(A_, Y);
   }
 
   // Y += the same: the residual form used by the transformer blocks.
   void forward_add(const Mat<S>& X, Mat<S>& Y) {
-    fc1_.forward(X, H_);
-    gelu_forward(H_, A_);
+    hidden(X);
     fc2_.forward_add(A_, Y);
   }
 
@@ -39,6 +37,12 @@ class Mlp {
   }
 
  private:
+  // H = fc1 X, A = GELU(H): the hidden layer, kept for backward.
+  void hidden(const Mat<S>& X) {
+    fc1_.forward(X, H_);
+    gelu_forward(H_, A_);
+  }
+
   Linear<S> fc1_, fc2_;
   Mat<S> H_, A_, dA_, dH_;
 };
