@@ -12,6 +12,12 @@ if(TARGET tessera)
                    ${PROJECT_SOURCE_DIR})
 endif()
 
+# Every experiment script parses and names only what exists (the heavy ones are not run here).
+if(TARGET tessera)
+  file(GLOB experiment_scripts CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*.tess)
+  add_test(NAME scripts/check COMMAND tessera check ${experiment_scripts})
+endif()
+
 # The README's main job at toy scale (a few demos, steps and trials): the whole script runs.
 if(TARGET tessera)
   add_test(NAME scripts/quickstart_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/quickstart_smoke)
