@@ -58,6 +58,16 @@ TEST(Model, FloatAndDoubleAgree) {
   const FlowBatch<double> fd = random_batch(c, 2, rng);
   const FlowBatch<float> ff = test::to_float(fd);
   EXPECT_NEAR(md.loss(fd), mf.loss(ff), 1e-5);
+  // The float model runs its GEMMs in oneDNN, the double one in Eigen: every gradient agrees.
+  md.params().grad.setZero();
+  mf.params().grad.setZero();
+  md.backward(fd);
+  mf.backward(ff);
+  for (const ParamEntry& e : md.params().entries()) {
+    const auto seg = [&](const auto& v) { return v.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())); };
+    const Vec<double> gd = seg(md.params().grad), gf = seg(mf.params().grad).template cast<double>();
+    EXPECT_LT((gf - gd).norm(), 1e-4 * std::max(gd.norm(), 1e-3)) << e.name;
+  }
 }
 
 TEST(Model, RejectsBadInputsWithTheirName) {

@@ -10,7 +10,10 @@ build="${1:?usage: run.sh <build dir> [rounds]}"
 rounds="${2:-3}"
 here="$(cd "$(dirname "$0")" && pwd)"
 bench="$build/tests/bench/policy/policy_bench"
-[ -x "$bench" ] || { echo "run.sh: $bench not built (cmake --build $build --target policy_bench)" >&2; exit 1; }
+gemm="$build/tests/bench/policy/policy_gemm_bench"
+for program in "$bench" "$gemm"; do
+  [ -x "$program" ] || { echo "run.sh: $program not built (cmake --build $build --target $(basename "$program"))" >&2; exit 1; }
+done
 load="$(cut -d' ' -f1-3 /proc/loadavg)"
 out="$(mktemp)"
 trap 'rm -f "$out"' EXIT
@@ -20,6 +23,7 @@ for round in $(seq "$rounds"); do
     cores="$(seq -s, 0 $((threads - 1)))"
     pin="taskset -c $cores"
     OMP_NUM_THREADS=$threads $pin "$bench" $threads | sed 's/^/tessera /' >>"$out"
+    OMP_NUM_THREADS=$threads $pin "$gemm" $threads | sed 's/^/gemm /' >>"$out"
     # PyTorch's best configuration here (DEPENDENCIES.md): the OpenMP OpenBLAS, with the variables
     # that force AVX2 kernels unset for this command only.
     if /usr/bin/python3 -c "import torch" 2>/dev/null; then
@@ -34,9 +38,17 @@ grep '#' "$out" | sed 's/^[a-z]* # /# /' | sort -u
 blas="$(update-alternatives --query libblas.so.3-x86_64-linux-gnu 2>/dev/null | awk '/^Value:/ {print $2}')"
 echo "# pytorch BLAS: ${blas:-unknown}, OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset"
 echo "# load average before the run: $load; $rounds rounds"
-# GEMM peaks measured here (DEPENDENCIES.md): Eigen float GEMM 143 GFLOP/s on 1 thread, 189 on 2.
 awk -v rounds="$rounds" '
   $2 == "#" { next }
+  # GEMM figures: the best of every round.
+  $1 == "gemm" && $2 == "peak" { if ($4 + 0 > peaks[$3] + 0) peaks[$3] = $4; next }
+  $1 == "gemm" && $2 == "shape" {
+    g = $3 " " $4 " " $5 " " $6
+    if (!(g in eigen)) shapes[++nshapes] = g
+    if ($7 + 0 > eigen[g] + 0) eigen[g] = $7
+    if ($8 + 0 > onednn[g] + 0) onednn[g] = $8
+    next
+  }
   {
     key = $2 " " $3 " " $4; keys[key] = 1; n = ++count[$1, key]
     wall[$1, key, n] = $5; gflops[$1, key, n] = $6; cpu[$1, key, n] = $7
@@ -69,12 +81,21 @@ awk -v rounds="$rounds" '
       bt = best(wall, "tessera", k, f[1]); bp = best(wall, "pytorch", k, f[1])
       t = wall["tessera", k, bt]; p = bp ? wall["pytorch", k, bp] : ""; gf = gflops["tessera", k, bt]
       tc = cpu["tessera", k, best(cpu, "tessera", k, f[1])]; pc = bp ? cpu["pytorch", k, best(cpu, "pytorch", k, f[1])] : ""
-      peak = f[3] == 1 ? 143 : 189
+      peak = peaks[f[3]]
       printf "%-6s %-5s %-7s | %10s %10s %7s %7s | %8.1f %7.0f%% | %10s %10s %7s\n", f[1], f[2], f[3], t, p, ratio(f[1], t, p),
              ratio(f[1], median(wall, "tessera", k), median(wall, "pytorch", k)), gf, 100 * gf / peak, tc, pc, ratio(f[1], tc, pc)
     }
     print "train in samples/s, chunk (16 actions, 10 Euler steps) in ms; ratio > 1 means tessera is faster."
     print "Each figure is the best of " rounds " rounds; median is the ratio of the two programs median rounds."
-    print "GFLOP/s and of peak are tessera wall-clock figures against Eigen float GEMM peak (143 GFLOP/s 1 thread, 189 on 2)."
+    printf "GFLOP/s and of peak are tessera wall-clock figures against the GEMM peak: oneDNN float GEMM of\n"
+    printf "1024^3, one per thread, %.1f GFLOP/s on 1 thread and %.1f on 2 (best round).\n", peaks[1], peaks[2]
     print "cpu columns use process CPU time instead of wall-clock time, which other processes on the cores do not inflate."
+    print ""
+    print "The linear layers float GEMM on one thread, GFLOP/s (best round): Eigen product and oneDNN (tess::nn::gemm)."
+    printf "%-14s %5s %5s %5s | %8s %8s %7s\n", "product", "m", "n", "k", "Eigen", "oneDNN", "ratio"
+    for (i = 1; i <= nshapes; ++i) {
+      split(shapes[i], f, " ")
+      printf "%-14s %5s %5s %5s | %8.1f %8.1f %6.2fx\n", f[1], f[2], f[3], f[4], eigen[shapes[i]], onednn[shapes[i]],
+             onednn[shapes[i]] / eigen[shapes[i]]
+    }
   }' "$out"

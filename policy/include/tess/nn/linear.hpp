@@ -1,6 +1,7 @@
 // Fully connected layer, forward and backward side by side.
 // Shapes: X (in, N) one column per token, W (out, in), b (out), Y (out, N).
 #pragma once
+#include "tess/nn/gemm.hpp"
 #include "tess/nn/params.hpp"
 #include "tess/nn/rng.hpp"
 
@@ -22,28 +23,28 @@ class Linear {
     if (bias_) p_->w(b_).setZero();
   }
 
-  // Y = W X + b. The bias is written first and the product added to it: Eigen clears the
-  // destination of `Y = W * X` before accumulating into it, so this saves two passes over Y.
+  // Y = W X + b. The bias is written first and the product added to it, one pass over Y fewer
+  // than adding the bias afterwards.
   void forward(const Mat<S>& X, Mat<S>& Y) const {
     Y.resize(out_, X.cols());
     if (bias_) Y.colwise() = p_->w(b_).col(0);
-    else Y.setZero();
-    Y.noalias() += p_->w(w_) * X;
+    gemm(p_->w(w_), Op::N, X, Op::N, Y, bias_);
   }
 
   // Y += W X + b: the residual form, with no temporary for the layer's output.
   void forward_add(const Mat<S>& X, Mat<S>& Y) const {
     if (bias_) Y.colwise() += p_->w(b_).col(0);
-    Y.noalias() += p_->w(w_) * X;
+    gemm(p_->w(w_), Op::N, X, Op::N, Y, true);
   }
 
   // dW += dY X^T, db += sum_n dY, dX += W^T dY (dX may be null when the input is data).
   // With overwrite, dX = W^T dY instead: saves zeroing a buffer that only this layer feeds.
   void backward(const Mat<S>& X, const Mat<S>& dY, Mat<S>* dX, bool overwrite = false) const {
-    p_->g(w_).noalias() += dY * X.transpose();
+    gemm(dY, Op::N, X, Op::T, p_->g(w_), true);
     if (bias_) p_->g(b_).col(0) += dY.rowwise().sum();
-    if (dX && overwrite) dX->noalias() = p_->w(w_).transpose() * dY;
-    else if (dX) dX->noalias() += p_->w(w_).transpose() * dY;
+    if (!dX) return;
+    if (overwrite) dX->resize(in_, dY.cols());
+    gemm(p_->w(w_), Op::T, dY, Op::N, *dX, !overwrite);
   }
 
   int in() const { return in_; }
