@@ -23,7 +23,7 @@ void gemm(const Eigen::Ref<const Mat<float>>& A, Op a, const Eigen::Ref<const Ma
   }
 #ifdef _OPENMP
   // oneDNN threads a GEMM over omp_get_max_threads() when it is called outside a parallel
-  // region. tessera threads over the batch instead (train.cpp), so the GEMM gets one thread.
+  // region; this GEMM gets one (gemm.hpp).
   const int threads = omp_get_max_threads();
   if (threads != 1) omp_set_num_threads(1);
 #endif

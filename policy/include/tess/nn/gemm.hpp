@@ -1,8 +1,9 @@
 // The linear layers' products: C = op(A) op(B), or C += op(A) op(B) with accumulate.
 // Float, which training and sampling run in, goes to oneDNN's sgemm: on the network's shapes
-// (128 to 512 features, 16 to 4096 tokens) it ran 1.5x to 1.7x faster than Eigen's GEMM on one
-// core, because its JIT kernels pack less (docs/results/policy_bench.md). Double, which only the
-// gradient checks use, stays in Eigen. Both run on the calling thread.
+// (128 to 512 features, 16 to 4096 tokens) it ran 1.3x to 1.8x faster than Eigen's GEMM on one
+// core (docs/results/policy_bench.md). Double, which only the gradient checks use, stays in
+// Eigen. The float GEMM runs on the calling thread: tessera threads over the batch instead
+// (train.cpp).
 #pragma once
 #include "tess/nn/params.hpp"
 
