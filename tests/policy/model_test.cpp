@@ -64,7 +64,9 @@ TEST(Model, FloatAndDoubleAgree) {
   md.backward(fd);
   mf.backward(ff);
   for (const ParamEntry& e : md.params().entries()) {
-    const auto seg = [&](const auto& v) { return v.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())); };
+    const auto seg = [&](const auto& v) {
+      return v.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()));
+    };
     const Vec<double> gd = seg(md.params().grad), gf = seg(mf.params().grad).template cast<double>();
     EXPECT_LT((gf - gd).norm(), 1e-4 * std::max(gd.norm(), 1e-3)) << e.name;
   }

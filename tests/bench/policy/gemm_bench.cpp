@@ -44,11 +44,7 @@ void shape(const Shape& s) {
   const Matf B = s.b == Op::N ? Matf::Random(s.k, s.n) : Matf::Random(s.n, s.k);
   Matf C = Matf::Zero(s.m, s.n);
   const double flops = 2.0 * s.m * s.n * s.k;
-  const double eigen = rate(flops, [&] {
-    if (s.a == Op::T) C.noalias() += A.transpose() * B;
-    else if (s.b == Op::T) C.noalias() += A * B.transpose();
-    else C.noalias() += A * B;
-  });
+  const double eigen = rate(flops, [&] { tess::nn::eigen_gemm<float>(A, s.a, B, s.b, C, true); });
   const double onednn = rate(flops, [&] { tess::nn::gemm(A, s.a, B, s.b, C, true); });
   std::printf("shape %s %d %d %d %.1f %.1f\n", s.name, s.m, s.n, s.k, eigen, onednn);
 }

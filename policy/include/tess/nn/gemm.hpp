@@ -14,8 +14,10 @@ enum class Op { N, T };  // use the operand as it is, or its transpose
 void gemm(const Eigen::Ref<const Mat<float>>& A, Op a, const Eigen::Ref<const Mat<float>>& B, Op b,
           Eigen::Ref<Mat<float>> C, bool accumulate);
 
-inline void gemm(const Eigen::Ref<const Mat<double>>& A, Op a, const Eigen::Ref<const Mat<double>>& B, Op b,
-                 Eigen::Ref<Mat<double>> C, bool accumulate) {
+// The same product in Eigen: the double GEMM, and the baseline of tests/bench/policy/gemm_bench.
+template <class S>
+void eigen_gemm(const Eigen::Ref<const Mat<S>>& A, Op a, const Eigen::Ref<const Mat<S>>& B, Op b,
+                Eigen::Ref<Mat<S>> C, bool accumulate) {
   auto product = [&](const auto& x, const auto& y) {
     if (accumulate) C.noalias() += x * y;
     else C.noalias() = x * y;
@@ -24,6 +26,11 @@ inline void gemm(const Eigen::Ref<const Mat<double>>& A, Op a, const Eigen::Ref<
   else if (a == Op::T) product(A.transpose(), B);
   else if (b == Op::T) product(A, B.transpose());
   else product(A, B);
+}
+
+inline void gemm(const Eigen::Ref<const Mat<double>>& A, Op a, const Eigen::Ref<const Mat<double>>& B, Op b,
+                 Eigen::Ref<Mat<double>> C, bool accumulate) {
+  eigen_gemm<double>(A, a, B, b, C, accumulate);
 }
 
 }  // namespace tess::nn
