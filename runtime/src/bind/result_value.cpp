@@ -89,6 +89,7 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y) {
 struct EvalRequest {
   experiment::EvalSpec spec;
   std::vector<const PolicyValue*> policies;  // empty: the oracle
+  experiment::AgentOptions agent;            // how a policy's chunks become actions
   ResultData base;                           // task, label, factors, tuples (with seen), budget, trials
   json describe;
 };
@@ -136,6 +137,19 @@ EvalRequest eval_request(Interpreter& in, const CallArgs& a) {
   s.jobs = jobs_of(in);
   if (s.trials < 1 || s.horizon < 1 || s.videos < 0 || s.videos > s.trials)
     throw lang::Error("evaluate(): trials and horizon must be 1 or more, video 0 to trials");
+  experiment::AgentOptions& agent = r.agent;
+  agent.execute = static_cast<int>(a.get_int(CallArgs::keyword_only, "execute", agent.execute));
+  agent.sample.steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "sample_steps", agent.sample.steps));
+  if (const Value* e = a.keyword("ensemble"); e && !e->is_nil()) {
+    agent.ensemble = a.get_number(CallArgs::keyword_only, "ensemble", 0);
+    if (!(agent.ensemble >= 0) || !std::isfinite(agent.ensemble))
+      throw lang::Error("evaluate(): ensemble must be a finite number, 0 or more");
+  }
+  for (const PolicyValue* p : r.policies)
+    if (agent.execute < 1 || agent.execute > p->policy->config.chunk)
+      throw lang::Error("evaluate(): execute must be 1 to the policy's chunk (" + std::to_string(p->policy->config.chunk) +
+                        "), got " + std::to_string(agent.execute));
+  if (agent.sample.steps < 1) throw lang::Error("evaluate(): sample_steps must be 1 or more");
 
   design::CoverageReport cov = design::coverage(train, test, 2);
   ResultData& b = r.base;
@@ -167,6 +181,12 @@ EvalRequest eval_request(Interpreter& in, const CallArgs& a) {
   }
   r.describe = {{"policies", policy_keys}, {"task", t.name}, {"tuples", tuples}, {"trials", s.trials},
                 {"seed", s.seed}, {"horizon", s.horizon}, {"videos", s.videos}, {"label", b.label}};
+  // Execution settings enter the key only when they differ from the defaults, so results
+  // cached before these settings existed keep their keys.
+  const experiment::AgentOptions defaults;
+  if (agent.execute != defaults.execute) r.describe["execute"] = agent.execute;
+  if (agent.sample.steps != defaults.sample.steps) r.describe["sample_steps"] = agent.sample.steps;
+  if (agent.ensemble != defaults.ensemble) r.describe["ensemble"] = agent.ensemble;
   return r;
 }
 
@@ -240,7 +260,7 @@ ResultData run_evaluation(Interpreter& in, EvalRequest& r) {
     out.runs.push_back(add_run(out, experiment::evaluate(make, r.spec)));
   }
   for (const PolicyValue* p : r.policies) {
-    auto make = [p] { return experiment::policy_agent(*p->policy); };
+    auto make = [p, &r] { return experiment::policy_agent(*p->policy, r.agent); };
     out.runs.push_back(add_run(out, experiment::evaluate(make, r.spec)));
   }
   finish(out);
@@ -412,9 +432,11 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
 
 void define_result_builtins(Interpreter& in) {
   in.define("experiments",
-            "evaluate(policy, T, D, train: nil, trials: 10, seed: nil, horizon: 500, video: 0, label: \"\")",
+            "evaluate(policy, T, D, train: nil, trials: 10, seed: nil, horizon: 500, video: 0, label: \"\", "
+            "execute: 8, sample_steps: 10, ensemble: nil)",
             "Rolls out every tuple of D trials times (in worker processes); the result has total, id, ood, "
-            "per_tuple, per_stage, failures, same_receptacle, seen_correlation (cached).",
+            "per_tuple, per_stage, failures, same_receptacle, seen_correlation (cached). A policy runs `execute` "
+            "actions of each chunk; ensemble: k samples a chunk every step and averages them (ACT).",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(3, 3);
               EvalRequest r = eval_request(in, a);

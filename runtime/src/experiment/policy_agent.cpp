@@ -1,6 +1,7 @@
 // The policy as an agent: per-episode action queues, one batched flow integration for every
 // episode whose queue ran out, per-episode noise streams so the batch never changes an episode.
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <exception>
 #include <stdexcept>
@@ -46,12 +47,14 @@ void integrate(nn::Model<float>& m, const nn::Condition<float>& c, Eigen::Matrix
 
 class PolicyAgent final : public Agent {
  public:
-  PolicyAgent(const nn::Policy& p, int execute, const nn::SampleOptions& opts)
-      : policy_(p.config), execute_(execute), opts_(opts) {
+  PolicyAgent(const nn::Policy& p, const AgentOptions& options)
+      : policy_(p.config), execute_(options.execute), ensemble_(options.ensemble), opts_(options.sample) {
     const nn::PolicyConfig& cfg = p.config;
-    if (execute < 1 || execute > cfg.chunk)
+    const nn::SampleOptions& opts = options.sample;
+    if (execute_ < 1 || execute_ > cfg.chunk)
       throw std::invalid_argument("policy agent: execute must be in [1, " + std::to_string(cfg.chunk) + "], got " +
-                                  std::to_string(execute));
+                                  std::to_string(execute_));
+    if (!std::isfinite(ensemble_)) throw std::invalid_argument("policy agent: ensemble must be finite");
     if (opts.steps < 1 || opts.threads < 1)
       throw std::invalid_argument("policy agent: sampling steps and threads must be >= 1");
     check_normalizer(p.norm.obs, cfg.obs_dim, "observation");
@@ -89,7 +92,7 @@ class PolicyAgent final : public Agent {
                                     std::to_string(instruction[k]) + ", the policy knows " +
                                     std::to_string(cfg.levels[k]));
     if (slot >= static_cast<int>(episodes_.size())) episodes_.resize(static_cast<std::size_t>(slot) + 1);
-    episodes_[static_cast<std::size_t>(slot)] = Episode{instruction, nn::Rng(seed), {}, true};
+    episodes_[static_cast<std::size_t>(slot)] = Episode{instruction, nn::Rng(seed), {}, {}, true};
   }
 
   std::vector<sim::Action> act(const std::vector<int>& slots,
@@ -97,31 +100,62 @@ class PolicyAgent final : public Agent {
     if (slots.size() != obs.size())
       throw std::invalid_argument("policy agent: " + std::to_string(slots.size()) + " slots but " +
                                   std::to_string(obs.size()) + " observations");
-    std::vector<int> need;  // positions in `slots` whose queue is empty
+    std::vector<int> need;  // positions in `slots` that get a new chunk this step
     for (std::size_t k = 0; k < slots.size(); ++k) {
       if (slots[k] < 0 || slots[k] >= static_cast<int>(episodes_.size()) ||
           !episodes_[static_cast<std::size_t>(slots[k])].started)
         throw std::invalid_argument("policy agent: slot " + std::to_string(slots[k]) + " was never reset");
-      if (episodes_[static_cast<std::size_t>(slots[k])].queue.empty()) need.push_back(static_cast<int>(k));
+      if (ensembling() || episodes_[static_cast<std::size_t>(slots[k])].queue.empty())
+        need.push_back(static_cast<int>(k));
     }
     if (!need.empty()) plan(slots, obs, need);
     std::vector<sim::Action> out;
     out.reserve(slots.size());
     for (int s : slots) {
-      std::deque<sim::Action>& q = episodes_[static_cast<std::size_t>(s)].queue;
-      out.push_back(q.front());
-      q.pop_front();
+      Episode& e = episodes_[static_cast<std::size_t>(s)];
+      if (ensembling()) {
+        out.push_back(ensembled(e));
+        continue;
+      }
+      out.push_back(e.queue.front());
+      e.queue.pop_front();
     }
     return out;
   }
 
  private:
+  // A chunk kept for temporal ensembling: its actions from step `next` on are still ahead.
+  struct Kept {
+    std::vector<sim::Action> actions;
+    std::size_t next = 0;
+  };
+
   struct Episode {
     std::vector<int> instruction;
     nn::Rng rng{0};
-    std::deque<sim::Action> queue;
+    std::deque<sim::Action> queue;  // chunk execution: the actions still to run
+    std::deque<Kept> kept;          // temporal ensembling: chunks oldest first
     bool started = false;
   };
+
+  bool ensembling() const { return ensemble_ >= 0; }
+
+  // This step's action from every kept chunk, the i-th oldest weighted exp(-ensemble * i);
+  // chunks past their last kept step are dropped.
+  sim::Action ensembled(Episode& e) const {
+    sim::Action sum{};
+    double total = 0, w = 1;
+    const double decay = std::exp(-ensemble_);
+    for (Kept& k : e.kept) {
+      const sim::Action& a = k.actions[k.next++];
+      for (std::size_t d = 0; d < sum.size(); ++d) sum[d] += w * a[d];
+      total += w;
+      w *= decay;
+    }
+    for (double& x : sum) x /= total;
+    while (!e.kept.empty() && e.kept.front().next == e.kept.front().actions.size()) e.kept.pop_front();
+    return sum;
+  }
 
   // One chunk for each episode in `need`, the first execute_ actions of each queued.
   void plan(const std::vector<int>& slots, const std::vector<const sim::Observation*>& obs,
@@ -166,11 +200,12 @@ class PolicyAgent final : public Agent {
     x = x.cwiseMax(-1.0f).cwiseMin(1.0f);
     for (int b = 0; b < B; ++b) {
       Episode& e = episodes_[static_cast<std::size_t>(slots[static_cast<std::size_t>(need[static_cast<std::size_t>(b)])])];
-      for (int j = 0; j < execute_; ++j) {
-        sim::Action a;
-        for (int d = 0; d < A; ++d) a[static_cast<std::size_t>(d)] = x(d, static_cast<Eigen::Index>(b) * Hc + j);
-        e.queue.push_back(a);
-      }
+      std::vector<sim::Action> chunk(static_cast<std::size_t>(execute_));
+      for (int j = 0; j < execute_; ++j)
+        for (int d = 0; d < A; ++d)
+          chunk[static_cast<std::size_t>(j)][static_cast<std::size_t>(d)] = x(d, static_cast<Eigen::Index>(b) * Hc + j);
+      if (ensembling()) e.kept.push_back({std::move(chunk), 0});
+      else e.queue.insert(e.queue.end(), chunk.begin(), chunk.end());
     }
   }
 
@@ -204,6 +239,7 @@ class PolicyAgent final : public Agent {
   std::unique_ptr<nn::FrozenEncoder> encoder_;
   std::vector<std::unique_ptr<nn::Model<float>>> replicas_;
   int execute_;
+  double ensemble_;
   nn::SampleOptions opts_;
   std::vector<Episode> episodes_;  // by slot
 };
@@ -211,13 +247,14 @@ class PolicyAgent final : public Agent {
 }  // namespace
 
 std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute, int threads) {
-  nn::SampleOptions opts;
-  opts.threads = threads;
-  return policy_agent(policy, execute, opts);
+  AgentOptions options;
+  options.execute = execute;
+  options.sample.threads = threads;
+  return policy_agent(policy, options);
 }
 
-std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute, const nn::SampleOptions& sample) {
-  return std::make_unique<PolicyAgent>(policy, execute, sample);
+std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, const AgentOptions& options) {
+  return std::make_unique<PolicyAgent>(policy, options);
 }
 
 }  // namespace tess::experiment

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -165,6 +166,42 @@ TEST(PolicyAgent, ActionsDoNotDependOnTheBatch) {
   }
 }
 
+// Temporal ensembling against plain chunk execution on the same observations: with chunks kept
+// one step it is execute 1; with uniform weights over two kept chunks, step 1's action is the
+// mean of the chunk sampled at step 0 (its second action, as execute 2 runs it) and the one
+// sampled at step 1 (its first, as execute 1 runs it); with steep weights the oldest chunk
+// decides, as if it alone were executed.
+TEST(PolicyAgent, TemporalEnsemblingAveragesKeptChunks) {
+  const nn::Policy policy = test::random_state_policy(4, {2, 2}, true, 7);
+  auto agent = [&](int execute, double ensemble) {
+    AgentOptions o;
+    o.execute = execute;
+    o.ensemble = ensemble;
+    std::unique_ptr<Agent> a = policy_agent(policy, o);
+    a->reset(0, {1, 0}, 77);
+    return a;
+  };
+  std::unique_ptr<Agent> plain1 = agent(1, -1), plain2 = agent(2, -1), plain16 = agent(16, -1);
+  std::unique_ptr<Agent> kept1 = agent(1, 0.0), uniform2 = agent(2, 0.0), steep16 = agent(16, 50.0);
+  sim::World world(kSpace.scene(), 3);
+  for (int step = 0; step < 12; ++step) {
+    const sim::Observation o = sim::observe(world, nullptr);
+    const sim::Action p1 = plain1->act({0}, {&o})[0], p2 = plain2->act({0}, {&o})[0], p16 = plain16->act({0}, {&o})[0];
+    const sim::Action e1 = kept1->act({0}, {&o})[0], u2 = uniform2->act({0}, {&o})[0], s16 = steep16->act({0}, {&o})[0];
+    EXPECT_EQ(e1, p1) << "step " << step;
+    for (std::size_t d = 0; d < p1.size(); ++d) {
+      // Only at steps 0 and 1 have the agents drawn the same flow noise for those chunks.
+      if (step == 0) {
+        EXPECT_EQ(u2[d], p1[d]);
+      } else if (step == 1) {
+        EXPECT_NEAR(u2[d], 0.5 * (p2[d] + p1[d]), 1e-12) << "dim " << d;
+      }
+      EXPECT_NEAR(s16[d], p16[d], 1e-12) << "step " << step << ", dim " << d;
+    }
+    world.step(p1);
+  }
+}
+
 TEST(PolicyAgent, BadUseIsNamed) {
   const nn::Policy policy = test::random_state_policy(4, {2, 2}, true, 5);
   std::unique_ptr<Agent> agent = policy_agent(policy, 8);
@@ -174,6 +211,9 @@ TEST(PolicyAgent, BadUseIsNamed) {
   const sim::Observation o = sim::observe(w, nullptr);
   EXPECT_THROW(agent->act({3}, {&o}), std::invalid_argument);
   EXPECT_THROW(policy_agent(policy, 17), std::invalid_argument);
+  AgentOptions nan_weights;
+  nan_weights.ensemble = std::nan("");
+  EXPECT_THROW(policy_agent(policy, nan_weights), std::invalid_argument);
   nn::Policy untrained(policy.config);
   EXPECT_THROW(policy_agent(untrained, 8), std::invalid_argument);
 }

@@ -39,8 +39,16 @@ class Agent {
 // sharing its batch: the batch is padded to whole GEMM panels (a multiple of 4 episodes), since
 // Eigen rounds a column in a partial panel differently. `threads` > 1 splits a batch over that
 // many model replicas (OpenMP), in whole panels too.
+struct AgentOptions {
+  int execute = 8;           // actions of a chunk run before the next chunk is sampled
+  nn::SampleOptions sample;  // integration steps, EMA weights, replicas
+  // Temporal ensembling (ACT, Zhao et al. 2023) when >= 0: a chunk is sampled every step, and
+  // the action run is the mean of every kept chunk's action for this step, the i-th oldest
+  // weighted exp(-ensemble * i). `execute` is then how many steps a chunk is kept.
+  double ensemble = -1;
+};
 std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute = 8, int threads = 1);
-std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute, const nn::SampleOptions& sample);
+std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, const AgentOptions& options);
 
 // observation_tokens (the nn observation column of one step, the same function training data
 // goes through) is declared in tokens.hpp.
