@@ -7,6 +7,11 @@ target_include_directories(runtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Labels through the directory: gtest_discover_tests would split a label list into properties.
 set_property(DIRECTORY PROPERTY LABELS runtime design)
 gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60)
+if(TARGET tessera)
+  add_test(NAME runtime/covering_interrupt
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/covering_interrupt_test.sh $<TARGET_FILE:tessera>)
+  set_tests_properties(runtime/covering_interrupt PROPERTIES TIMEOUT 180)
+endif()
 
 foreach(module data report experiment)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -1,6 +1,8 @@
 // covering(): strength, constraints, include rows, determinism, known optimal sizes, errors.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <limits>
 
 #include "design_checker.hpp"
@@ -104,16 +106,49 @@ TEST(Covering, BadOptionsAreErrors) {
 }
 
 TEST(Covering, TimeBoundStillGivesACompleteArray) {
+  // IPOG takes microseconds here; with unbounded patience only the clock ends the improvement.
   Space s = grid(std::vector<int>(12, 3));
   CoveringOptions o = strength(2);
-  o.time_limit = 0;
+  o.time_limit = 0.2;
+  o.patience = std::numeric_limits<long>::max();
   CoveringResult r = covering_report(s, o);
   EXPECT_TRUE(r.time_bound_hit);
-  EXPECT_EQ(r.design.size(), r.constructed);  // no improvement ran
+  EXPECT_LE(r.design.size(), r.constructed);
   EXPECT_TRUE(covers(r.design, 2, false));
   EXPECT_NE(r.design.notes.back().find("time bound"), std::string::npos);
   o.time_limit = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(covering(s, o), DesignError);
+}
+
+// 16 factors of 8 levels at strength 4: 7.4 million 4-tuples, about 15 s of IPOG. The time limit
+// ends the construction (an error: there is no array yet) well within a generous bound.
+TEST(Covering, TimeLimitEndsALongConstruction) {
+  CoveringOptions o = strength(4);
+  o.time_limit = 0.3;
+  auto start = std::chrono::steady_clock::now();
+  try {
+    covering(grid(std::vector<int>(16, 8)), o);
+    FAIL() << "the construction should not finish in 0.3 s";
+  } catch (const DesignError& e) {
+    EXPECT_NE(std::string(e.what()).find("time_limit 0.3 s ran out"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+}
+
+TEST(Covering, InterruptStopsTheSearchAndIsCleared) {
+  std::atomic<bool> interrupt{true};
+  CoveringOptions o = strength(4);
+  o.time_limit = 600;
+  o.interrupt = &interrupt;
+  try {
+    covering(grid(std::vector<int>(16, 8)), o);
+    FAIL() << "an interrupt should stop the search";
+  } catch (const DesignError& e) {
+    EXPECT_STREQ(e.what(), "covering: interrupted");
+  }
+  EXPECT_FALSE(interrupt.load());
+  o.strength = 2;
+  EXPECT_TRUE(covers(covering(grid({3, 3, 3}), o), 2, false));  // cleared: the next search runs
 }
 
 TEST(Covering, BinaryPairsAreOptimalForEveryWidth) {

@@ -269,6 +269,7 @@ void define_design_builtins(Interpreter& in) {
           o.include = rows_arg(*s, a, lang::CallArgs::keyword_only, "include");
         o.time_limit = a.get_number(lang::CallArgs::keyword_only, "time_limit", 1.5);
         if (!(o.time_limit > 0)) throw lang::Error("covering(): time_limit must be positive");
+        o.interrupt = &Interpreter::interrupt_requested;  // Ctrl-C stops a long search
         return guarded(a, [&] { return wrap(design::covering(*s, o)); });
       });
   def(in, "sample(S, n, cover: \"marginals\", seed: nil)",

@@ -4,7 +4,6 @@
 // (Choosing the cheapest of all rows was measured worse: it cycles on the same few rows.)
 #include "anneal.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -71,12 +70,9 @@ struct Annealer : CoveringWork {
 }  // namespace
 
 bool anneal(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size_t fixed, const AnnealLimits& limits,
-            Rng& rng) {
-  using Clock = std::chrono::steady_clock;
-  auto start = Clock::now();
-  auto out_of_time = [&] { return std::chrono::duration<double>(Clock::now() - start).count() > limits.seconds; };
+            const SearchLimit& limit, Rng& rng) {
   table.track_uncovered();
-  Annealer a{{s, table, rows, fixed, rng}, {}, {}};
+  Annealer a{{s, table, rows, fixed, rng, limit}, {}, {}};
   std::vector<Tuple> best = rows;
   bool time_hit = false;
   while (rows.size() > fixed && rows.size() > limits.lower_bound && !time_hit) {
@@ -86,7 +82,10 @@ bool anneal(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size
     bool repaired = false;
     for (long move = 0; move < limits.patience; ++move) {
       if (table.uncovered() == 0) { repaired = true; break; }
-      if ((move & 1023) == 0 && out_of_time()) { time_hit = true; break; }
+      if ((move & 1023) == 0) {
+        limit.check(nullptr);
+        if (limit.out_of_time()) { time_hit = true; break; }
+      }
       long id = table.uncovered_list()[rng.below(table.uncovered_list().size())];
       const std::vector<int>& columns = table.subset(table.subset_of(id));
       std::vector<int> values = table.values_of(id);

@@ -11,13 +11,12 @@ namespace tess::design {
 struct AnnealLimits {
   size_t lower_bound = 1;   // stop at this many rows (a proven minimum)
   long patience = 100000;   // moves allowed to repair the array after each row removal
-  double seconds = 2.0;     // wall-clock safety net
 };
 
 // `rows` covers every required tuple of `table` (which counts them); rows[0..fixed) stay as they
 // are. On return `rows` is the smallest complete array found. Returns true when the time
-// bound, not the move budget, ended the search.
+// bound, not the move budget, ended the search; throws DesignError on Ctrl-C.
 bool anneal(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size_t fixed, const AnnealLimits& limits,
-            Rng& rng);
+            const SearchLimit& limit, Rng& rng);
 
 }  // namespace tess::design

@@ -2,14 +2,30 @@
 #include "coverage_table.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 
 #include "tess/design/combinations.hpp"
 #include "tess/design/design.hpp"
+#include "tess/design/error.hpp"
 
 namespace tess::design {
 
-CoverageTable::CoverageTable(const Space& s, int strength) : t_(strength), sizes_(s.factor_sizes()) {
+void SearchLimit::check(const char* phase) const {
+  if (interrupt && interrupt->load(std::memory_order_relaxed)) {
+    const_cast<std::atomic<bool>*>(interrupt)->store(false);
+    throw DesignError("covering: interrupted");
+  }
+  if (phase && out_of_time()) {
+    char shown[32];
+    std::snprintf(shown, sizeof shown, "%g", seconds);
+    throw DesignError(std::string("covering: time_limit ") + shown + " s ran out while " + phase +
+                      "; raise time_limit, lower the strength, or use sample(S, n)");
+  }
+}
+
+CoverageTable::CoverageTable(const Space& s, int strength, const SearchLimit* limit)
+    : t_(strength), sizes_(s.factor_sizes()) {
   int k = static_cast<int>(s.factors.size());
   subsets_ = combinations(k, t_);
   by_column_.assign(k, {});
@@ -40,6 +56,7 @@ CoverageTable::CoverageTable(const Space& s, int strength) : t_(strength), sizes
     std::map<Tuple, bool> memo;
     Tuple partial(k, kUnset);
     for (long id = 0; id < next; ++id) {
+      if (limit && (id & 0xffff) == 0) limit->check("finding the valid t-tuples");
       size_t i = subset_of(id);
       std::vector<int> v = values_of(id);
       std::fill(partial.begin(), partial.end(), kUnset);

@@ -3,6 +3,8 @@
 // columns are set.
 #pragma once
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -11,9 +13,22 @@
 
 namespace tess::design {
 
+// When a covering search must stop: its wall-clock deadline, or Ctrl-C (a flag the caller's
+// signal handler sets). Checked every few thousand steps, so it stops within a fraction of a second.
+struct SearchLimit {
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  double seconds = 0;                       // the limit as given, for messages
+  const std::atomic<bool>* interrupt = nullptr;
+
+  bool out_of_time() const { return std::chrono::steady_clock::now() > deadline; }
+  // Throws DesignError on Ctrl-C (clearing the flag) and, when `phase` is not null, when time
+  // is up: a construction cannot stop halfway and still give a covering array.
+  void check(const char* phase) const;
+};
+
 class CoverageTable {
  public:
-  CoverageTable(const Space& s, int strength);
+  CoverageTable(const Space& s, int strength, const SearchLimit* limit = nullptr);
 
   int strength() const { return t_; }
   size_t subset_count() const { return subsets_.size(); }
@@ -71,6 +86,7 @@ struct CoveringWork {
   std::vector<Tuple>& rows;
   size_t fixed;
   Rng& rng;
+  const SearchLimit& limit;
 };
 
 }  // namespace tess::design

@@ -1,8 +1,9 @@
 // covering(): option checks, optimal algebraic arrays where they apply, else IPOG followed
-// by annealing; reports required and excluded t-tuples.
+// by annealing, all within one time limit; reports required and excluded t-tuples.
 #include "tess/design/covering.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <set>
 
 #include "anneal.hpp"
@@ -109,11 +110,17 @@ CoveringResult covering_report(const Space& s, const CoveringOptions& options) {
     throw DesignError("covering: strength " + std::to_string(t) + " over these " + std::to_string(k) + " factors means " +
                       std::to_string(static_cast<long long>(e[t])) + " t-tuples to track (at most " +
                       std::to_string(static_cast<long long>(kMaxTuples)) + "); lower the strength or use sample(S, n)");
+  SearchLimit limit;
+  limit.seconds = options.time_limit;
+  limit.deadline = std::chrono::steady_clock::now() +
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(std::min(options.time_limit, 1e9)));
+  limit.interrupt = options.interrupt;
   std::vector<Tuple> rows = checked_include(s, options.include);
   size_t fixed = rows.size();
 
   CoveringResult result;
-  CoverageTable table(s, t);
+  CoverageTable table(s, t, &limit);
   for (const Tuple& row : rows) table.add_row(row, +1);
   result.required = table.required_count();
   result.excluded = table.excluded_count();
@@ -125,7 +132,7 @@ CoveringResult covering_report(const Space& s, const CoveringOptions& options) {
   if (!known.empty()) {
     for (const auto& row : known) rows.push_back(row);
   } else {
-    ipog(s, table, rows, fixed, rng);
+    ipog(s, table, rows, fixed, rng, limit);
     result.method = "IPOG + annealing";
     if (options.constructions && s.constraints.empty() && fixed == 0) {
       Design collapsed = collapsed_orthogonal(s, t, rows.size());
@@ -146,8 +153,7 @@ CoveringResult covering_report(const Space& s, const CoveringOptions& options) {
       for (int j = 0; j < t; ++j) limits.lower_bound *= sorted[j];
     }
     limits.patience = options.patience > 0 ? options.patience : 1000000 + 200 * table.required_count();
-    limits.seconds = options.time_limit;
-    result.time_bound_hit = anneal(s, table, rows, fixed, limits, rng);
+    result.time_bound_hit = anneal(s, table, rows, fixed, limits, limit, rng);
   }
   if (result.constructed == 0) result.constructed = rows.size();
   std::sort(rows.begin() + static_cast<long>(fixed), rows.end());

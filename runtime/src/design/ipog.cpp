@@ -12,6 +12,8 @@ namespace tess::design {
 
 namespace {
 
+constexpr const char* kPhase = "building a first complete array (IPOG)";
+
 struct Builder : CoveringWork {
   bool constrained = !s.constraints.empty();
 
@@ -39,6 +41,7 @@ struct Builder : CoveringWork {
     int levels = static_cast<int>(s.factors[c].levels.size());
     std::vector<int> order(levels);
     for (size_t r = fixed; r < rows.size(); ++r) {
+      limit.check(kPhase);
       if (rows[r][c] != kUnset) continue;
       std::iota(order.begin(), order.end(), 0);
       rng.shuffle(order);
@@ -78,13 +81,16 @@ struct Builder : CoveringWork {
       bool ready = true;
       for (int col : columns) ready = ready && done[col];
       if (!ready) continue;
-      for (long id = table.begin(i); id < table.end(i); ++id)
+      for (long id = table.begin(i); id < table.end(i); ++id) {
+        if ((id & 1023) == 0) limit.check(kPhase);
         if (table.required(id) && table.count(id) == 0) place(columns, table.values_of(id));
+      }
     }
   }
 
   void fill() {
-    for (size_t r = fixed; r < rows.size(); ++r)
+    for (size_t r = fixed; r < rows.size(); ++r) {
+      limit.check(kPhase);
       for (size_t c = 0; c < rows[r].size(); ++c) {
         if (rows[r][c] != kUnset) continue;
         std::vector<int> order(s.factors[c].levels.size());
@@ -96,18 +102,20 @@ struct Builder : CoveringWork {
             break;
           }
       }
+    }
   }
 };
 
 }  // namespace
 
-void ipog(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size_t fixed, Rng& rng) {
+void ipog(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size_t fixed, Rng& rng,
+          const SearchLimit& limit) {
   int k = static_cast<int>(s.factors.size());
   std::vector<int> order(k);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return s.factors[a].levels.size() > s.factors[b].levels.size(); });
-  Builder b{{s, table, rows, fixed, rng}};
+  Builder b{{s, table, rows, fixed, rng, limit}};
   std::vector<bool> done(k, false);
   for (int p = 0; p < k; ++p) {
     int c = order[p];

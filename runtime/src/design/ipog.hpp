@@ -9,7 +9,9 @@
 namespace tess::design {
 
 // Grows `rows` (whose first `fixed` rows are forced and already counted in `table`) until every
-// required t-tuple is covered; every row ends full and valid.
-void ipog(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size_t fixed, Rng& rng);
+// required t-tuple is covered; every row ends full and valid. Throws DesignError when `limit`
+// ends the search first.
+void ipog(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size_t fixed, Rng& rng,
+          const SearchLimit& limit);
 
 }  // namespace tess::design

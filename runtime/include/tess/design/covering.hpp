@@ -2,6 +2,7 @@
 // one row. IPOG construction, then simulated annealing removes rows while time allows.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -13,7 +14,10 @@ struct CoveringOptions {
   int strength = 2;               // 1..4
   uint64_t seed = 0;
   std::vector<Tuple> include;     // rows forced into the array first (PICT's seeding)
-  double time_limit = 1.5;        // seconds of wall clock for improvement; a safety net only
+  double time_limit = 1.5;        // seconds of wall clock for the whole search: improvement stops
+                                  // there, and a construction not finished by then is an error
+  const std::atomic<bool>* interrupt = nullptr;  // when set (Ctrl-C), the search stops with an
+                                                 // error and clears it, as the interpreter does
   long patience = 0;              // annealing moves per attempted size; 0 picks one from the space
   bool constructions = true;      // use optimal algebraic arrays (OA, Kleitman-Spencer) when they apply
 };
