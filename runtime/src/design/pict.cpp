@@ -3,6 +3,7 @@
 #include "tess/design/pict.hpp"
 
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -382,6 +383,8 @@ class Parser {
 Space parse_pict(const std::string& text, const std::string& filename) { return Parser(text, filename).parse(); }
 
 Space read_pict(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw DesignError("'" + path + "' is a directory, not a PICT model file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DesignError(path + ": cannot read the PICT model file");
   std::stringstream text;
