@@ -54,10 +54,14 @@ std::vector<Value> as_sequence(Interpreter& in, const CallArgs& a, size_t i, std
   a.type_error(name, "a list, range, string or design", v);
 }
 
-int order(const Value& a, const Value& b, const std::string& fn) {
+// The order of sort, min and max: numbers, strings, and lists of them lexicographically. nan
+// has no place in it, so meeting one is an error wherever it sits (as `nan < 1` is).
+int order(const Value& a, const Value& b, const std::string& fn, int depth = 0) {
+  if (depth > 200) throw Error(fn + "(): cannot order: values nested too deeply (or cyclic)");
   if (a.is_number() && b.is_number()) {
-    double x = a.as_number(), y = b.as_number();
     if (a.is_int() && b.is_int()) return a.as_int() < b.as_int() ? -1 : a.as_int() > b.as_int();
+    double x = a.as_number(), y = b.as_number();
+    if (std::isnan(x) || std::isnan(y)) throw Error(fn + "(): cannot order nan");
     return x < y ? -1 : x > y;
   }
   if (a.type() == Type::String && b.type() == Type::String)
@@ -66,7 +70,7 @@ int order(const Value& a, const Value& b, const std::string& fn) {
     const auto& x = a.as<ListObj>()->items;
     const auto& y = b.as<ListObj>()->items;
     for (size_t i = 0; i < x.size() && i < y.size(); ++i)
-      if (int c = order(x[i], y[i], fn)) return c;
+      if (int c = order(x[i], y[i], fn, depth + 1)) return c;
     return x.size() < y.size() ? -1 : x.size() > y.size();
   }
   throw Error(fn + "(): cannot order " + type_name(a) + " and " + type_name(b));
@@ -341,7 +345,7 @@ void define_lists(Interpreter& in) {
           std::vector<Value> items = a.size() == 1 ? as_sequence(in, a, 0, "xs") : a.positional();
           if (items.empty()) throw Error(a.function() + "(): no values");
           Value best = items[0];
-          for (Value& x : items) {
+          for (Value& x : items) {  // the first against itself too: a lone nan is an error as well
             int c = order(x, best, a.function());
             if (is_min ? c < 0 : c > 0) best = x;
           }

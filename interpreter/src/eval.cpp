@@ -66,8 +66,12 @@ int compare_values(Machine& m, SourcePos pos, Op op, const Value& a, const Value
 bool contains(Machine& m, SourcePos pos, const Value& item, const Value& container) {
   switch (container.type()) {
     case Type::List:
-      for (const Value& v : container.as<ListObj>()->items)
-        if (values_equal(v, item)) return true;
+      try {
+        for (const Value& v : container.as<ListObj>()->items)
+          if (values_equal(v, item)) return true;
+      } catch (const Error& e) {
+        m.fail(pos, e.what());  // a cyclic or too deeply nested list, as '==' reports it
+      }
       return false;
     case Type::Record:
       if (item.type() != Type::String) m.fail(pos, "a record's keys are strings, got " + type_name(item));
