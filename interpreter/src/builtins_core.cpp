@@ -93,17 +93,25 @@ int64_t to_int(const CallArgs& a, double d) {
 }
 
 std::string atomic_write(const std::string& path, const std::string& text) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error("write(): '" + path + "' is a directory");
   std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw Error("write(): cannot create '" + path + "'");
     out << text;
     out.flush();
-    if (!out) throw Error("write(): failed writing '" + path + "'");
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      throw Error("write(): failed writing '" + path + "'");
+    }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("write(): cannot rename into '" + path + "': " + ec.message());
+  if (ec) {
+    std::string reason = ec.message();
+    std::filesystem::remove(tmp, ec);  // no stray temporary file
+    throw Error("write(): cannot rename into '" + path + "': " + reason);
+  }
   return path;
 }
 
@@ -555,6 +563,8 @@ void define_files(Interpreter& in) {
   def(in, "files", "read(path)", "The contents of a text file.", [](Interpreter&, CallArgs& a) {
     a.expect_count(1, 1);
     const std::string& path = a.get_string(0, "path");
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw Error("read(): '" + path + "' is a directory");
     std::ifstream f(path, std::ios::binary);
     if (!f) throw Error("read(): cannot open '" + path + "'");
     std::ostringstream ss;
@@ -572,14 +582,20 @@ void define_files(Interpreter& in) {
     std::error_code ec;
     return Value::boolean(std::filesystem::exists(a.get_string(0, "path"), ec));
   });
-  def(in, "files", "out(name)", "The path of name inside the run's --out folder (default out/), created if needed.",
+  def(in, "files", "out(name)",
+      "The path of name inside the run's --out folder (default out/), created if needed; a name that "
+      "leaves the folder is an error.",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(1, 1);
         const std::filesystem::path dir = in.options().out_dir;
+        const std::string& name = a.get_string(0, "name");
+        std::filesystem::path inside = std::filesystem::path(name).lexically_normal();
+        if (inside.is_absolute() || (!inside.empty() && *inside.begin() == ".."))
+          throw Error("out(): '" + name + "' leaves the output folder; give a name inside it");
         std::error_code ec;
         std::filesystem::create_directories(dir, ec);
         if (ec) throw Error("out(): cannot create '" + dir.string() + "': " + ec.message());
-        return make_string((dir / a.get_string(0, "name")).string());
+        return make_string((dir / name).string());
       });
   def(in, "files", "param(name, default)",
       "The value given by `tessera run --set name=value`, read as the type of default; else default.",
