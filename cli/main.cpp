@@ -88,10 +88,20 @@ int run_command(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw std::invalid_argument(std::string(flag) + " needs a value");
       return args[++i];
     };
+    size_t used = 0;
     try {
-      if (a == "--seed") o.seed = std::stoll(value("--seed"));
-      else if (a == "--out") o.out_dir = value("--out");
-      else if (a == "--jobs") o.jobs = std::stoi(value("--jobs"));
+      if (a == "--seed") {
+        const std::string& text = value("--seed");
+        o.seed = std::stoll(text, &used);
+        if (used != text.size()) throw std::invalid_argument(a);
+        if (o.seed < 0) return usage_error("--seed must be 0 or more, got " + text);
+      } else if (a == "--out") o.out_dir = value("--out");
+      else if (a == "--jobs") {
+        const std::string& text = value("--jobs");
+        o.jobs = std::stoi(text, &used);
+        if (used != text.size()) throw std::invalid_argument(a);
+        if (o.jobs < 1) return usage_error("--jobs must be 1 or more, got " + text);
+      }
       else if (a == "--set") {
         const std::string& kv = value("--set");
         size_t eq = kv.find('=');
