@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -64,6 +65,13 @@ tess::lang::Options base_options() {
   tess::lang::Options o;
   if (const char* dir = std::getenv("TESSERA_STDLIB")) o.stdlib_dirs.push_back(dir);
   o.stdlib_dirs.push_back(TESS_STDLIB_DIR);
+  if (const char* path = std::getenv("TESS_PATH")) {
+    std::string dirs = path;
+    for (size_t start = 0, end; start <= dirs.size(); start = end + 1) {
+      end = std::min(dirs.find(':', start), dirs.size());
+      if (end > start) o.module_dirs.push_back(dirs.substr(start, end - start));
+    }
+  }
   return o;
 }
 

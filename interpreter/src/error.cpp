@@ -23,8 +23,13 @@ std::string Source::line(int number) const {
 
 namespace {
 
+// Lines longer than this (in bytes) show kWindow bytes either side of the column instead.
+constexpr size_t kLongLine = 1000;
+constexpr size_t kWindow = 80;
+
 std::string where(const SourcePos& p) {
   if (!p.source) return "<unknown>";
+  if (p.line == 0) return p.source->name;  // about a whole file, or the command line
   return p.source->name + ":" + std::to_string(p.line) + ":" + std::to_string(p.col);
 }
 
@@ -36,10 +41,26 @@ std::string format(const Diagnostic& d) {
     std::string number = std::to_string(d.pos.line);
     std::string text = d.pos.source->line(d.pos.line);
     std::string gutter(number.size(), ' ');
+    int col = d.pos.col;
+    if (text.size() > kLongLine) {
+      // A long line shows only a window around the column, marked with "..." where cut.
+      auto boundary = [&](size_t i) {  // never inside a UTF-8 character
+        while (i > 0 && i < text.size() && (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80) --i;
+        return i;
+      };
+      size_t at = std::min(static_cast<size_t>(std::max(col, 1) - 1), text.size());
+      size_t begin = boundary(at > kWindow ? at - kWindow : 0);
+      size_t end = boundary(std::min(text.size(), at + kWindow));
+      std::string window = text.substr(begin, end - begin);
+      col -= static_cast<int>(begin);
+      if (begin > 0) window = "..." + window, col += 3;
+      if (end < text.size()) window += "...";
+      text = window;
+    }
     out += " " + number + " | " + text + "\n";
     // Keep tabs in the caret line so the caret sits under the right column.
     std::string pad;
-    for (int i = 0; i + 1 < d.pos.col && i < static_cast<int>(text.size()); ++i)
+    for (int i = 0; i + 1 < col && i < static_cast<int>(text.size()); ++i)
       pad += text[i] == '\t' ? '\t' : ' ';
     out += " " + gutter + " | " + pad + "^\n";
   }

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -23,12 +25,22 @@ namespace {
 
 constexpr size_t kTracebackKeep = 5;
 
+// A script's text; the error says why it cannot be had (a folder, or the system's reason).
 std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error("cannot open '" + path + "': it is a directory");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot open '" + path + "'");
+  if (!in) throw Error("cannot open '" + path + "': " + (errno ? std::strerror(errno) : "cannot read it"));
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// Where errors about the command line's own files are reported: `tessera: error: ...`.
+const Source& command_line() {
+  static const Source source("tessera", "");
+  return source;
 }
 
 // Restores the caller's frame when a call returns or throws.
@@ -241,7 +253,14 @@ Program& Machine::parse(std::shared_ptr<Source> source, Module& m) {
 Value Machine::run(std::shared_ptr<Source> source, Module& m) {
   Program& program = parse(std::move(source), m);
   Value* base = sp;
-  if (sp + program.main->slots + 1 >= stack.get() + capacity) fail(SourcePos{}, "stack overflow");
+  if (sp + program.main->slots + 1 >= stack.get() + capacity) {
+    // Reported at the first local that does not fit (200,000 nested loops, say).
+    int room = static_cast<int>(stack.get() + capacity - sp) - 1;
+    SourcePos where = program.main->pos;
+    for (const auto& d : program.decls)
+      if (d->owner == program.main && !d->global && d->slot >= room) { where = d->pos; break; }
+    fail(where, "stack overflow: more than " + std::to_string(room) + " local variables in one chunk");
+  }
   frames.push_back(Frame{nullptr, SourcePos{}});
   sp = base + program.main->slots;
   FrameGuard guard(*this, base);
@@ -253,12 +272,22 @@ Value Machine::run(std::shared_ptr<Source> source, Module& m) {
   return result;
 }
 
+// Modules are .tess files found on the search path: the importing script's folder, then the
+// TESS_PATH folders, then (for `import name`) the standard library.
 Value Machine::import(const Import& node) {
+  const std::vector<std::string>& extra = in.options().module_dirs;
   std::vector<std::string> candidates;
   if (node.is_path) {
+    if (fs::path(node.name).extension() != ".tess")
+      fail(node.pos, "cannot import '" + node.name + "': only .tess modules can be imported");
+    if (fs::path(node.name).is_absolute())
+      fail(node.pos, "cannot import '" + node.name + "': a module path is relative to the importing "
+                     "script's folder (or to a TESS_PATH folder), not absolute");
     candidates.push_back((fs::path(module->dir) / node.name).string());
+    for (const std::string& dir : extra) candidates.push_back((fs::path(dir) / node.name).string());
   } else {
     candidates.push_back((fs::path(module->dir) / (node.name + ".tess")).string());
+    for (const std::string& dir : extra) candidates.push_back((fs::path(dir) / (node.name + ".tess")).string());
     for (const std::string& dir : in.options().stdlib_dirs)
       candidates.push_back((fs::path(dir) / (node.name + ".tess")).string());
   }
@@ -266,9 +295,12 @@ Value Machine::import(const Import& node) {
   for (const std::string& c : candidates)
     if (fs::is_regular_file(c)) { path = fs::canonical(c).string(); break; }
   if (path.empty()) {
-    fail(node.pos, node.is_path ? "cannot find '" + node.name + "' next to the importing script"
+    bool tess_path = !extra.empty();
+    fail(node.pos, node.is_path ? "cannot find '" + node.name + "' next to the importing script" +
+                                      (tess_path ? " or in TESS_PATH" : "")
                                 : "cannot find module '" + node.name + "' (looked for " + node.name +
-                                      ".tess next to the script and in the standard library)");
+                                      ".tess next to the script" + (tess_path ? ", in TESS_PATH" : "") +
+                                      " and in the standard library)");
   }
   auto cached = modules.find(path);
   if (cached != modules.end()) {
@@ -519,7 +551,7 @@ void Interpreter::run_file(const std::string& path) {
   try {
     text = read_file(path);
   } catch (const Error& e) {
-    throw ScriptError(Diagnostic{SourcePos{}, e.what(), {}});
+    throw ScriptError(Diagnostic{SourcePos{&command_line(), 0, 0}, e.what(), {}});
   }
   std::string dir = fs::path(path).parent_path().string();
   Module& m = main_module(*machine_, dir.empty() ? "." : dir);
@@ -536,7 +568,7 @@ std::vector<Diagnostic> Interpreter::check_file(const std::string& path) {
   try {
     text = read_file(path);
   } catch (const Error& e) {
-    return {Diagnostic{SourcePos{}, e.what(), {}}};
+    return {Diagnostic{SourcePos{&command_line(), 0, 0}, e.what(), {}}};
   }
   Module scratch;
   machine_->bind_builtins(scratch);

@@ -74,6 +74,7 @@ struct Options {
   int64_t max_steps = 0;        // loop iterations + calls before stopping; 0 = no limit
   size_t stack_slots = size_t{1} << 16;  // local variable slots of all active calls
   std::vector<std::string> stdlib_dirs;
+  std::vector<std::string> module_dirs;  // TESS_PATH: searched by import after the script's folder
   int64_t seed = 0;
   std::string out_dir = "out";  // where experiments write their files
   int jobs = 0;                 // worker processes; 0 = one per core
