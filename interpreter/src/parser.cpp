@@ -247,10 +247,11 @@ class Parser {
   }
 
   // Names used as globals that nothing declares: reported before the chunk runs.
+  // A suggestion comes from the script's own names when one is close, else from the builtins.
   void report_undefined() {
-    std::vector<std::string> known;
+    std::vector<std::string> known, builtins;
     for (const Global& g : module_.globals)
-      if (g.declared || g.defined) known.push_back(g.name);
+      if (g.declared || g.defined) (g.builtin && !g.declared ? builtins : known).push_back(g.name);
     std::set<std::string> reported;
     for (auto& [name, p] : uses_) {
       int slot = module_.slot(name);
@@ -259,7 +260,9 @@ class Parser {
       reported.insert(name);
       std::vector<std::string> candidates = known;
       for (const auto& scope_name : local_names_seen_) candidates.push_back(scope_name);
-      error_pos(p, "undefined name '" + name + "'" + suggest(name, candidates));
+      std::string hint = suggest(name, candidates);
+      if (hint.empty()) hint = suggest(name, builtins);
+      error_pos(p, "undefined name '" + name + "'" + hint);
     }
   }
 
