@@ -34,7 +34,7 @@ std::vector<Value> as_sequence(Interpreter& in, const CallArgs& a, size_t i, std
     }
     case Type::String: {
       std::vector<Value> out;
-      for (char c : v.as<StringObj>()->text) out.push_back(make_string(std::string(1, c)));
+      for (std::string& c : utf8_chars(v.as<StringObj>()->text)) out.push_back(make_string(std::move(c)));
       return out;
     }
     case Type::Native: {
@@ -176,7 +176,7 @@ void define_values(Interpreter& in) {
         const Value& v = a[0];
         switch (v.type()) {
           case Type::List: return Value::integer(static_cast<int64_t>(v.as<ListObj>()->items.size()));
-          case Type::String: return Value::integer(static_cast<int64_t>(v.as<StringObj>()->text.size()));
+          case Type::String: return Value::integer(static_cast<int64_t>(utf8_length(v.as<StringObj>()->text)));
           case Type::Record: return Value::integer(static_cast<int64_t>(v.as<RecordObj>()->fields.size()));
           case Type::Range: return Value::integer(v.as<RangeObj>()->size());
           case Type::Native: {
@@ -262,12 +262,17 @@ void define_lists(Interpreter& in) {
         a.expect_count(2, 3);
         bool is_string = a[0].type() == Type::String;
         std::vector<Value> items = is_string ? std::vector<Value>{} : as_sequence(in, a, 0, "xs");
-        int64_t n = is_string ? static_cast<int64_t>(a[0].as<StringObj>()->text.size())
+        int64_t n = is_string ? static_cast<int64_t>(utf8_length(a[0].as<StringObj>()->text))
                               : static_cast<int64_t>(items.size());
         auto clamp = [n](int64_t i) { return std::clamp(i < 0 ? i + n : i, int64_t{0}, n); };
         int64_t s = clamp(a.get_int(1, "start")), e = clamp(a.get_int(2, "end", n));
         if (e < s) e = s;
-        if (is_string) return make_string(a[0].as<StringObj>()->text.substr(s, e - s));
+        if (is_string) {
+          const std::string& text = a[0].as<StringObj>()->text;
+          size_t from = utf8_offset(text, static_cast<size_t>(s));
+          size_t to = from + utf8_offset(text.substr(from), static_cast<size_t>(e - s));
+          return make_string(text.substr(from, to - from));
+        }
         return make_list(std::vector<Value>(items.begin() + s, items.begin() + e));
       });
   def(in, "lists", "sort(xs, key: nil)", "A sorted copy (stable); key(x) gives the sort key.",
@@ -500,7 +505,7 @@ void define_strings(Interpreter& in) {
         std::string align = a.get_string(2, "align", "left");
         if (align != "left" && align != "right" && align != "center")
           throw Error("pad(): align must be \"left\", \"right\" or \"center\", got \"" + align + "\"");
-        int64_t fill = std::max<int64_t>(0, width - static_cast<int64_t>(s.size()));
+        int64_t fill = std::max<int64_t>(0, width - static_cast<int64_t>(utf8_length(s)));
         if (align == "left") return make_string(s + std::string(fill, ' '));
         if (align == "right") return make_string(std::string(fill, ' ') + s);
         return make_string(std::string(fill / 2, ' ') + s + std::string(fill - fill / 2, ' '));

@@ -484,7 +484,8 @@ Value Index::eval(Machine& m) const {
     }
     case Type::String: {
       const std::string& s = obj.as<StringObj>()->text;
-      return make_string(std::string(1, s[sequence_index(m, key->pos, k, s.size(), "string")]));
+      size_t at = utf8_offset(s, sequence_index(m, key->pos, k, utf8_length(s), "string"));
+      return make_string(s.substr(at, utf8_char_size(s, at)));
     }
     case Type::Range: {
       auto* r = obj.as<RangeObj>();
@@ -623,9 +624,8 @@ Value For::eval(Machine& m) const {
       return Value();
     }
     case Type::String: {
-      const std::string text = seq.as<StringObj>()->text;
-      for (char c : text)
-        if (!iteration(m, *this, make_string(std::string(1, c)))) break;
+      for (std::string& c : utf8_chars(seq.as<StringObj>()->text))
+        if (!iteration(m, *this, make_string(std::move(c)))) break;
       return Value();
     }
     case Type::Record: {

@@ -228,4 +228,35 @@ std::string repr(const Value& v) {
 
 bool values_equal(const Value& a, const Value& b) { return equal(a, b, 0); }
 
+size_t utf8_char_size(const std::string& s, size_t at) {
+  auto lead = static_cast<unsigned char>(s[at]);
+  size_t n = lead < 0x80 ? 1 : lead >= 0xC2 && lead <= 0xDF ? 2 : lead >= 0xE0 && lead <= 0xEF ? 3
+           : lead >= 0xF0 && lead <= 0xF4 ? 4 : 1;
+  if (at + n > s.size()) return 1;
+  for (size_t i = 1; i < n; ++i)
+    if ((static_cast<unsigned char>(s[at + i]) & 0xC0) != 0x80) return 1;
+  return n;
+}
+
+size_t utf8_length(const std::string& s) {
+  size_t n = 0;
+  for (size_t at = 0; at < s.size(); at += utf8_char_size(s, at)) ++n;
+  return n;
+}
+
+size_t utf8_offset(const std::string& s, size_t chars) {
+  size_t at = 0;
+  for (; at < s.size() && chars > 0; --chars) at += utf8_char_size(s, at);
+  return at;
+}
+
+std::vector<std::string> utf8_chars(const std::string& s) {
+  std::vector<std::string> out;
+  for (size_t at = 0, n; at < s.size(); at += n) {
+    n = utf8_char_size(s, at);
+    out.push_back(s.substr(at, n));
+  }
+  return out;
+}
+
 }  // namespace tess::lang

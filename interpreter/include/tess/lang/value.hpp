@@ -196,4 +196,11 @@ std::string repr(const Value& v);
 std::string format_float(double f);
 bool values_equal(const Value& a, const Value& b);
 
+// Strings hold UTF-8 text and count in characters (code points): len, s[i], slice, list and
+// `for` never split one. A byte that does not start a valid sequence is a character of its own.
+size_t utf8_char_size(const std::string& s, size_t at);  // bytes of the character at byte `at`
+size_t utf8_length(const std::string& s);
+size_t utf8_offset(const std::string& s, size_t chars);  // byte where character `chars` starts
+std::vector<std::string> utf8_chars(const std::string& s);
+
 }  // namespace tess::lang
