@@ -34,7 +34,7 @@ std::vector<Value> as_sequence(Interpreter& in, const CallArgs& a, size_t i, std
     }
     case Type::String: {
       std::vector<Value> out;
-      for (char c : v.as<StringObj>()->text) out.push_back(make_string(std::string(1, c)));
+      for (std::string& c : utf8_chars(v.as<StringObj>()->text)) out.push_back(make_string(std::move(c)));
       return out;
     }
     case Type::Native: {
@@ -54,10 +54,14 @@ std::vector<Value> as_sequence(Interpreter& in, const CallArgs& a, size_t i, std
   a.type_error(name, "a list, range, string or design", v);
 }
 
-int order(const Value& a, const Value& b, const std::string& fn) {
+// The order of sort, min and max: numbers, strings, and lists of them lexicographically. nan
+// has no place in it, so meeting one is an error wherever it sits (as `nan < 1` is).
+int order(const Value& a, const Value& b, const std::string& fn, int depth = 0) {
+  if (depth > 200) throw Error(fn + "(): cannot order: values nested too deeply (or cyclic)");
   if (a.is_number() && b.is_number()) {
-    double x = a.as_number(), y = b.as_number();
     if (a.is_int() && b.is_int()) return a.as_int() < b.as_int() ? -1 : a.as_int() > b.as_int();
+    double x = a.as_number(), y = b.as_number();
+    if (std::isnan(x) || std::isnan(y)) throw Error(fn + "(): cannot order nan");
     return x < y ? -1 : x > y;
   }
   if (a.type() == Type::String && b.type() == Type::String)
@@ -66,7 +70,7 @@ int order(const Value& a, const Value& b, const std::string& fn) {
     const auto& x = a.as<ListObj>()->items;
     const auto& y = b.as<ListObj>()->items;
     for (size_t i = 0; i < x.size() && i < y.size(); ++i)
-      if (int c = order(x[i], y[i], fn)) return c;
+      if (int c = order(x[i], y[i], fn, depth + 1)) return c;
     return x.size() < y.size() ? -1 : x.size() > y.size();
   }
   throw Error(fn + "(): cannot order " + type_name(a) + " and " + type_name(b));
@@ -89,17 +93,25 @@ int64_t to_int(const CallArgs& a, double d) {
 }
 
 std::string atomic_write(const std::string& path, const std::string& text) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error("write(): '" + path + "' is a directory");
   std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw Error("write(): cannot create '" + path + "'");
     out << text;
     out.flush();
-    if (!out) throw Error("write(): failed writing '" + path + "'");
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      throw Error("write(): failed writing '" + path + "'");
+    }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error("write(): cannot rename into '" + path + "': " + ec.message());
+  if (ec) {
+    std::string reason = ec.message();
+    std::filesystem::remove(tmp, ec);  // no stray temporary file
+    throw Error("write(): cannot rename into '" + path + "': " + reason);
+  }
   return path;
 }
 
@@ -164,7 +176,7 @@ void define_values(Interpreter& in) {
         const Value& v = a[0];
         switch (v.type()) {
           case Type::List: return Value::integer(static_cast<int64_t>(v.as<ListObj>()->items.size()));
-          case Type::String: return Value::integer(static_cast<int64_t>(v.as<StringObj>()->text.size()));
+          case Type::String: return Value::integer(static_cast<int64_t>(utf8_length(v.as<StringObj>()->text)));
           case Type::Record: return Value::integer(static_cast<int64_t>(v.as<RecordObj>()->fields.size()));
           case Type::Range: return Value::integer(v.as<RangeObj>()->size());
           case Type::Native: {
@@ -250,12 +262,17 @@ void define_lists(Interpreter& in) {
         a.expect_count(2, 3);
         bool is_string = a[0].type() == Type::String;
         std::vector<Value> items = is_string ? std::vector<Value>{} : as_sequence(in, a, 0, "xs");
-        int64_t n = is_string ? static_cast<int64_t>(a[0].as<StringObj>()->text.size())
+        int64_t n = is_string ? static_cast<int64_t>(utf8_length(a[0].as<StringObj>()->text))
                               : static_cast<int64_t>(items.size());
         auto clamp = [n](int64_t i) { return std::clamp(i < 0 ? i + n : i, int64_t{0}, n); };
         int64_t s = clamp(a.get_int(1, "start")), e = clamp(a.get_int(2, "end", n));
         if (e < s) e = s;
-        if (is_string) return make_string(a[0].as<StringObj>()->text.substr(s, e - s));
+        if (is_string) {
+          const std::string& text = a[0].as<StringObj>()->text;
+          size_t from = utf8_offset(text, static_cast<size_t>(s));
+          size_t to = from + utf8_offset(text.substr(from), static_cast<size_t>(e - s));
+          return make_string(text.substr(from, to - from));
+        }
         return make_list(std::vector<Value>(items.begin() + s, items.begin() + e));
       });
   def(in, "lists", "sort(xs, key: nil)", "A sorted copy (stable); key(x) gives the sort key.",
@@ -341,7 +358,7 @@ void define_lists(Interpreter& in) {
           std::vector<Value> items = a.size() == 1 ? as_sequence(in, a, 0, "xs") : a.positional();
           if (items.empty()) throw Error(a.function() + "(): no values");
           Value best = items[0];
-          for (Value& x : items) {
+          for (Value& x : items) {  // the first against itself too: a lone nan is an error as well
             int c = order(x, best, a.function());
             if (is_min ? c < 0 : c > 0) best = x;
           }
@@ -488,7 +505,7 @@ void define_strings(Interpreter& in) {
         std::string align = a.get_string(2, "align", "left");
         if (align != "left" && align != "right" && align != "center")
           throw Error("pad(): align must be \"left\", \"right\" or \"center\", got \"" + align + "\"");
-        int64_t fill = std::max<int64_t>(0, width - static_cast<int64_t>(s.size()));
+        int64_t fill = std::max<int64_t>(0, width - static_cast<int64_t>(utf8_length(s)));
         if (align == "left") return make_string(s + std::string(fill, ' '));
         if (align == "right") return make_string(std::string(fill, ' ') + s);
         return make_string(std::string(fill / 2, ' ') + s + std::string(fill - fill / 2, ' '));
@@ -551,6 +568,8 @@ void define_files(Interpreter& in) {
   def(in, "files", "read(path)", "The contents of a text file.", [](Interpreter&, CallArgs& a) {
     a.expect_count(1, 1);
     const std::string& path = a.get_string(0, "path");
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw Error("read(): '" + path + "' is a directory");
     std::ifstream f(path, std::ios::binary);
     if (!f) throw Error("read(): cannot open '" + path + "'");
     std::ostringstream ss;
@@ -568,14 +587,20 @@ void define_files(Interpreter& in) {
     std::error_code ec;
     return Value::boolean(std::filesystem::exists(a.get_string(0, "path"), ec));
   });
-  def(in, "files", "out(name)", "The path of name inside the run's --out folder (default out/), created if needed.",
+  def(in, "files", "out(name)",
+      "The path of name inside the run's --out folder (default out/), created if needed; a name that "
+      "leaves the folder is an error.",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(1, 1);
         const std::filesystem::path dir = in.options().out_dir;
+        const std::string& name = a.get_string(0, "name");
+        std::filesystem::path inside = std::filesystem::path(name).lexically_normal();
+        if (inside.is_absolute() || (!inside.empty() && *inside.begin() == ".."))
+          throw Error("out(): '" + name + "' leaves the output folder; give a name inside it");
         std::error_code ec;
         std::filesystem::create_directories(dir, ec);
         if (ec) throw Error("out(): cannot create '" + dir.string() + "': " + ec.message());
-        return make_string((dir / a.get_string(0, "name")).string());
+        return make_string((dir / name).string());
       });
   def(in, "files", "param(name, default)",
       "The value given by `tessera run --set name=value`, read as the type of default; else default.",

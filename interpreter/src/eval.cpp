@@ -66,8 +66,12 @@ int compare_values(Machine& m, SourcePos pos, Op op, const Value& a, const Value
 bool contains(Machine& m, SourcePos pos, const Value& item, const Value& container) {
   switch (container.type()) {
     case Type::List:
-      for (const Value& v : container.as<ListObj>()->items)
-        if (values_equal(v, item)) return true;
+      try {
+        for (const Value& v : container.as<ListObj>()->items)
+          if (values_equal(v, item)) return true;
+      } catch (const Error& e) {
+        m.fail(pos, e.what());  // a cyclic or too deeply nested list, as '==' reports it
+      }
       return false;
     case Type::Record:
       if (item.type() != Type::String) m.fail(pos, "a record's keys are strings, got " + type_name(item));
@@ -480,7 +484,8 @@ Value Index::eval(Machine& m) const {
     }
     case Type::String: {
       const std::string& s = obj.as<StringObj>()->text;
-      return make_string(std::string(1, s[sequence_index(m, key->pos, k, s.size(), "string")]));
+      size_t at = utf8_offset(s, sequence_index(m, key->pos, k, utf8_length(s), "string"));
+      return make_string(s.substr(at, utf8_char_size(s, at)));
     }
     case Type::Range: {
       auto* r = obj.as<RangeObj>();
@@ -619,9 +624,8 @@ Value For::eval(Machine& m) const {
       return Value();
     }
     case Type::String: {
-      const std::string text = seq.as<StringObj>()->text;
-      for (char c : text)
-        if (!iteration(m, *this, make_string(std::string(1, c)))) break;
+      for (std::string& c : utf8_chars(seq.as<StringObj>()->text))
+        if (!iteration(m, *this, make_string(std::move(c)))) break;
       return Value();
     }
     case Type::Record: {
