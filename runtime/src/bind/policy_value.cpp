@@ -171,10 +171,14 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   o.threads = static_cast<int>(a.get_int(CallArgs::keyword_only, "threads", 1));
   o.seed = seed_of(in, a);
   // Planned demos all start from one pose, so only their first steps say which object the
-  // instruction names: those windows are drawn more often, and the entity and instruction
-  // embeddings start at unit scale so their identity is not drowned by the pose features.
+  // instruction names; later, where the hand is heading tells it too, and those windows teach
+  // the policy to ignore the instruction. The first steps of each stage are drawn 16 times per
+  // epoch: at 4, the diagonal Pick-and-Place policy of the quickstart's scale missed its object
+  // on half the training seeds (scripts/seed_sweep.tess, docs/results/seed_sweep.md). The
+  // entity and instruction embeddings start at unit scale so that their identity is not
+  // drowned by the pose features.
   o.start_steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_steps", 16));
-  o.start_repeat = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_repeat", 4));
+  o.start_repeat = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_repeat", 16));
   o.identity_init = a.get_number(CallArgs::keyword_only, "identity_init", 1.0);
   std::string time = a.get_string(CallArgs::keyword_only, "time", "uniform");
   if (time == "beta") o.time = nn::TimeSampling::Beta;
@@ -291,7 +295,7 @@ Value load_policy_value(const std::string& path) {
 void define_policy_builtins(Interpreter& in) {
   in.define("experiments",
             "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
-            "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, start_repeat: 4, "
+            "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, start_repeat: 16, "
             "identity_init: 1.0)",
             "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss curve.",
             [](Interpreter& in, CallArgs& a) {
@@ -324,7 +328,7 @@ void define_policy_builtins(Interpreter& in) {
             });
   in.define("experiments",
             "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: \"uniform\", "
-            "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 4)",
+            "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16)",
             "Continues training a policy on new data from its weights, optimizer and normalisation (cached).",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(2, 2);
