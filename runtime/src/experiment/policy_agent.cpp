@@ -1,5 +1,6 @@
-// The policy as an agent: per-episode action queues, one batched flow integration for every
-// episode whose queue ran out, per-episode noise streams so the batch never changes an episode.
+// The policy as an agent: per-episode action queues (or, with temporal ensembling, the chunks
+// kept for averaging), one batched flow integration for every episode that needs a chunk,
+// per-episode noise streams so the batch never changes an episode.
 #include <algorithm>
 #include <cmath>
 #include <deque>
