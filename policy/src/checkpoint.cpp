@@ -8,11 +8,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "tess/nn/rng.hpp"
+
 namespace tess::nn {
 
 namespace {
 
 constexpr char kMagic[8] = {'T', 'E', 'S', 'S', 'P', 'O', 'L', '\0'};
+constexpr char kTrainingMagic[8] = {'T', 'E', 'S', 'S', 'T', 'R', 'N', '\0'};
 
 uint64_t fnv1a(const char* p, size_t n) {
   uint64_t h = 1469598103934665603ull;
@@ -123,10 +126,8 @@ Normalizer read_normalizer(Reader& r, int dim, const char* what) {
   return n;
 }
 
-}  // namespace
-
-void save_policy(const Policy& policy, const std::string& path) {
-  Writer w;
+// The policy's part of a payload; read_policy is its inverse.
+void write_policy(Writer& w, const Policy& policy) {
   write_config(w, policy.config);
   write_normalizer(w, policy.norm.obs);
   write_normalizer(w, policy.norm.proprio);
@@ -150,55 +151,9 @@ void save_policy(const Policy& policy, const std::string& path) {
     for (int v : {e.height, e.width, e.patch, e.cameras, e.hidden, e.features}) w.pod<int32_t>(v);
     w.pod<uint64_t>(e.seed);
   }
-
-  const std::string& payload = w.bytes();
-  const uint64_t size = payload.size(), sum = fnv1a(payload.data(), payload.size());
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw CheckpointError("checkpoint '" + path + "': cannot open '" + tmp + "' for writing");
-    out.write(kMagic, sizeof kMagic);
-    out.write(reinterpret_cast<const char*>(&kCheckpointVersion), sizeof kCheckpointVersion);
-    out.write(reinterpret_cast<const char*>(&size), sizeof size);
-    out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
-    out.write(reinterpret_cast<const char*>(&sum), sizeof sum);
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw CheckpointError("checkpoint '" + path + "': write to '" + tmp + "' failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw CheckpointError("checkpoint '" + path + "': rename failed: " + ec.message());
-  }
 }
 
-Policy load_policy(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CheckpointError("checkpoint '" + path + "': cannot open for reading");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string file = ss.str();
-  Reader head(path, file.data(), file.size());
-  const size_t header = sizeof kMagic + sizeof(uint32_t) + sizeof(uint64_t);
-  if (file.size() < header + sizeof(uint64_t) || std::memcmp(file.data(), kMagic, sizeof kMagic) != 0)
-    head.fail("not a tessera policy checkpoint (bad magic)");
-  uint32_t version;
-  uint64_t size, sum;
-  std::memcpy(&version, file.data() + sizeof kMagic, sizeof version);
-  std::memcpy(&size, file.data() + sizeof kMagic + sizeof version, sizeof size);
-  if (version < 1 || version > kCheckpointVersion)
-    head.fail("version " + std::to_string(version) + ", this build reads versions 1 to " + std::to_string(kCheckpointVersion));
-  if (size != file.size() - header - sizeof(uint64_t))
-    head.fail("payload size " + std::to_string(size) + " does not match the file size " + std::to_string(file.size()) +
-              " (truncated or padded)");
-  std::memcpy(&sum, file.data() + header + size, sizeof sum);
-  if (fnv1a(file.data() + header, size) != sum) head.fail("checksum mismatch (the file is corrupt)");
-
-  Reader r(path, file.data() + header, size);
+Policy read_policy(Reader& r, uint32_t version) {
   const PolicyConfig cfg = read_config(r, version);
   Policy policy(cfg);
   policy.norm.obs = read_normalizer(r, cfg.obs_dim, "obs");
@@ -236,9 +191,128 @@ Policy load_policy(const std::string& path) {
     }
     policy.encoder = e;
   }
-  if (!r.done()) r.fail("unexpected bytes after the loss curve");
   if (!p.value.allFinite()) r.fail("non-finite parameter values");
   return policy;
+}
+
+// Magic, version, payload size, payload and checksum, to a temporary name renamed onto `path`;
+// the temporary is removed when any step fails.
+void write_framed(const std::string& path, const char (&magic)[8], uint32_t version, const std::string& payload) {
+  const uint64_t size = payload.size(), sum = fnv1a(payload.data(), payload.size());
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw CheckpointError("checkpoint '" + path + "': cannot open '" + tmp + "' for writing");
+    out.write(magic, sizeof magic);
+    out.write(reinterpret_cast<const char*>(&version), sizeof version);
+    out.write(reinterpret_cast<const char*>(&size), sizeof size);
+    out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+    out.write(reinterpret_cast<const char*>(&sum), sizeof sum);
+    out.flush();
+    if (!out) {
+      out.close();
+      std::filesystem::remove(tmp);
+      throw CheckpointError("checkpoint '" + path + "': write to '" + tmp + "' failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw CheckpointError("checkpoint '" + path + "': rename failed: " + ec.message());
+  }
+}
+
+// A framed file's payload, its magic, size and checksum checked; `version` is set from the header.
+std::string read_framed(const std::string& path, const char (&magic)[8], const char* what, uint32_t max_version,
+                        uint32_t& version) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError("checkpoint '" + path + "': cannot open for reading");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string file = ss.str();
+  Reader head(path, file.data(), file.size());
+  const size_t header = sizeof magic + sizeof(uint32_t) + sizeof(uint64_t);
+  if (file.size() < header + sizeof(uint64_t) || std::memcmp(file.data(), magic, sizeof magic) != 0)
+    head.fail(std::string("not a tessera ") + what + " (bad magic)");
+  uint64_t size, sum;
+  std::memcpy(&version, file.data() + sizeof magic, sizeof version);
+  std::memcpy(&size, file.data() + sizeof magic + sizeof version, sizeof size);
+  if (version < 1 || version > max_version)
+    head.fail("version " + std::to_string(version) + ", this build reads versions 1 to " + std::to_string(max_version));
+  if (size != file.size() - header - sizeof(uint64_t))
+    head.fail("payload size " + std::to_string(size) + " does not match the file size " + std::to_string(file.size()) +
+              " (truncated or padded)");
+  std::memcpy(&sum, file.data() + header + size, sizeof sum);
+  if (fnv1a(file.data() + header, size) != sum) head.fail("checksum mismatch (the file is corrupt)");
+  return file.substr(header, size);
+}
+
+}  // namespace
+
+void save_policy(const Policy& policy, const std::string& path) {
+  Writer w;
+  write_policy(w, policy);
+  write_framed(path, kMagic, kCheckpointVersion, w.bytes());
+}
+
+Policy load_policy(const std::string& path) {
+  uint32_t version;
+  const std::string payload = read_framed(path, kMagic, "policy checkpoint", kCheckpointVersion, version);
+  Reader r(path, payload.data(), payload.size());
+  Policy policy = read_policy(r, version);
+  if (!r.done()) r.fail("unexpected bytes after the loss curve");
+  return policy;
+}
+
+// The policy in the current checkpoint version, then the training state.
+void save_training(const Policy& policy, const TrainingState& s, const std::string& path) {
+  Writer w;
+  write_policy(w, policy);
+  for (int64_t v : {s.step, s.steps}) w.pod<int64_t>(v);
+  w.pod<uint64_t>(s.seed);
+  w.pod<uint64_t>(s.order.size());
+  for (uint64_t i : s.order) w.pod<uint64_t>(i);
+  w.pod<uint64_t>(s.cursor);
+  w.str(s.data_rng);
+  w.str(s.noise_rng);
+  w.pod<double>(s.loss_sum);
+  w.pod<int64_t>(s.loss_n);
+  write_framed(path, kTrainingMagic, kTrainingCheckpointVersion, w.bytes());
+}
+
+TrainingCheckpoint load_training(const std::string& path) {
+  uint32_t version;
+  const std::string payload = read_framed(path, kTrainingMagic, "training checkpoint", kTrainingCheckpointVersion, version);
+  Reader r(path, payload.data(), payload.size());
+  TrainingCheckpoint c{read_policy(r, kCheckpointVersion), {}};
+  TrainingState& s = c.state;
+  s.step = r.pod<int64_t>();
+  s.steps = r.pod<int64_t>();
+  s.seed = r.pod<uint64_t>();
+  const uint64_t n = r.pod<uint64_t>();
+  if (n > payload.size() / sizeof(uint64_t)) r.fail("implausible data order of " + std::to_string(n) + " windows");
+  s.order.resize(n);
+  for (uint64_t& i : s.order) {
+    i = r.pod<uint64_t>();
+    if (i >= n) r.fail("data order names window " + std::to_string(i) + " of " + std::to_string(n));
+  }
+  s.cursor = r.pod<uint64_t>();
+  s.data_rng = r.str();
+  s.noise_rng = r.str();
+  try {
+    Rng(0).set_state(s.data_rng);
+    Rng(0).set_state(s.noise_rng);
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
+  }
+  s.loss_sum = r.pod<double>();
+  s.loss_n = r.pod<int64_t>();
+  if (!r.done()) r.fail("unexpected bytes after the training state");
+  if (s.step < 0 || s.step > s.steps || s.cursor > n || s.loss_n < 0)
+    r.fail("step " + std::to_string(s.step) + " of " + std::to_string(s.steps) + ", cursor " + std::to_string(s.cursor) + " of " +
+           std::to_string(n) + ": out of range");
+  return c;
 }
 
 Policy load_policy(const std::string& path, const PolicyConfig& expected) {

@@ -1,12 +1,14 @@
 // The training loop: windows in a seeded shuffled order, flow noise and time, AdamW updates,
-// NaN/Inf located by layer and step.
+// NaN/Inf located by layer and step, and checkpoints of all of that to resume from.
 #include "tess/nn/train.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "tess/nn/batch.hpp"
+#include "tess/nn/checkpoint.hpp"
 #include "tess/nn/sharded.hpp"
 
 #ifdef _OPENMP
@@ -35,6 +37,8 @@ void check_options(const TrainOptions& o) {
   if (o.clip < 0) throw std::invalid_argument("train: clip must be >= 0");
   if (!(o.identity_init > 0) || !std::isfinite(o.identity_init))
     throw std::invalid_argument("train: identity_init must be positive and finite");
+  if (o.checkpoint_every < 1)
+    throw std::invalid_argument("train: checkpoint_every must be >= 1, got " + std::to_string(o.checkpoint_every));
   if (o.start_steps < 0 || o.start_repeat < 1)
     throw std::invalid_argument("train: start_steps must be >= 0 and start_repeat >= 1, got " + std::to_string(o.start_steps) +
                                 " and " + std::to_string(o.start_repeat));
@@ -47,6 +51,26 @@ std::string first_bad_gradient(const Params<float>& p) {
   return "?";
 }
 
+// The weights, optimizer, EMA and losses of a training checkpoint, with its schedule position;
+// the checkpoint must be of this network, schedule, seed and window count.
+TrainingState resume(Policy& policy, const TrainOptions& o, size_t windows) {
+  TrainingCheckpoint c = load_training(o.checkpoint_path);
+  const TrainingState& s = c.state;
+  auto mismatch = [&](const std::string& what) {
+    throw CheckpointError("checkpoint '" + o.checkpoint_path + "': made by other training (" + what + ")");
+  };
+  if (!(c.policy.config == policy.config)) mismatch("network " + c.policy.config.describe());
+  if (s.steps != o.steps) mismatch(std::to_string(s.steps) + " steps, not " + std::to_string(o.steps));
+  if (s.seed != o.seed) mismatch("seed " + std::to_string(s.seed) + ", not " + std::to_string(o.seed));
+  if (s.order.size() != windows) mismatch(std::to_string(s.order.size()) + " windows, not " + std::to_string(windows));
+  policy.norm = c.policy.norm;
+  policy.model->params().value = c.policy.model->params().value;
+  policy.optimizer = c.policy.optimizer;
+  policy.ema = c.policy.ema;
+  policy.losses = c.policy.losses;
+  return c.state;
+}
+
 void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
   set_threads(o.threads);
   Model<float>& model = *policy.model;
@@ -57,13 +81,25 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   size_t cursor = order.size();  // forces a shuffle before the first batch
   Rng data_rng = rng.split(), noise_rng = rng.split();
+  double loss_sum = 0;
+  int loss_n = 0;
+  int start = 0;
+  if (!o.checkpoint_path.empty() && std::filesystem::exists(o.checkpoint_path)) {
+    const TrainingState s = resume(policy, o, all.size());
+    data_rng.set_state(s.data_rng);  // load_training checked both states
+    noise_rng.set_state(s.noise_rng);
+    order.assign(s.order.begin(), s.order.end());
+    cursor = s.cursor;
+    loss_sum = s.loss_sum;
+    loss_n = static_cast<int>(s.loss_n);
+    start = static_cast<int>(s.step);
+    if (o.resumed) o.resumed(start);
+  }
   const std::vector<char> trainable = trainable_mask(model.params(), o.freeze);
   BatchBuilder builder(policy.config, policy.norm);
   ShardedGradient gradient(model, o.threads);
   std::vector<Window> picked(static_cast<size_t>(o.batch));
-  double loss_sum = 0;
-  int loss_n = 0;
-  for (int step = 0; step < o.steps; ++step) {
+  for (int step = start; step < o.steps; ++step) {
     // Epochs of a fresh Fisher-Yates shuffle: every window once per epoch.
     for (int b = 0; b < o.batch; ++b) {
       if (cursor == order.size()) {
@@ -99,6 +135,11 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
     policy.losses.push_back(loss);
     loss_sum += loss;
     ++loss_n;
+    if (!o.checkpoint_path.empty() && (step + 1) % o.checkpoint_every == 0 && step + 1 < o.steps)
+      save_training(policy,
+                    {step + 1, o.steps, o.seed, std::vector<uint64_t>(order.begin(), order.end()), cursor, data_rng.state(),
+                     noise_rng.state(), loss_sum, loss_n},
+                    o.checkpoint_path);
     if (o.progress && ((step + 1) % std::max(1, o.progress_every) == 0 || step + 1 == o.steps)) {
       o.progress({step + 1, o.steps, loss_sum / loss_n, lr, gn});
       loss_sum = 0;

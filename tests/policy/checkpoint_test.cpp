@@ -1,5 +1,6 @@
-// Checkpoints: exact round trip, training continues identically after a reload, and every kind of
-// damaged or mismatched file is rejected with an error naming it.
+// Checkpoints: exact round trip, training continues identically after a reload, training stopped
+// part way resumes from its training checkpoint to the same bits, and every kind of damaged or
+// mismatched file is rejected with an error naming it.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -125,6 +126,107 @@ TEST_F(Checkpoint, MismatchedConfigIsRejected) {
   PolicyConfig other = c;
   other.levels = {3};
   test::expect_error<CheckpointError>([&] { load_policy(path("a.ckpt"), other); }, "made for a different network");
+}
+
+// Options for the resume tests: EMA, two threads, repeated windows and checkpoints mid-epoch.
+TrainOptions resumable(const std::string& checkpoint) {
+  TrainOptions o;
+  o.steps = 37;
+  o.batch = 8;
+  o.ema = 0.9;
+  o.threads = 2;
+  o.seed = 21;
+  o.start_steps = 2;
+  o.start_repeat = 3;
+  o.time = TimeSampling::Beta;
+  o.checkpoint_path = checkpoint;
+  o.checkpoint_every = 10;
+  o.progress_every = 5;
+  return o;
+}
+
+struct Stopped : std::runtime_error {
+  Stopped() : std::runtime_error("stopped") {}
+};
+
+TEST_F(Checkpoint, TrainingStoppedPartWayResumesToTheSameBits) {
+  const PolicyConfig c = test::small_config(2, 4, {2, 3});
+  const Dataset data = test::smooth_demos(c, 3, 10, 5);
+  const Policy whole = train_policy(data, c, resumable(""));
+
+  // Stop at step 25 (a checkpoint was written at 20), as a kill would.
+  const std::string partial = path("p.tpol.partial");
+  TrainOptions o = resumable(partial);
+  o.progress = [](const TrainProgress& p) {
+    if (p.step == 25) throw Stopped();
+  };
+  EXPECT_THROW(train_policy(data, c, o), Stopped);
+  ASSERT_TRUE(fs::exists(partial));
+  EXPECT_EQ(load_training(partial).state.step, 20);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1) << "temporary file left behind";
+
+  // Resume: steps 20..36 again, and every bit equals the uninterrupted run's.
+  int resumed_at = -1;
+  o.progress = nullptr;
+  o.resumed = [&](int step) { resumed_at = step; };
+  const Policy again = train_policy(data, c, o);
+  EXPECT_EQ(resumed_at, 20);
+  EXPECT_EQ(again.losses, whole.losses);
+  EXPECT_EQ(again.model->params().value, whole.model->params().value);
+  EXPECT_EQ(again.optimizer.m, whole.optimizer.m);
+  EXPECT_EQ(again.optimizer.v, whole.optimizer.v);
+  EXPECT_EQ(again.optimizer.step, whole.optimizer.step);
+  EXPECT_EQ(again.ema, whole.ema);
+  save_policy(whole, path("whole.tpol"));
+  save_policy(again, path("again.tpol"));
+  EXPECT_EQ(read_all(path("whole.tpol")), read_all(path("again.tpol")));
+
+  // Finetuning resumes the same way, from a checkpoint holding the base policy's losses too.
+  Policy base_a = train_policy(data, c, resumable("")), base_b = train_policy(data, c, resumable(""));
+  TrainOptions f = resumable("");
+  f.steps = 23;
+  finetune(base_a, data, f);
+  f.checkpoint_path = path("f.tpol.partial");
+  f.progress = [](const TrainProgress& p) {
+    if (p.step == 15) throw Stopped();
+  };
+  EXPECT_THROW(finetune(base_b, data, f), Stopped);
+  Policy base_c = train_policy(data, c, resumable(""));
+  f.progress = nullptr;
+  finetune(base_c, data, f);
+  EXPECT_EQ(base_c.losses, base_a.losses);
+  EXPECT_EQ(base_c.model->params().value, base_a.model->params().value);
+  EXPECT_EQ(base_c.ema, base_a.ema);
+}
+
+TEST_F(Checkpoint, DamagedOrForeignTrainingCheckpointsAreNamed) {
+  const PolicyConfig c = test::small_config(2, 4, {2});
+  const Dataset data = test::smooth_demos(c, 2, 8, 6);
+  const std::string partial = path("p.tpol.partial");
+  TrainOptions o = resumable(partial);
+  o.progress = [](const TrainProgress& p) {
+    if (p.step == 15) throw Stopped();
+  };
+  EXPECT_THROW(train_policy(data, c, o), Stopped);
+  o.progress = nullptr;
+  const std::string good = read_all(partial);
+
+  write_all(partial, good.substr(0, good.size() - 5));
+  test::expect_error<CheckpointError>([&] { train_policy(data, c, o); }, "checkpoint '" + partial + "': payload size");
+  std::string bad = good;
+  bad[bad.size() / 3] ^= 0x10;
+  write_all(partial, bad);
+  test::expect_error<CheckpointError>([&] { train_policy(data, c, o); }, "checksum mismatch");
+  write_all(partial, good);
+  test::expect_error<CheckpointError>([&] { load_policy(partial); }, "not a tessera policy checkpoint");
+
+  // Another schedule or seed cannot continue from it.
+  TrainOptions other = o;
+  other.steps = 40;
+  test::expect_error<CheckpointError>([&] { train_policy(data, c, other); }, "made by other training (37 steps, not 40)");
+  other = o;
+  other.seed = 5;
+  test::expect_error<CheckpointError>([&] { train_policy(data, c, other); }, "made by other training (seed 21, not 5)");
 }
 
 }  // namespace

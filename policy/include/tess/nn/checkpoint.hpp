@@ -2,9 +2,13 @@
 // Layout: "TESSPOL\0", u32 version, u64 payload bytes, payload, u64 FNV-1a of the payload.
 // The payload holds the config, the normalisation, the parameter table (names and shapes) and
 // values, the AdamW state, the EMA weights, the loss curve and the encoder config (rgb mode).
+// A training checkpoint ("TESSTRN\0", same framing) holds such a payload for the policy part way
+// through training, then where training is in its schedule (TrainingState), so a killed run resumes.
 #pragma once
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "tess/nn/policy.hpp"
 
@@ -23,5 +27,27 @@ void save_policy(const Policy& policy, const std::string& path);
 Policy load_policy(const std::string& path);
 // As load_policy, and rejects a checkpoint whose network configuration differs from `expected`.
 Policy load_policy(const std::string& path, const PolicyConfig& expected);
+
+// Where a training run is in its schedule: with the policy's weights, AdamW state, EMA and losses,
+// everything the remaining steps depend on.
+inline constexpr uint32_t kTrainingCheckpointVersion = 1;
+struct TrainingState {
+  int64_t step = 0;              // steps done
+  int64_t steps = 0;             // the schedule's length
+  uint64_t seed = 0;             // TrainOptions::seed
+  std::vector<uint64_t> order;   // the current epoch's shuffled order of windows
+  uint64_t cursor = 0;           // the next position in `order`
+  std::string data_rng, noise_rng;  // Rng::state() of the data-order and flow-noise streams
+  double loss_sum = 0;           // the progress report's running loss since its last report
+  int64_t loss_n = 0;
+};
+
+struct TrainingCheckpoint {
+  Policy policy;
+  TrainingState state;
+};
+
+void save_training(const Policy& policy, const TrainingState& state, const std::string& path);
+TrainingCheckpoint load_training(const std::string& path);
 
 }  // namespace tess::nn

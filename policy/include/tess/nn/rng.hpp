@@ -3,7 +3,11 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace tess::nn {
 
@@ -34,6 +38,30 @@ class Rng {
 
   // A new independent stream, so that sub-tasks do not perturb each other's draws.
   Rng split() { return Rng(engine_() ^ 0x9E3779B97F4A7C15ull); }
+
+  // The whole state as text: the engine's words, then the cached normal (its bits), so that a
+  // stream saved in a training checkpoint continues with exactly the draws it would have made.
+  std::string state() const {
+    uint64_t spare_bits;
+    std::memcpy(&spare_bits, &spare_, sizeof spare_bits);
+    std::ostringstream out;
+    out << engine_ << ' ' << (has_spare_ ? 1 : 0) << ' ' << spare_bits;
+    return out.str();
+  }
+
+  // Restores a state() string; throws std::invalid_argument when it is not one.
+  void set_state(const std::string& s) {
+    std::istringstream in(s);
+    std::mt19937_64 engine;
+    int has_spare = -1;
+    uint64_t spare_bits = 0;
+    in >> engine >> has_spare >> spare_bits;
+    if (!in || (has_spare != 0 && has_spare != 1) || !(in >> std::ws).eof())
+      throw std::invalid_argument("malformed random-generator state");
+    engine_ = engine;
+    has_spare_ = has_spare == 1;
+    std::memcpy(&spare_, &spare_bits, sizeof spare_);
+  }
 
  private:
   std::mt19937_64 engine_;

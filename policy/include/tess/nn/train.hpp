@@ -41,6 +41,15 @@ struct TrainOptions {
   std::vector<std::string> freeze;  // parameter-name prefixes kept fixed, e.g. "obs.", "qformer."
   int progress_every = 100;
   std::function<void(const TrainProgress&)> progress;  // called every progress_every steps and at the end
+  // With a path, a training checkpoint (save_training) is written there every checkpoint_every
+  // steps, and training resumes from it when it exists: the result is bit-identical to an
+  // uninterrupted run's. The file is left in place at the end for the caller to remove once the
+  // result is saved. A checkpoint that cannot be read, or was made for another network, schedule
+  // length, seed or number of windows, is a CheckpointError naming it, thrown before any step;
+  // the rest (data, lr, batch...) the caller keeps apart by the path (the runtime's cache key).
+  std::string checkpoint_path;
+  int checkpoint_every = 1000;
+  std::function<void(int step)> resumed;  // called when training resumes, with the steps already done
 };
 
 // A new policy: normalisation from `data`, weights from opts.seed, then opts.steps updates.
