@@ -1,6 +1,7 @@
 // parallel_map: forked workers fed item numbers over a socket each, one at a time, so that fast
-// workers take more; results come back length-prefixed. Every child is reaped before returning
-// or throwing, and a SIGINT in the parent stops the workers before it takes effect.
+// workers take more; results come back length-prefixed. A worker that dies is replaced and its
+// item run again, once. Every child is reaped before returning or throwing, and a SIGINT in the
+// parent stops the workers before it takes effect.
 #include "tess/experiment/workers.hpp"
 
 #include <signal.h>
@@ -207,18 +208,30 @@ std::vector<std::string> run_forked(int jobs, int items,
     SigintGuard sigint;
     Pool pool(jobs);
     int next = 0, done = 0;
-    // A worker whose socket is closed died: report how, naming its item (unless a Ctrl-C
-    // that reached the whole process group killed it).
-    auto died = [&](Worker& w) {
-      close(w.fd);
-      w.fd = -1;
-      const int status = Pool::reap(w);
-      if (g_interrupted) throw Interrupted{};
-      return std::runtime_error(item_error(w.item, "worker " + wait_status_text(status)));
+    std::vector<int> deaths(static_cast<std::size_t>(items), 0);  // workers each item has seen die
+    // A worker whose socket closed died (unless a Ctrl-C that reached the whole process group
+    // killed it): a new worker takes its place and runs its item again, since an item's result
+    // does not depend on the process that computes it. A second death on one item is an error
+    // naming the item, the worker and how it died.
+    auto replace = [&](Worker& w) {
+      for (;;) {
+        const int item = w.item;
+        const pid_t pid = w.pid;
+        close(w.fd);
+        w.fd = -1;
+        const int status = Pool::reap(w);
+        if (g_interrupted) throw Interrupted{};
+        const std::string how = "worker " + std::to_string(pid) + " " + wait_status_text(status);
+        if (++deaths[static_cast<std::size_t>(item)] > 1)
+          throw std::runtime_error(item_error(item, how + ", the second worker to die on this item"));
+        std::fprintf(stderr, "warning: parallel_map: item %d: %s; it runs again in a new worker\n", item, how.c_str());
+        pool.start(w, work);
+        if (send_item(w, item)) return;
+      }
     };
     for (Worker& w : pool.workers()) {
       pool.start(w, work);
-      if (!send_item(w, next++)) throw died(w);
+      if (!send_item(w, next++)) replace(w);
     }
     std::vector<pollfd> fds;
     while (done < items) {
@@ -235,9 +248,15 @@ std::vector<std::string> run_forked(int jobs, int items,
         const auto it = std::find_if(fds.begin(), fds.end(), [&](const pollfd& p) { return p.fd == w.fd; });
         if (it == fds.end() || it->revents == 0) continue;
         Header h;
-        if (!read_all(w.fd, &h, sizeof h) || h.item != w.item) throw died(w);
+        if (!read_all(w.fd, &h, sizeof h) || h.item != w.item) {
+          replace(w);
+          continue;
+        }
         std::string body(h.size, '\0');
-        if (!read_all(w.fd, body.data(), body.size())) throw died(w);
+        if (!read_all(w.fd, body.data(), body.size())) {
+          replace(w);
+          continue;
+        }
         if (h.status != 0) throw std::runtime_error(item_error(w.item, body));
         out[static_cast<std::size_t>(w.item)] = std::move(body);
         const int item = w.item;
@@ -245,7 +264,7 @@ std::vector<std::string> run_forked(int jobs, int items,
         ++done;
         if (on_result) on_result(item, out[static_cast<std::size_t>(item)], done);
         if (next < items) {
-          if (!send_item(w, next++)) throw died(w);
+          if (!send_item(w, next++)) replace(w);
         } else {
           close(w.fd);  // end of file: the worker exits
           w.fd = -1;

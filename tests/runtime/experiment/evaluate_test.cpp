@@ -1,15 +1,18 @@
 // evaluate with scripted agents: the oracle scores 100%, an agent that ignores its instruction
 // scores what chance predicts (exactly the episodes whose seed drew the right tuple), stage and
-// failure counts agree with the outcomes, the same-receptacle rate, and results that do not
-// depend on jobs or on the lockstep grouping.
+// failure counts agree with the outcomes, the same-receptacle rate, results that do not
+// depend on jobs or on the lockstep grouping, and a worker killed part way whose episodes run again.
 #include "tess/experiment/evaluate.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "agents.hpp"
 #include "tess/sim/rng.hpp"
@@ -286,6 +289,39 @@ TEST(Evaluate, AgentErrorsNameTheEpisode) {
         << e.what();
     EXPECT_NE(std::string(e.what()).find("nowhere"), std::string::npos) << e.what();
   }
+}
+
+// A worker that kills itself with SIGKILL in the middle of its episodes, once (a marker file
+// remembers it across processes): its episodes run again in a new worker, and the result equals
+// an undisturbed run's.
+TEST(Evaluate, AWorkerKilledPartWayIsReplacedAndItsEpisodesRunAgain) {
+  EvalSpec spec = spec_of(kPickPlace, 6, 4);
+  spec.jobs = 2;
+  spec.batch = 3;
+  const EvalResult undisturbed = evaluate(blind_of(kPickPlace), spec);
+
+  const std::string marker = (std::filesystem::temp_directory_path() /
+                              ("tess_killed_worker_" + std::to_string(::getpid()))).string();
+  std::filesystem::remove(marker);
+  const pid_t parent = ::getpid();
+  const std::uint64_t victim = episode_seed(spec.seed, 2, 4);
+  const auto make = [&] {
+    return std::make_unique<OracleAgent>(spec.scene, [&](const std::vector<int>&, std::uint64_t seed) {
+      if (seed == victim && ::getpid() != parent && !std::filesystem::exists(marker)) {
+        std::ofstream(marker) << ::getpid() << "\n";
+        raise(SIGKILL);
+      }
+      return kPickPlace.tuples()[static_cast<std::size_t>(blind_choice(kPickPlace, seed))].task;
+    });
+  };
+  const EvalResult r = evaluate(make, spec);
+  EXPECT_TRUE(std::filesystem::exists(marker)) << "no worker was killed";
+  std::filesystem::remove(marker);
+  expect_consistent(spec, r);
+  expect_same_episodes(r, undisturbed);
+  EXPECT_EQ(r.total, undisturbed.total);
+  errno = 0;
+  EXPECT_TRUE(waitpid(-1, nullptr, WNOHANG) == -1 && errno == ECHILD);
 }
 
 TEST(Evaluate, EpisodeSeedsDifferAndRepeat) {

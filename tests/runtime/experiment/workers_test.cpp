@@ -1,8 +1,10 @@
-// parallel_map: results in item order whatever the worker count, errors and deaths named by
-// item, no child left behind (also when the caller throws), SIGINT stops the workers, and
-// workers forked after an OpenMP parallel region still compute.
+// parallel_map: results in item order whatever the worker count, errors named by item, a worker
+// that dies replaced and its item run again (a second death on it named by item and worker), no
+// child left behind (also when the caller throws), SIGINT stops the workers, and workers forked
+// after an OpenMP parallel region still compute.
 #include "tess/experiment/workers.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -11,6 +13,7 @@
 #include "tess/nn/eigen.hpp"
 #include <cerrno>
 #include <chrono>
+#include <regex>
 #include <stdexcept>
 #include <thread>
 #ifdef _OPENMP
@@ -79,15 +82,40 @@ TEST(Workers, AnExceptionIsReportedWithItsItem) {
   }
 }
 
-TEST(Workers, AKilledWorkerIsReportedWithItsItem) {
+// Once per call, the worker that takes item 4 kills itself (a marker file remembers it): a new
+// worker runs item 4 again and every result arrives.
+TEST(Workers, AKilledWorkerIsReplacedAndItsItemRunsAgain) {
+  const pid_t parent = getpid();
+  const std::string marker = "/tmp/tess_workers_killed_" + std::to_string(parent);
+  for (int jobs : {2, 3}) {
+    unlink(marker.c_str());
+    const auto work = [&](int i) -> std::string {
+      if (i == 4 && getpid() != parent && access(marker.c_str(), F_OK) != 0) {
+        close(open(marker.c_str(), O_CREAT | O_WRONLY, 0644));
+        raise(SIGKILL);
+      }
+      return slow_square(i);
+    };
+    std::vector<std::string> expected;
+    for (int i = 0; i < 9; ++i) expected.push_back(slow_square(i));
+    EXPECT_EQ(parallel_map(jobs, 9, work), expected) << "jobs " << jobs;
+    EXPECT_EQ(access(marker.c_str(), F_OK), 0) << "no worker was killed, jobs " << jobs;
+    EXPECT_TRUE(no_children()) << "jobs " << jobs;
+  }
+  unlink(marker.c_str());
+}
+
+// An item that kills every worker it is given is reported after the second.
+TEST(Workers, AnItemThatKillsTwoWorkersIsReportedWithItsItemAndWorker) {
   const pid_t parent = getpid();
   const auto work = [parent](int i) -> std::string {
     if (i == 4 && getpid() != parent) raise(SIGKILL);
     return std::to_string(i);
   };
   const std::string m = message_of([&] { parallel_map(2, 9, work); });
-  EXPECT_NE(m.find("item 4"), std::string::npos) << m;
-  EXPECT_NE(m.find("killed by signal 9"), std::string::npos) << m;
+  EXPECT_TRUE(std::regex_search(m, std::regex("^item 4: worker [0-9]+ killed by signal 9 \\(Killed\\), the second worker "
+                                              "to die on this item$")))
+      << m;
   EXPECT_TRUE(no_children());
 }
 
@@ -98,7 +126,7 @@ TEST(Workers, AWorkerThatExitsIsReportedWithItsItem) {
     return std::to_string(i);
   };
   const std::string m = message_of([&] { parallel_map(3, 6, work); });
-  EXPECT_NE(m.find("item 2: worker exited with status 3"), std::string::npos) << m;
+  EXPECT_TRUE(std::regex_search(m, std::regex("^item 2: worker [0-9]+ exited with status 3, the second"))) << m;
   EXPECT_TRUE(no_children());
 }
 

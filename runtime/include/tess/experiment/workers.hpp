@@ -11,8 +11,10 @@ namespace tess::experiment {
 // Runs work(i) for i in [0, items) in `jobs` forked processes (jobs <= 1: in this process) and
 // returns the results in item order. Each result is a byte string the work function serialised.
 // on_done(done) is called in the parent as results arrive. An exception in a worker is rethrown
-// in the parent as std::runtime_error with the item and the worker's message; a worker that dies
-// (signal, exit) is reported naming the item.
+// in the parent as std::runtime_error with the item and the worker's message. A worker that dies
+// (signal, exit) is replaced by a new one that runs its item again, with a warning on stderr; a
+// second death on the same item is a std::runtime_error naming the item, the worker's pid and how
+// it died.
 std::vector<std::string> parallel_map(int jobs, int items,
                                       const std::function<std::string(int item)>& work,
                                       const std::function<void(int done)>& on_done = {});
