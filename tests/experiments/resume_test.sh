@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A run killed with SIGKILL during demo generation and during training resumes: finished demo
-# shards are reused, the results equal an uninterrupted run's, and no half-written file remains.
+# shards are reused, training continues from its last checkpoint, the results equal an
+# uninterrupted run's bit for bit, and no half-written file remains.
 # usage: resume_test.sh TESSERA
 set -euo pipefail
 tessera="$1"
@@ -27,23 +28,41 @@ if ls "$work"/run/cache/demos-*.hdf5 > /dev/null 2>&1; then echo "FAIL: a datase
 grep -q "demos found from an interrupted run" "$work/run.err" || { echo "FAIL: the rerun did not reuse finished shards"; cat "$work/run.err"; exit 1; }
 cmp "$work/ref.txt" "$work/run.txt" || { echo "FAIL: the resumed dataset differs from an uninterrupted run's"; exit 1; }
 
-# Kill training part way, then rerun: the dataset is reused, the policy completes and loads.
+# Kill training after its first checkpoint, then rerun: the dataset is reused, training resumes
+# mid-way from the checkpoint, and the policy's bytes equal an uninterrupted run's.
 "$tessera" run "$here/kill_train.tess" --out "$work/train" --set steps=20 > /dev/null
 dataset="$(ls "$work"/train/cache/demos-*.hdf5)"
 before="$(stat -c %Y.%i "$dataset")"
 "$tessera" run "$here/kill_train.tess" --out "$work/train" > /dev/null 2>&1 &
 pid=$!
-sleep 2  # the dataset is cached, so this is well inside the 6000 training steps (about 15 s)
+for _ in $(seq 1 2400); do  # the first checkpoint is at step 1000 of 6000 (about 15 s in all)
+  if ls "$work"/train/cache/policy-*.tpol.partial > /dev/null 2>&1; then break; fi
+  sleep 0.05
+done
 kill -9 "$pid" 2>/dev/null || { echo "FAIL: training finished before it could be killed"; exit 1; }
 wait "$pid" 2>/dev/null || true
+partial="$(ls "$work"/train/cache/policy-*.tpol.partial 2>/dev/null)" || { echo "FAIL: no training checkpoint was written"; exit 1; }
 for f in "$work"/train/cache/policy-*.tpol; do
   [ -e "$f" ] || continue
   "$tessera" -e "print(load(\"$f\").steps)" | grep -qx 20 || { echo "FAIL: a policy file other than the finished 20-step one exists: $f"; exit 1; }
 done
-out="$("$tessera" run "$here/kill_train.tess" --out "$work/train")"
-[ "$out" = "6000" ] || { echo "FAIL: the rerun printed '$out', not 6000"; exit 1; }
+out="$("$tessera" run "$here/kill_train.tess" --out "$work/train" 2> "$work/train.err")"
+[ "$out" = "6000" ] || { echo "FAIL: the rerun printed '$out', not 6000"; cat "$work/train.err"; exit 1; }
+grep -Eq "^train policy-[0-9a-f]+: resuming from step [1-5]000 of 6000 " "$work/train.err" ||
+  { echo "FAIL: the rerun did not resume from the training checkpoint"; cat "$work/train.err"; exit 1; }
+[ ! -e "$partial" ] || { echo "FAIL: the training checkpoint remains after training finished: $partial"; exit 1; }
 [ "$(stat -c %Y.%i "$dataset")" = "$before" ] || { echo "FAIL: the dataset was made again"; exit 1; }
-# The stage log says so too: the last run found its dataset cached and trained all 6000 steps.
+# The stage log says so too: the last run found its dataset cached and finished all 6000 steps.
 tail -n 2 "$work/train/stages.csv" | grep -q '^demos,demos-.*,cached,0,,' || { echo "FAIL: stages.csv lacks the cached dataset"; cat "$work/train/stages.csv"; exit 1; }
 tail -n 1 "$work/train/stages.csv" | grep -q '^train,policy-.*,made,6000,steps,' || { echo "FAIL: stages.csv lacks the training run"; cat "$work/train/stages.csv"; exit 1; }
+
+# Reference: the same training uninterrupted, from step 0 (no checkpoint left to resume from).
+policy="${partial%.partial}"
+mv "$policy" "$work/resumed.tpol"
+mv "$policy.json" "$work/resumed.tpol.json"
+"$tessera" run "$here/kill_train.tess" --out "$work/train" > /dev/null 2> "$work/ref_train.err"
+if grep -q "resuming" "$work/ref_train.err"; then echo "FAIL: the reference run resumed"; exit 1; fi
+cmp "$work/resumed.tpol" "$policy" || { echo "FAIL: the resumed policy differs from an uninterrupted run's"; exit 1; }
+cmp "$work/resumed.tpol.json" "$policy.json" || { echo "FAIL: the resumed policy's description differs"; exit 1; }
+grep -h "resuming" "$work/train.err"
 echo "PASS"

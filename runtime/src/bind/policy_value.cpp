@@ -1,6 +1,7 @@
 // train_policy and finetune in the language: a dataset's demos become the network's tokens
 // (frame features computed once per dataset by the frozen encoder), training shows a progress
-// line, and the trained policy is cached under a key of everything that made it.
+// line, and the trained policy is cached under a key of everything that made it; a run killed
+// part way resumes from its last training checkpoint beside the cache file.
 #include "tess/runtime/policy_value.hpp"
 
 #include <filesystem>
@@ -180,13 +181,16 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   o.start_steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_steps", 16));
   o.start_repeat = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_repeat", 16));
   o.identity_init = a.get_number(CallArgs::keyword_only, "identity_init", 1.0);
+  // How often a training checkpoint is written: it changes only what a killed run redoes, not the
+  // result, so it is not part of the key.
+  o.checkpoint_every = static_cast<int>(a.get_int(CallArgs::keyword_only, "checkpoint_every", 1000));
   std::string time = a.get_string(CallArgs::keyword_only, "time", "uniform");
   if (time == "beta") o.time = nn::TimeSampling::Beta;
   else if (time != "uniform") throw lang::Error(a.function() + "(): time must be \"uniform\" or \"beta\"");
   if (o.steps < 1 || o.batch < 1 || o.threads < 1 || o.warmup < 0 || !(o.lr > 0) || o.ema < 0 || o.ema >= 1 ||
-      o.start_steps < 0 || o.start_repeat < 1 || !(o.identity_init > 0))
-    throw lang::Error(a.function() + "(): steps, batch, threads and start_repeat must be 1 or more, start_steps 0 or "
-                      "more, lr and identity_init above 0, ema in [0, 1)");
+      o.start_steps < 0 || o.start_repeat < 1 || !(o.identity_init > 0) || o.checkpoint_every < 1)
+    throw lang::Error(a.function() + "(): steps, batch, threads, start_repeat and checkpoint_every must be 1 or more, "
+                      "start_steps 0 or more, lr and identity_init above 0, ema in [0, 1)");
   describe["steps"] = o.steps;
   describe["batch"] = o.batch;
   describe["lr"] = o.lr;
@@ -211,11 +215,14 @@ void show_progress(nn::TrainOptions& o, experiment::Progress& progress) {
 }
 
 // The cached policy of this description, or a new one from `train` (which trains with `opts`,
-// its progress shown on the terminal).
+// its progress shown on the terminal). Training checkpoints go to the cache file's name plus
+// ".partial" and training resumes from one; an unreadable one is reported, removed, and training
+// starts again from step 0. It is removed once the policy is saved.
 Value cached_or_train(Interpreter& in, const std::string& kind, const json& describe, nn::TrainOptions& opts,
                       const std::function<PolicyValue*()>& train) {
   const std::string key = cache_key(describe.dump());
   const fs::path path = cache_dir(in) / (kind + "-" + key + ".tpol");
+  const std::string partial = path.string() + ".partial";
   const std::string stage = kind == "policy" ? "train" : kind;  // what the log and progress line call it
   const StageTimer timer(in, stage, path);
   if (fs::exists(path) && fs::exists(path.string() + ".json")) {
@@ -225,10 +232,25 @@ Value cached_or_train(Interpreter& in, const std::string& kind, const json& desc
   }
   experiment::Progress progress(stage, opts.steps, "steps");
   show_progress(opts, progress);
-  PolicyValue* p = train();
+  opts.checkpoint_path = partial;
+  opts.resumed = [&](int step) {
+    std::fprintf(stderr, "%s %s-%s: resuming from step %d of %d (an interrupted run's checkpoint)\n", stage.c_str(),
+                 kind.c_str(), key.c_str(), step, opts.steps);
+  };
+  PolicyValue* p = nullptr;
+  try {
+    p = train();
+  } catch (const nn::CheckpointError& e) {
+    if (std::string(e.what()).rfind("checkpoint '" + partial + "'", 0) != 0) throw;
+    std::fprintf(stderr, "warning: %s; training starts again from step 0\n", e.what());
+    fs::remove(partial);
+    p = train();
+  }
   Value result(p);
   p->key = key;
   save_policy_value(*p, path.string());
+  std::error_code ec;
+  fs::remove(partial, ec);  // a leftover only costs disk: the finished policy is what a rerun finds
   timer.made(opts.steps, "steps");
   return result;
 }
@@ -296,7 +318,7 @@ void define_policy_builtins(Interpreter& in) {
   in.define("experiments",
             "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
             "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, start_repeat: 16, "
-            "identity_init: 1.0)",
+            "identity_init: 1.0, checkpoint_every: 1000)",
             "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss curve.",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(1, 1);
@@ -328,7 +350,7 @@ void define_policy_builtins(Interpreter& in) {
             });
   in.define("experiments",
             "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: \"uniform\", "
-            "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16)",
+            "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16, checkpoint_every: 1000)",
             "Continues training a policy on new data from its weights, optimizer and normalisation (cached).",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(2, 2);
