@@ -42,6 +42,7 @@ done
 kill -9 "$pid" 2>/dev/null || { echo "FAIL: training finished before it could be killed"; exit 1; }
 wait "$pid" 2>/dev/null || true
 partial="$(ls "$work"/train/cache/policy-*.tpol.partial 2>/dev/null)" || { echo "FAIL: no training checkpoint was written"; exit 1; }
+cp "$partial" "$work/partial"
 for f in "$work"/train/cache/policy-*.tpol; do
   [ -e "$f" ] || continue
   "$tessera" -e "print(load(\"$f\").steps)" | grep -qx 20 || { echo "FAIL: a policy file other than the finished 20-step one exists: $f"; exit 1; }
@@ -56,13 +57,19 @@ grep -Eq "^train policy-[0-9a-f]+: resuming from step [1-5]000 of 6000 " "$work/
 tail -n 2 "$work/train/stages.csv" | grep -q '^demos,demos-.*,cached,0,,' || { echo "FAIL: stages.csv lacks the cached dataset"; cat "$work/train/stages.csv"; exit 1; }
 tail -n 1 "$work/train/stages.csv" | grep -q '^train,policy-.*,made,6000,steps,' || { echo "FAIL: stages.csv lacks the training run"; cat "$work/train/stages.csv"; exit 1; }
 
-# Reference: the same training uninterrupted, from step 0 (no checkpoint left to resume from).
+# Reference: the same training uninterrupted, from step 0, since the checkpoint it finds is
+# truncated: it is named in a warning and replaced.
 policy="${partial%.partial}"
 mv "$policy" "$work/resumed.tpol"
 mv "$policy.json" "$work/resumed.tpol.json"
+head -c 5000 "$work/partial" > "$partial"
 "$tessera" run "$here/kill_train.tess" --out "$work/train" > /dev/null 2> "$work/ref_train.err"
 if grep -q "resuming" "$work/ref_train.err"; then echo "FAIL: the reference run resumed"; exit 1; fi
+grep -q "^warning: checkpoint '$partial': payload size .* (truncated or padded); training starts again from step 0$" "$work/ref_train.err" ||
+  { echo "FAIL: the truncated checkpoint was not named"; cat "$work/ref_train.err"; exit 1; }
+[ ! -e "$partial" ] || { echo "FAIL: the truncated checkpoint remains"; exit 1; }
 cmp "$work/resumed.tpol" "$policy" || { echo "FAIL: the resumed policy differs from an uninterrupted run's"; exit 1; }
 cmp "$work/resumed.tpol.json" "$policy.json" || { echo "FAIL: the resumed policy's description differs"; exit 1; }
 grep -h "resuming" "$work/train.err"
+grep -h "^warning: checkpoint" "$work/ref_train.err"
 echo "PASS"
