@@ -179,7 +179,7 @@ TEST_F(Checkpoint, TrainingStoppedPartWayResumesToTheSameBits) {
   EXPECT_EQ(again.ema, whole.ema);
   save_policy(whole, path("whole.tpol"));
   save_policy(again, path("again.tpol"));
-  EXPECT_EQ(read_all(path("whole.tpol")), read_all(path("again.tpol")));
+  EXPECT_TRUE(read_all(path("whole.tpol")) == read_all(path("again.tpol"))) << "the saved policies differ";
 
   // Finetuning resumes the same way, from a checkpoint holding the base policy's losses too.
   Policy base_a = train_policy(data, c, resumable("")), base_b = train_policy(data, c, resumable(""));
