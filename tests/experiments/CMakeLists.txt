@@ -1,5 +1,5 @@
 # Whole-path checks of experiments that golden cases cannot express: killing and resuming a run,
-# and reading a planned dataset with h5py the way robomimic does.
+# killing a worker of an evaluation, and reading a planned dataset with h5py the way robomimic does.
 if(TARGET tessera)
   add_test(NAME experiments/kill_and_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:tessera>)
   add_test(NAME experiments/robomimic_layout

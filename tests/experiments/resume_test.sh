@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A run killed with SIGKILL during demo generation and during training resumes: finished demo
 # shards are reused, training continues from its last checkpoint, the results equal an
-# uninterrupted run's bit for bit, and no half-written file remains.
+# uninterrupted run's bit for bit, and no half-written file remains. An evaluation one of whose
+# workers is killed completes, with the same results as an undisturbed one.
 # usage: resume_test.sh TESSERA
 set -euo pipefail
 tessera="$1"
@@ -70,6 +71,25 @@ grep -q "^warning: checkpoint '$partial': payload size .* (truncated or padded);
 [ ! -e "$partial" ] || { echo "FAIL: the truncated checkpoint remains"; exit 1; }
 cmp "$work/resumed.tpol" "$policy" || { echo "FAIL: the resumed policy differs from an uninterrupted run's"; exit 1; }
 cmp "$work/resumed.tpol.json" "$policy.json" || { echo "FAIL: the resumed policy's description differs"; exit 1; }
+
+# Kill one worker of an evaluation part way: its episodes run again in a new worker.
+"$tessera" run "$here/kill_evaluate.tess" --out "$work/eval_ref" --jobs 2 > "$work/eval_ref.txt"
+"$tessera" run "$here/kill_evaluate.tess" --out "$work/eval" --jobs 2 > "$work/eval.txt" 2> "$work/eval.err" &
+pid=$!
+worker=""
+for _ in $(seq 1 600); do
+  worker="$(pgrep -P "$pid" | head -n 1)" && [ -n "$worker" ] && break
+  sleep 0.05
+done
+[ -n "$worker" ] || { echo "FAIL: the evaluation started no worker"; exit 1; }
+sleep 1
+kill -9 "$worker" || { echo "FAIL: the worker $worker was gone before it could be killed"; exit 1; }
+wait "$pid" || { echo "FAIL: the evaluation failed after its worker was killed"; cat "$work/eval.err"; exit 1; }
+grep -q "^warning: parallel_map: item [0-9]*: worker $worker killed by signal 9 (Killed); it runs again in a new worker$" "$work/eval.err" ||
+  { echo "FAIL: no warning that worker $worker was replaced"; cat "$work/eval.err"; exit 1; }
+cmp "$work/eval_ref.txt" "$work/eval.txt" || { echo "FAIL: the evaluation differs from an undisturbed one"; exit 1; }
+
 grep -h "resuming" "$work/train.err"
+grep -h "^warning: parallel_map" "$work/eval.err"
 grep -h "^warning: checkpoint" "$work/ref_train.err"
 echo "PASS"

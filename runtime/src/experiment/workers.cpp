@@ -268,10 +268,13 @@ std::vector<std::string> run_forked(int jobs, int items,
         } else {
           close(w.fd);  // end of file: the worker exits
           w.fd = -1;
+          const pid_t pid = w.pid;
           const int status = Pool::reap(w);
+          if (g_interrupted) throw Interrupted{};
+          // Its results had all arrived, so nothing is lost; say so, since it should not happen.
           if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-            throw std::runtime_error("parallel_map: a worker " + wait_status_text(status) +
-                                     " after its last item");
+            std::fprintf(stderr, "warning: parallel_map: worker %d %s after its last item\n", static_cast<int>(pid),
+                         wait_status_text(status).c_str());
         }
       }
     }
