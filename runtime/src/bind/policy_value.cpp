@@ -234,6 +234,7 @@ Value cached_or_train(Interpreter& in, const std::string& kind, const json& desc
   show_progress(opts, progress);
   opts.checkpoint_path = partial;
   opts.resumed = [&](int step) {
+    progress.resume_at(step);
     std::fprintf(stderr, "%s %s-%s: resuming from step %d of %d (an interrupted run's checkpoint)\n", stage.c_str(),
                  kind.c_str(), key.c_str(), step, opts.steps);
   };

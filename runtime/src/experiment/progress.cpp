@@ -42,7 +42,7 @@ void Progress::update(long done, const std::string& extra) {
   if (drawn_ && now - last_ < kRedraw && done < total_) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0;
+  const double rate = elapsed > 0 ? static_cast<double>(done - first_) / elapsed : 0;
   std::string line = "\r" + label_ + " " + std::to_string(done) + "/" + std::to_string(total_) +
                      " " + unit_;
   char buf[64];
@@ -55,6 +55,11 @@ void Progress::update(long done, const std::string& extra) {
   std::fputs(line.c_str(), stderr);
   std::fflush(stderr);
   drawn_ = true;
+}
+
+void Progress::resume_at(long done) {
+  first_ = done;
+  start_ = std::chrono::steady_clock::now();
 }
 
 void Progress::finish() {

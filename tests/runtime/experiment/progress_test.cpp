@@ -1,5 +1,5 @@
 // The progress line is drawn on a terminal (a pseudo-terminal here) and nowhere else: not into a
-// file or a pipe, and not when TESS_NO_PROGRESS is set.
+// file or a pipe, and not when TESS_NO_PROGRESS is set; a resumed run's rate counts only its work.
 #include "tess/experiment/progress.hpp"
 
 #include <fcntl.h>
@@ -7,9 +7,11 @@
 #include <pty.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <thread>
 
 namespace tess::experiment {
 namespace {
@@ -82,6 +84,25 @@ TEST(Progress, ExplicitlyDisabledOrEnabled) {
   EXPECT_NE(shown.find("train 5/5 steps"), std::string::npos) << shown;
   EXPECT_NE(shown.find("loss 0.031"), std::string::npos) << shown;
   EXPECT_EQ(shown.back(), '\n');
+}
+
+// Resumed at 900 of 1000 steps, 10 steps in 50 ms or more: at most 200 steps/s, where counting
+// the 900 done before would claim 18000.
+TEST(Progress, AResumedRunsRateCountsOnlyItsOwnWork) {
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  with_stderr(fds[1], [] {
+    Progress p("train", 1000, "steps", true);
+    p.resume_at(900);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    p.update(910);
+  });
+  close(fds[1]);
+  const std::string shown = drain(fds[0]);
+  close(fds[0]);
+  const std::size_t at = shown.find("train 910/1000 steps, ");
+  ASSERT_NE(at, std::string::npos) << shown;
+  EXPECT_LE(std::stod(shown.substr(at + 22)), 200.0) << shown;
 }
 
 }  // namespace

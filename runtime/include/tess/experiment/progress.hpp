@@ -15,9 +15,11 @@ class Progress {
   ~Progress();                                // finishes the line if update() drew one
   void update(long done, const std::string& extra = "");  // extra: e.g. "loss 0.031"
   void finish();
+  // `done` were done before this run (it resumed): the rate and time left count only this run's.
+  void resume_at(long done);
  private:
   std::string label_, unit_;
-  long total_ = 0;
+  long total_ = 0, first_ = 0;
   bool enabled_ = false, drawn_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };
