@@ -50,6 +50,16 @@ std::string read_all(const std::string& p) {
 }
 void write_all(const std::string& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
+// Weights, optimizer state, EMA and loss curve equal, bit for bit.
+void expect_same_training(const Policy& a, const Policy& b) {
+  EXPECT_EQ(a.model->params().value, b.model->params().value);
+  EXPECT_EQ(a.optimizer.m, b.optimizer.m);
+  EXPECT_EQ(a.optimizer.v, b.optimizer.v);
+  EXPECT_EQ(a.optimizer.step, b.optimizer.step);
+  EXPECT_EQ(a.ema, b.ema);
+  EXPECT_EQ(a.losses, b.losses);
+}
+
 TEST_F(Checkpoint, RoundTripIsExact) {
   const PolicyConfig c = test::small_config(2, 4, {2, 3});
   const Dataset data = test::smooth_demos(c, 3, 8, 1);
@@ -61,12 +71,7 @@ TEST_F(Checkpoint, RoundTripIsExact) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1) << "temporary file left behind";
   Policy q = load_policy(path("a.ckpt"), c);
   EXPECT_EQ(q.config, p.config);
-  EXPECT_EQ(q.model->params().value, p.model->params().value);
-  EXPECT_EQ(q.optimizer.m, p.optimizer.m);
-  EXPECT_EQ(q.optimizer.v, p.optimizer.v);
-  EXPECT_EQ(q.optimizer.step, p.optimizer.step);
-  EXPECT_EQ(q.ema, p.ema);
-  EXPECT_EQ(q.losses, p.losses);
+  expect_same_training(q, p);
   ASSERT_TRUE(q.encoder.has_value());
   EXPECT_EQ(*q.encoder, enc);
   EXPECT_EQ(q.norm.obs.scale, p.norm.obs.scale);
@@ -171,12 +176,7 @@ TEST_F(Checkpoint, TrainingStoppedPartWayResumesToTheSameBits) {
   o.resumed = [&](int step) { resumed_at = step; };
   const Policy again = train_policy(data, c, o);
   EXPECT_EQ(resumed_at, 20);
-  EXPECT_EQ(again.losses, whole.losses);
-  EXPECT_EQ(again.model->params().value, whole.model->params().value);
-  EXPECT_EQ(again.optimizer.m, whole.optimizer.m);
-  EXPECT_EQ(again.optimizer.v, whole.optimizer.v);
-  EXPECT_EQ(again.optimizer.step, whole.optimizer.step);
-  EXPECT_EQ(again.ema, whole.ema);
+  expect_same_training(again, whole);
   save_policy(whole, path("whole.tpol"));
   save_policy(again, path("again.tpol"));
   EXPECT_TRUE(read_all(path("whole.tpol")) == read_all(path("again.tpol"))) << "the saved policies differ";
