@@ -16,6 +16,8 @@ namespace {
 
 constexpr char kMagic[8] = {'T', 'E', 'S', 'S', 'P', 'O', 'L', '\0'};
 constexpr char kTrainingMagic[8] = {'T', 'E', 'S', 'S', 'T', 'R', 'N', '\0'};
+constexpr char kEncoderMagic[8] = {'T', 'E', 'S', 'S', 'E', 'N', 'C', '\0'};
+constexpr uint32_t kEncoderVersion = 1;
 
 uint64_t fnv1a(const char* p, size_t n) {
   uint64_t h = 1469598103934665603ull;
@@ -126,6 +128,40 @@ Normalizer read_normalizer(Reader& r, int dim, const char* what) {
   return n;
 }
 
+void write_pose_encoder(Writer& w, const PoseEncoder& e) {
+  const PoseEncoderConfig& c = e.config();
+  for (int v : {c.height, c.width, c.cameras, c.channels, c.features, c.hidden, c.targets, c.steps, c.batch}) w.pod<int32_t>(v);
+  w.pod<double>(c.lr);
+  w.pod<uint64_t>(c.seed);
+  write_normalizer(w, e.targets);
+  w.floats(e.params().value);
+}
+
+std::shared_ptr<PoseEncoder> read_pose_encoder(Reader& r) {
+  PoseEncoderConfig c;
+  for (int* f : {&c.height, &c.width, &c.cameras, &c.channels, &c.features, &c.hidden, &c.targets, &c.steps, &c.batch})
+    *f = r.pod<int32_t>();
+  c.lr = r.pod<double>();
+  c.seed = r.pod<uint64_t>();
+  std::shared_ptr<PoseEncoder> e;
+  try {
+    c.validate();
+    if (c.height > 4096 || c.width > 4096 || c.cameras > 16 || c.channels > 4096 || c.features > 4096 || c.hidden > 65536 ||
+        c.targets > 65536)
+      throw std::invalid_argument("implausible sizes");
+    e = std::make_shared<PoseEncoder>(c);
+  } catch (const std::invalid_argument& err) {
+    r.fail(std::string("pose encoder: ") + err.what());
+  }
+  e->targets = read_normalizer(r, c.targets, "pose encoder targets");
+  const Eigen::VectorXf v = r.floats();
+  if (static_cast<size_t>(v.size()) != e->params().size())
+    r.fail("pose encoder: " + std::to_string(v.size()) + " weights, its network has " + std::to_string(e->params().size()));
+  if (!v.allFinite()) r.fail("pose encoder: non-finite weights");
+  e->params().value = v;
+  return e;
+}
+
 // The policy's part of a payload; read_policy is its inverse.
 void write_policy(Writer& w, const Policy& policy) {
   write_config(w, policy.config);
@@ -151,6 +187,8 @@ void write_policy(Writer& w, const Policy& policy) {
     for (int v : {e.height, e.width, e.patch, e.cameras, e.hidden, e.features}) w.pod<int32_t>(v);
     w.pod<uint64_t>(e.seed);
   }
+  w.pod<uint8_t>(policy.pose_encoder ? 1 : 0);
+  if (policy.pose_encoder) write_pose_encoder(w, *policy.pose_encoder);
 }
 
 Policy read_policy(Reader& r, uint32_t version) {
@@ -190,6 +228,13 @@ Policy read_policy(Reader& r, uint32_t version) {
       r.fail(err.what());
     }
     policy.encoder = e;
+  }
+  if (version >= 3 && r.pod<uint8_t>()) {
+    if (policy.encoder) r.fail("both a random and a pretrained encoder");
+    policy.pose_encoder = read_pose_encoder(r);
+    if (policy.pose_encoder->config().targets != cfg.obs_tokens * cfg.obs_dim)
+      r.fail("the pose encoder estimates " + std::to_string(policy.pose_encoder->config().targets) + " numbers, the policy reads " +
+             std::to_string(cfg.obs_tokens * cfg.obs_dim));
   }
   if (!p.value.allFinite()) r.fail("non-finite parameter values");
   return policy;
@@ -265,6 +310,21 @@ Policy load_policy(const std::string& path) {
   return policy;
 }
 
+void save_pose_encoder(const PoseEncoder& encoder, const std::string& path) {
+  Writer w;
+  write_pose_encoder(w, encoder);
+  write_framed(path, kEncoderMagic, kEncoderVersion, w.bytes());
+}
+
+PoseEncoder load_pose_encoder(const std::string& path) {
+  uint32_t version;
+  const std::string payload = read_framed(path, kEncoderMagic, "pose encoder", kEncoderVersion, version);
+  Reader r(path, payload.data(), payload.size());
+  std::shared_ptr<PoseEncoder> e = read_pose_encoder(r);
+  if (!r.done()) r.fail("unexpected bytes after the pose encoder");
+  return *e;
+}
+
 // The policy in the current checkpoint version, then the training state.
 void save_training(const Policy& policy, const TrainingState& s, const std::string& path) {
   Writer w;
@@ -285,7 +345,7 @@ TrainingCheckpoint load_training(const std::string& path) {
   uint32_t version;
   const std::string payload = read_framed(path, kTrainingMagic, "training checkpoint", kTrainingCheckpointVersion, version);
   Reader r(path, payload.data(), payload.size());
-  TrainingCheckpoint c{read_policy(r, kCheckpointVersion), {}};
+  TrainingCheckpoint c{read_policy(r, version >= 2 ? 3 : 2), {}};
   TrainingState& s = c.state;
   s.step = r.pod<int64_t>();
   s.steps = r.pod<int64_t>();

@@ -82,6 +82,41 @@ TEST_F(Checkpoint, RoundTripIsExact) {
             sample_chunk(q, d.obs.col(0), d.proprio.col(0), d.instruction, r2));
 }
 
+// The pretrained pose encoder travels in the policy's checkpoint and in its own cache file.
+TEST_F(Checkpoint, PoseEncoderRoundTripsInThePolicyAndAlone) {
+  const PolicyConfig c = test::small_config(2, 4, {2});
+  const Dataset data = test::smooth_demos(c, 2, 6, 3);
+  Policy p = trained(c, data);
+  PoseEncoderConfig ec;
+  ec.height = ec.width = 8, ec.channels = 2, ec.features = 2, ec.hidden = 4, ec.targets = 8, ec.seed = 5;
+  auto enc = std::make_shared<PoseEncoder>(ec);
+  enc->targets.mean.setConstant(0.25f);
+  enc->targets.scale.setConstant(2.0f);
+  p.pose_encoder = enc;
+  save_policy(p, path("a.ckpt"));
+  const Policy q = load_policy(path("a.ckpt"), c);
+  ASSERT_TRUE(q.pose_encoder);
+  EXPECT_EQ(q.pose_encoder->config(), ec);
+  EXPECT_EQ(q.pose_encoder->params().value, enc->params().value);
+  EXPECT_EQ(q.pose_encoder->targets.mean, enc->targets.mean);
+  const std::vector<uint8_t> frame(8 * 8 * 3, 90);
+  EXPECT_EQ(q.pose_encoder->encode({frame.data(), frame.data()}, 1), enc->encode({frame.data(), frame.data()}, 1));
+
+  save_pose_encoder(*enc, path("e.tenc"));
+  EXPECT_EQ(load_pose_encoder(path("e.tenc")).params().value, enc->params().value);
+  std::string bad = read_all(path("e.tenc"));
+  bad[bad.size() / 2] ^= 0x10;
+  write_all(path("bad.tenc"), bad);
+  test::expect_error<CheckpointError>([&] { load_pose_encoder(path("bad.tenc")); }, "checkpoint '" + path("bad.tenc") + "': checksum mismatch");
+  test::expect_error<CheckpointError>([&] { load_pose_encoder(path("a.ckpt")); }, "not a tessera pose encoder (bad magic)");
+
+  // An encoder whose estimates do not fit the policy's tokens is named.
+  ec.targets = 6;
+  p.pose_encoder = std::make_shared<PoseEncoder>(ec);
+  save_policy(p, path("mismatch.ckpt"));
+  expect_rejected(path("mismatch.ckpt"), "the pose encoder estimates 6 numbers, the policy reads 8");
+}
+
 TEST_F(Checkpoint, FinetuneAfterReloadMatchesUninterrupted) {
   const PolicyConfig c = test::small_config(2, 4, {2});
   const Dataset data = test::smooth_demos(c, 2, 8, 2);
@@ -119,7 +154,7 @@ TEST_F(Checkpoint, DamagedFilesAreRejected) {
   bad = good;
   bad[8] = 7;  // version field
   write_all(path("version.ckpt"), bad);
-  expect_rejected(path("version.ckpt"), "version 7, this build reads versions 1 to 2");
+  expect_rejected(path("version.ckpt"), "version 7, this build reads versions 1 to 3");
 
   expect_rejected(path("missing.ckpt"), "cannot open");
 }

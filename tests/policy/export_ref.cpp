@@ -1,5 +1,6 @@
 // Writes a network's weights, one batch, tessera's loss and every gradient (double precision)
-// to a directory, for torch_reference.py to recompute in PyTorch and compare tensor by tensor.
+// to a directory, for torch_reference.py to recompute in PyTorch and compare tensor by tensor;
+// the same for the pose encoder in <dir>/pose.
 // Usage: policy_export_ref <dir>
 #include <cstdio>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <iostream>
 
 #include "test_util.hpp"
+#include "tess/nn/pose_encoder.hpp"
 
 namespace {
 
@@ -16,6 +18,43 @@ void write_bin(const std::filesystem::path& p, const double* data, size_t n) {
   std::ofstream out(p, std::ios::binary);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(n * sizeof(double)));
   if (!out) throw std::runtime_error("cannot write " + p.string());
+}
+
+// The pose encoder on random frames of two cameras: weights, frames, the output and the gradients
+// of sum(output .* R).
+void export_pose_encoder(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  tess::nn::PoseEncoderConfig cfg;
+  cfg.height = 7, cfg.width = 6, cfg.channels = 3, cfg.features = 4, cfg.hidden = 5, cfg.targets = 3;
+  tess::nn::Params<double> p;
+  tess::nn::PoseNet<double> net(p, cfg);
+  p.allocate();
+  Rng rng(7);
+  net.init(rng);
+  for (Eigen::Index i = 0; i < p.value.size(); ++i) p.value[i] += 0.2 * rng.normal();
+  const int B = 2, frame = cfg.height * cfg.width * 3, pixels = cfg.out_height() * cfg.out_width();
+  std::vector<uint8_t> images(static_cast<size_t>(cfg.cameras * B * frame));  // camera-major, then item
+  for (uint8_t& v : images) v = static_cast<uint8_t>(rng.below(256));
+  std::vector<tess::nn::Mat<double>> cols(2, tess::nn::Mat<double>(27, B * pixels));
+  for (int c = 0; c < 2; ++c)
+    for (int b = 0; b < B; ++b)
+      tess::nn::im2col_3x3_stride2(images.data() + static_cast<size_t>((c * B + b) * frame), cfg.height, cfg.width,
+                                   cols[static_cast<size_t>(c)], b * pixels);
+  const tess::nn::Mat<double> R = tess::nn::test::random_mat(rng, cfg.targets, B);
+  tess::nn::Mat<double> out;
+  net.forward(cols, out);
+  p.grad.setZero();
+  net.backward(R);
+  std::ofstream meta(dir / "meta.txt");
+  meta << "config " << cfg.height << " " << cfg.width << " " << cfg.channels << " " << cfg.features << " " << cfg.hidden << " "
+       << cfg.targets << "\nbatch " << B << "\n";
+  for (const auto& e : p.entries()) meta << "param " << e.name << " " << e.rows << " " << e.cols << " " << e.offset << "\n";
+  std::vector<double> pixels_d(images.begin(), images.end());
+  write_bin(dir / "images.bin", pixels_d.data(), pixels_d.size());
+  write_bin(dir / "params.bin", p.value.data(), p.size());
+  write_bin(dir / "grads.bin", p.grad.data(), p.size());
+  write_bin(dir / "out.bin", out.data(), static_cast<size_t>(out.size()));
+  write_bin(dir / "r.bin", R.data(), static_cast<size_t>(R.size()));
 }
 
 }  // namespace
@@ -71,6 +110,7 @@ int main(int argc, char** argv) {
   ints << "\ninstruction";
   for (int v : fb.cond.instruction) ints << " " << v;
   ints << "\n";
+  export_pose_encoder(dir / "pose");
   std::printf("exported %zu parameters in %zu tensors, loss %.17g, to %s\n", m.params().size(), m.params().entries().size(), loss,
               dir.c_str());
   return 0;

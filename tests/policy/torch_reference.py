@@ -12,6 +12,7 @@ except ImportError as e:
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import torch_policy as tp  # noqa: E402
+import torch_pose_reference  # noqa: E402
 
 TOL = 1e-5
 
@@ -75,6 +76,9 @@ def main(d):
     print("largest relative difference %.2e over %d tensors (tolerance %.0e)" % (worst, len(want_layout), TOL))
     if failed or abs(loss.item() - tess_loss) > TOL * abs(loss.item()):
         print("FAIL: %d tensors differ" % failed)
+        return 1
+    if not torch_pose_reference.check(os.path.join(d, "pose")):
+        print("FAIL: the pose encoder differs")
         return 1
     print("PASS")
     return 0

@@ -18,6 +18,7 @@
 #include "tess/nn/train.hpp"
 #include "tess/runtime/cache.hpp"
 #include "tess/runtime/dataset_value.hpp"
+#include "tess/runtime/pose_pretraining.hpp"
 #include "tess/runtime/task_value.hpp"
 
 namespace tess::runtime {
@@ -70,12 +71,15 @@ std::vector<int> levels_of(const Instructions& ins, const data::DemoRecord& demo
   return levels;
 }
 
-// One demo in the network's layout (column per step), observations in the policy's mode.
+// One demo in the network's layout (column per step), observations in the policy's mode: rgb
+// through the pretrained pose encoder when there is one, else through the random one.
 nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs, const nn::FrozenEncoder* encoder,
-                    int entities) {
+                    const nn::PoseEncoder* pose, int entities) {
   nn::Demo out;
   const int T = d.steps;
-  if (obs == "rgb") {
+  if (pose) {
+    out.obs = pose->encode({d.agentview_image.data(), d.robot0_eye_in_hand_image.data()}, T);
+  } else if (obs == "rgb") {
     out.obs = experiment::rgb_tokens(*encoder, d.agentview_image.data(), d.robot0_eye_in_hand_image.data(), T);
   } else {
     out.obs = experiment::state_tokens(d.object.data(), T, d.object_dim(), entities);
@@ -91,8 +95,8 @@ struct TrainingData {
   Instructions instructions;
 };
 
-// Converted datasets of this process, keyed by dataset key and observation mode: the frozen
-// encoder's features of a dataset are computed once.
+// Converted datasets of this process, keyed by dataset key, observation mode and pose encoder:
+// the frozen encoder's features of a dataset are computed once.
 std::map<std::string, std::shared_ptr<const TrainingData>>& converted() {
   static std::map<std::string, std::shared_ptr<const TrainingData>> cache;
   return cache;
@@ -113,21 +117,27 @@ nn::EncoderConfig encoder_for(const data::Dataset& d) {
   return cfg;
 }
 
-std::shared_ptr<const TrainingData> training_data(const data::Dataset& d, const std::string& obs) {
-  const std::string key = d.info().key + "/" + obs;
+std::shared_ptr<const TrainingData> training_data(const data::Dataset& d, const std::string& obs,
+                                                  const nn::PoseEncoder* pose = nullptr) {
+  std::string key = d.info().key + "/" + obs;
+  if (pose) {  // the encoder by its weights: one loaded again from the cache converts nothing twice
+    Fnv1a h;
+    h.add(pose->params().value.data(), sizeof(float) * static_cast<std::size_t>(pose->params().value.size()));
+    key += "/pose-" + h.hex();
+  }
   auto& cache = converted();
   if (auto it = cache.find(key); it != cache.end()) return it->second;
   auto td = std::make_shared<TrainingData>();
   td->instructions = instructions_of(d);
   std::unique_ptr<nn::FrozenEncoder> encoder;
-  if (obs == "rgb") encoder = std::make_unique<nn::FrozenEncoder>(encoder_for(d));
+  if (obs == "rgb" && !pose) encoder = std::make_unique<nn::FrozenEncoder>(encoder_for(d));
   const int entities = entities_of(d);
   experiment::Progress progress(obs == "rgb" ? "encode frames" : "load demos", d.size(), "demos");
   for (int i = 0; i < d.size(); ++i) {
     data::DemoRecord demo = d.read(i, obs == "rgb");
     if (obs == "rgb" && demo.image_height == 0)
       throw data::DataError(d.path() + ": made with images: false, so obs: \"rgb\" cannot train on it");
-    nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), entities);
+    nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), pose, entities);
     nd.instruction = levels_of(td->instructions, demo, d.path(), i);
     td->data.demos.push_back(std::move(nd));
     progress.update(i + 1);
@@ -319,7 +329,7 @@ void define_policy_builtins(Interpreter& in) {
   in.define("experiments",
             "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
             "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, start_repeat: 16, "
-            "identity_init: 1.0, checkpoint_every: 1000)",
+            "identity_init: 1.0, checkpoint_every: 1000, encoder: \"random\", encoder_steps: 4000, encoder_layouts: 2000)",
             "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss curve.",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(1, 1);
@@ -327,21 +337,43 @@ void define_policy_builtins(Interpreter& in) {
               std::string obs = a.get_string(CallArgs::keyword_only, "obs", "state");
               if (obs != "state" && obs != "rgb") throw lang::Error("train_policy(): obs must be \"state\" or \"rgb\"");
               json describe{{"data", d.data->info().key}, {"obs", obs}};
+              // rgb: the pose encoder pretrained on the dataset's frames, or the frozen random one.
+              const std::string encoder = a.get_string(CallArgs::keyword_only, "encoder", "random");
+              const int encoder_steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 4000));
+              const int encoder_layouts = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 2000));
+              if (encoder != "pose" && encoder != "random")
+                throw lang::Error("train_policy(): encoder must be \"pose\" or \"random\"" + lang::suggest(encoder, {"pose", "random"}));
+              auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
+              if (obs != "rgb" && (given("encoder") || given("encoder_steps") || given("encoder_layouts")))
+                throw lang::Error("train_policy(): encoder, encoder_steps and encoder_layouts apply to obs: \"rgb\" only");
+              if (encoder_steps < 1 || encoder_layouts < 0)
+                throw lang::Error("train_policy(): encoder_steps must be 1 or more, encoder_layouts 0 or more");
+              const bool pose = obs == "rgb" && encoder == "pose";
+              if (pose) describe["encoder"] = {{"kind", "pose"}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
               nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
               return guarded("train_policy", [&] {
-                auto td = training_data(*d.data, obs);
+                const int entities = entities_of(*d.data);
+                std::shared_ptr<const nn::PoseEncoder> pose_encoder;
+                if (pose) {
+                  const nn::EncoderConfig camera = encoder_for(*d.data);
+                  pose_encoder = pretrained_pose_encoder(in, *d.data, entities, camera.height, camera.width, encoder_steps,
+                                                         encoder_layouts);
+                }
+                auto td = training_data(*d.data, obs, pose_encoder.get());
                 std::vector<int> levels;
                 for (const auto& slot : td->instructions.vocab) levels.push_back(static_cast<int>(slot.size()));
-                nn::PolicyConfig cfg = obs == "rgb" ? nn::rgb_config(nn::FrozenEncoder(encoder_for(*d.data)), levels)
-                                                    : nn::state_config(entities_of(*d.data), levels);
+                // The pose encoder estimates the state tokens, so its policy is shaped as a state one.
+                nn::PolicyConfig cfg = obs == "rgb" && !pose ? nn::rgb_config(nn::FrozenEncoder(encoder_for(*d.data)), levels)
+                                                             : nn::state_config(entities, levels);
                 // Object positions seen from the hand: the same function in every layout.
-                cfg.relative_positions = a.get_bool(CallArgs::keyword_only, "relative", obs == "state");
+                cfg.relative_positions = a.get_bool(CallArgs::keyword_only, "relative", obs == "state" || pose);
                 apply_model(a, cfg);
                 describe["model"] = cfg.describe();
                 return cached_or_train(in, "policy", describe, opts, [&] {
                   auto p = new PolicyValue();
                   auto trained = std::make_shared<nn::Policy>(nn::train_policy(td->data, cfg, opts));
-                  if (obs == "rgb") trained->encoder = encoder_for(*d.data);
+                  if (obs == "rgb" && !pose) trained->encoder = encoder_for(*d.data);
+                  trained->pose_encoder = pose_encoder;
                   p->policy = trained;
                   p->obs = obs;
                   p->vocab = td->instructions.vocab;
@@ -368,7 +400,7 @@ void define_policy_builtins(Interpreter& in) {
               }
               describe["freeze"] = opts.freeze;
               return guarded("finetune", [&] {
-                auto td = training_data(*d.data, base.obs);
+                auto td = training_data(*d.data, base.obs, base.policy->pose_encoder.get());
                 if (td->instructions.vocab != base.vocab)
                   throw lang::Error("finetune(): the dataset's instruction levels differ from the policy's");
                 return cached_or_train(in, "finetune", describe, opts, [&] {
@@ -380,6 +412,7 @@ void define_policy_builtins(Interpreter& in) {
                   copy->ema = src.ema;
                   copy->losses = src.losses;
                   copy->encoder = src.encoder;
+                  copy->pose_encoder = src.pose_encoder;
                   nn::finetune(*copy, td->data, opts);
                   auto p = new PolicyValue();
                   p->policy = copy;

@@ -70,6 +70,7 @@ class PolicyAgent final : public Agent {
     policy_.norm = p.norm;
     policy_.encoder = p.encoder;
     if (p.encoder) encoder_ = std::make_unique<nn::FrozenEncoder>(*p.encoder);
+    if (p.pose_encoder) policy_.pose_encoder = std::make_shared<nn::PoseEncoder>(*p.pose_encoder);  // its own activations
     // Parallelism is over episodes (workers, replicas): a GEMM split over threads that another
     // process holds only waits (DEPENDENCIES.md).
     Eigen::setNbThreads(1);
@@ -79,7 +80,7 @@ class PolicyAgent final : public Agent {
     }
   }
 
-  bool needs_images() const override { return encoder_ != nullptr; }
+  bool needs_images() const override { return encoder_ != nullptr || policy_.pose_encoder != nullptr; }
 
   void reset(int slot, const std::vector<int>& instruction, std::uint64_t seed) override {
     const nn::PolicyConfig& cfg = policy_.config;

@@ -27,6 +27,14 @@ float finite(double v, const char* what, int step, int index) {
   return static_cast<float>(v);
 }
 
+void check_images(const sim::Observation& obs, int height, int width) {
+  for (const sim::Image* img : {&obs.agentview_image, &obs.robot0_eye_in_hand_image})
+    if (img->height != height || img->width != width || img->data.size() != static_cast<std::size_t>(height) * width * 3)
+      throw std::invalid_argument("observation tokens: the encoder takes " + std::to_string(height) + "x" +
+                                  std::to_string(width) + " images, the observation has " + std::to_string(img->height) +
+                                  "x" + std::to_string(img->width) + (img->empty() ? " (not rendered)" : ""));
+}
+
 }  // namespace
 
 int state_buttons(int object_dim, int entities) {
@@ -87,20 +95,18 @@ Eigen::VectorXf observation_tokens(const nn::Policy& policy, const sim::Observat
 Eigen::VectorXf observation_tokens(const nn::Policy& policy, const nn::FrozenEncoder* encoder,
                                    const sim::Observation& obs) {
   const nn::PolicyConfig& cfg = policy.config;
+  if (policy.pose_encoder) {
+    const nn::PoseEncoderConfig& e = policy.pose_encoder->config();
+    check_images(obs, e.height, e.width);
+    return policy.pose_encoder->encode({obs.agentview_image.data.data(), obs.robot0_eye_in_hand_image.data.data()}, 1).col(0);
+  }
   if (!encoder) {
     if (cfg.obs_dim != kPose)
       throw std::invalid_argument("observation tokens: a state-mode policy needs obs_dim 7, got " +
                                   std::to_string(cfg.obs_dim) + " (an rgb policy without its encoder config?)");
     return state_tokens(obs.object.data(), 1, static_cast<int>(obs.object.size()), cfg.obs_tokens).col(0);
   }
-  const nn::EncoderConfig& e = encoder->config();
-  for (const sim::Image* img : {&obs.agentview_image, &obs.robot0_eye_in_hand_image})
-    if (img->height != e.height || img->width != e.width ||
-        img->data.size() != static_cast<std::size_t>(e.height) * e.width * 3)
-      throw std::invalid_argument("observation tokens: the encoder takes " + std::to_string(e.height) + "x" +
-                                  std::to_string(e.width) + " images, the observation has " +
-                                  std::to_string(img->height) + "x" + std::to_string(img->width) +
-                                  (img->empty() ? " (not rendered)" : ""));
+  check_images(obs, encoder->config().height, encoder->config().width);
   if (encoder->tokens() != cfg.obs_tokens || encoder->dim() != cfg.obs_dim)
     throw std::invalid_argument("observation tokens: the encoder gives " + std::to_string(encoder->tokens()) +
                                 " tokens of " + std::to_string(encoder->dim()) + ", the policy takes " +

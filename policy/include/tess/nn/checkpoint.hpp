@@ -1,7 +1,8 @@
 // Versioned policy checkpoints with a checksum, written to a temporary name and renamed.
 // Layout: "TESSPOL\0", u32 version, u64 payload bytes, payload, u64 FNV-1a of the payload.
 // The payload holds the config, the normalisation, the parameter table (names and shapes) and
-// values, the AdamW state, the EMA weights, the loss curve and the encoder config (rgb mode).
+// values, the AdamW state, the EMA weights, the loss curve and the encoder (rgb mode): the random
+// one's config, or the pretrained one's config, target statistics and weights.
 // A training checkpoint ("TESSTRN\0", same framing) holds such a payload for the policy part way
 // through training, then where training is in its schedule (TrainingState), so a killed run resumes.
 #pragma once
@@ -15,7 +16,8 @@
 namespace tess::nn {
 
 // Version 2 added PolicyConfig::relative_positions; version 1 files still load (flag off).
-inline constexpr uint32_t kCheckpointVersion = 2;
+// Version 3 added the pretrained pose encoder; older files have none.
+inline constexpr uint32_t kCheckpointVersion = 3;
 
 // Every rejected checkpoint: what() starts with "checkpoint '<path>': ".
 class CheckpointError : public std::runtime_error {
@@ -30,7 +32,8 @@ Policy load_policy(const std::string& path, const PolicyConfig& expected);
 
 // Where a training run is in its schedule: with the policy's weights, AdamW state, EMA and losses,
 // everything the remaining steps depend on.
-inline constexpr uint32_t kTrainingCheckpointVersion = 1;
+// Version 2 holds a version-3 policy payload, version 1 a version-2 one.
+inline constexpr uint32_t kTrainingCheckpointVersion = 2;
 struct TrainingState {
   int64_t step = 0;              // steps done
   int64_t steps = 0;             // the schedule's length
@@ -46,6 +49,10 @@ struct TrainingCheckpoint {
   Policy policy;
   TrainingState state;
 };
+
+// A pretrained pose encoder on its own ("TESSENC\0", same framing), as the cache keeps it.
+void save_pose_encoder(const PoseEncoder& encoder, const std::string& path);
+PoseEncoder load_pose_encoder(const std::string& path);
 
 void save_training(const Policy& policy, const TrainingState& state, const std::string& path);
 TrainingCheckpoint load_training(const std::string& path);

@@ -9,6 +9,7 @@
 #include "tess/nn/model.hpp"
 #include "tess/nn/normalize.hpp"
 #include "tess/nn/optimizer.hpp"
+#include "tess/nn/pose_encoder.hpp"
 
 namespace tess::nn {
 
@@ -21,7 +22,8 @@ struct Policy {
   AdamWState optimizer;
   Eigen::VectorXf ema;        // (params) EMA of the weights, empty when EMA is off
   std::vector<float> losses;  // training loss of every step, train then finetune appended
-  std::optional<EncoderConfig> encoder;  // rgb mode: the frozen encoder the features came from
+  std::optional<EncoderConfig> encoder;  // rgb mode: the frozen random encoder the features came from
+  std::shared_ptr<const PoseEncoder> pose_encoder;  // rgb mode: the pretrained one, whose estimates are the tokens
 };
 
 }  // namespace tess::nn

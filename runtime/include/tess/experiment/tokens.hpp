@@ -34,8 +34,9 @@ Eigen::MatrixXf rgb_tokens(const nn::FrozenEncoder& encoder, const std::uint8_t*
 Eigen::MatrixXf proprio_tokens(const double* eef_pos, const double* eef_quat,
                                const double* gripper_qpos, int steps);
 
-// One step of the above for a policy: state tokens when it has no encoder, else rgb tokens of
-// both cameras (the observation must carry images of the encoder's size).
+// One step of the above for a policy: state tokens when it has no encoder; with the pretrained
+// pose encoder, its estimate of the state tokens from both cameras; with the random one, its
+// patch tokens (the observation must carry images of the encoder's size).
 Eigen::VectorXf observation_tokens(const nn::Policy& policy, const sim::Observation& obs);
 // The same with an encoder already built (policy_agent builds it once).
 Eigen::VectorXf observation_tokens(const nn::Policy& policy, const nn::FrozenEncoder* encoder,

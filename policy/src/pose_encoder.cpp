@@ -1,0 +1,230 @@
+// The pretrained keypoint encoder (see pose_encoder.hpp for why it exists and how it is built).
+#include "tess/nn/pose_encoder.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "tess/nn/optimizer.hpp"
+
+namespace tess::nn {
+
+void PoseEncoderConfig::validate() const {
+  auto positive = [](long v, const char* name) {
+    if (v <= 0)
+      throw std::invalid_argument(std::string("pose encoder config: ") + name + " must be positive, got " + std::to_string(v));
+  };
+  positive(height, "height");
+  positive(width, "width");
+  positive(cameras, "cameras");
+  positive(channels, "channels");
+  positive(features, "features");
+  positive(hidden, "hidden");
+  positive(targets, "targets");
+  positive(steps, "steps");
+  positive(batch, "batch");
+  if (!(lr > 0) || !std::isfinite(lr)) throw std::invalid_argument("pose encoder config: lr must be positive and finite");
+}
+
+template <class S>
+void im2col_3x3_stride2(const uint8_t* image, int height, int width, Mat<S>& X, Eigen::Index first) {
+  const int ho = (height + 1) / 2, wo = (width + 1) / 2;
+  for (int r = 0; r < ho; ++r)
+    for (int c = 0; c < wo; ++c) {
+      S* col = X.col(first + r * wo + c).data();
+      for (int dy = 0; dy < 3; ++dy)
+        for (int dx = 0; dx < 3; ++dx) {
+          const int y = 2 * r + dy - 1, x = 2 * c + dx - 1;
+          const bool inside = y >= 0 && y < height && x >= 0 && x < width;
+          for (int ch = 0; ch < 3; ++ch)
+            *col++ = inside ? static_cast<S>(image[(static_cast<size_t>(y) * width + x) * 3 + ch]) / S(255) - S(0.5) : S(0);
+        }
+    }
+}
+
+template <class S>
+PoseNet<S>::PoseNet(Params<S>& p, const PoseEncoderConfig& cfg)
+    : cfg_(cfg), fc1_(p, "pose.fc1", cfg.cameras * cfg.flat(), cfg.hidden), fc2_(p, "pose.fc2", cfg.hidden, cfg.targets) {
+  cfg.validate();
+  const int h1 = cfg.out_height(), w1 = cfg.out_width(), h2 = (h1 + 1) / 2, w2 = (w1 + 1) / 2;
+  for (int c = 0; c < cfg.cameras; ++c) {
+    const std::string name = "pose.camera" + std::to_string(c);
+    cams_.push_back({Linear<S>(p, name + ".conv1", 27, cfg.channels),
+                     Conv3x3s2<S>(p, name + ".conv2", cfg.channels, cfg.features, h1, w1),
+                     Conv3x3s2<S>(p, name + ".conv3", cfg.features, cfg.features, h2, w2), {}, {}, {}});
+  }
+}
+
+template <class S>
+void PoseNet<S>::init(Rng& rng) {
+  for (Camera& c : cams_) {
+    c.conv1.init(rng);
+    c.conv2.init(rng);
+    c.conv3.init(rng);
+  }
+  fc1_.init(rng);
+  fc2_.init(rng);
+}
+
+template <class S>
+void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out) {
+  if (static_cast<int>(cols.size()) != cfg_.cameras)
+    throw std::invalid_argument("pose encoder: got " + std::to_string(cols.size()) + " cameras, configured for " +
+                                std::to_string(cfg_.cameras));
+  cols_ = &cols;
+  const Eigen::Index B = cols[0].cols() / (static_cast<Eigen::Index>(cfg_.out_height()) * cfg_.out_width()), F = cfg_.flat();
+  z_.resize(static_cast<Eigen::Index>(cfg_.cameras) * F, B);
+  for (int c = 0; c < cfg_.cameras; ++c) {
+    Camera& cam = cams_[static_cast<size_t>(c)];
+    cam.conv1.forward(cols[static_cast<size_t>(c)], cam.a1);
+    cam.a1 = cam.a1.cwiseMax(S(0));
+    cam.conv2.forward(cam.a1, cam.a2);
+    cam.a2 = cam.a2.cwiseMax(S(0));
+    cam.conv3.forward(cam.a2, cam.a3);
+    cam.a3 = cam.a3.cwiseMax(S(0));
+    // An item's pixel columns are contiguous, so its flattened map is one column of F numbers.
+    z_.middleRows(static_cast<Eigen::Index>(c) * F, F) = Eigen::Map<const Mat<S>>(cam.a3.data(), F, B);
+  }
+  fc1_.forward(z_, h_);
+  h_ = h_.cwiseMax(S(0));
+  fc2_.forward(h_, out);
+}
+
+template <class S>
+void PoseNet<S>::backward(const Mat<S>& dout) {
+  // A ReLU's gradient from its output: zero where the output is.
+  auto relu_back = [](const Mat<S>& y, Mat<S>& d) { d = d.cwiseProduct((y.array() > S(0)).template cast<S>().matrix()); };
+  const Eigen::Index F = cfg_.flat(), B = dout.cols();
+  Mat<S> dh, dz, d3, d2, d1;
+  fc2_.backward(h_, dout, &dh, true);
+  relu_back(h_, dh);
+  fc1_.backward(z_, dh, &dz, true);
+  for (int c = 0; c < cfg_.cameras; ++c) {
+    Camera& cam = cams_[static_cast<size_t>(c)];
+    d3 = dz.middleRows(static_cast<Eigen::Index>(c) * F, F);
+    d3.resize(cfg_.features, F / cfg_.features * B);  // back to one column per pixel
+    relu_back(cam.a3, d3);
+    cam.conv3.backward(d3, &d2);
+    relu_back(cam.a2, d2);
+    cam.conv2.backward(d2, &d1);
+    relu_back(cam.a1, d1);
+    cam.conv1.backward((*cols_)[static_cast<size_t>(c)], d1, nullptr);
+  }
+}
+
+template class PoseNet<float>;
+template class PoseNet<double>;
+template void im2col_3x3_stride2<float>(const uint8_t*, int, int, Mat<float>&, Eigen::Index);
+template void im2col_3x3_stride2<double>(const uint8_t*, int, int, Mat<double>&, Eigen::Index);
+
+namespace {
+
+// Camera c's im2col of frames[i][c] for the listed frames, side by side.
+std::vector<Mat<float>> gather(const PoseEncoderConfig& cfg, const std::vector<CameraFrame>& frames, const std::vector<size_t>& which) {
+  const Eigen::Index pixels = static_cast<Eigen::Index>(cfg.out_height()) * cfg.out_width();
+  std::vector<Mat<float>> cols(static_cast<size_t>(cfg.cameras), Mat<float>(27, pixels * static_cast<Eigen::Index>(which.size())));
+  for (size_t c = 0; c < cols.size(); ++c)
+    for (size_t j = 0; j < which.size(); ++j)
+      im2col_3x3_stride2(frames[which[j]][c], cfg.height, cfg.width, cols[c], static_cast<Eigen::Index>(j) * pixels);
+  return cols;
+}
+
+}  // namespace
+
+PoseEncoder::PoseEncoder(const PoseEncoderConfig& cfg) : cfg_(cfg), net_(params_, cfg) {
+  params_.allocate();
+  Rng rng(cfg.seed);
+  net_.init(rng);
+  targets.mean = Eigen::VectorXf::Zero(cfg.targets);
+  targets.scale = Eigen::VectorXf::Ones(cfg.targets);
+}
+
+PoseEncoder::PoseEncoder(const PoseEncoder& other) : PoseEncoder(other.cfg_) {
+  params_.value = other.params_.value;
+  targets = other.targets;
+}
+
+Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, int n) const {
+  if (static_cast<int>(frames.size()) != cfg_.cameras)
+    throw std::invalid_argument("pose encoder: got " + std::to_string(frames.size()) + " cameras, configured for " +
+                                std::to_string(cfg_.cameras));
+  if (n < 0) throw std::invalid_argument("pose encoder: negative frame count");
+  for (size_t c = 0; c < frames.size(); ++c)
+    if (n > 0 && !frames[c]) throw std::invalid_argument("pose encoder: camera " + std::to_string(c) + " has no image data");
+  const size_t frame_bytes = static_cast<size_t>(cfg_.height) * cfg_.width * 3;
+  Eigen::MatrixXf out(cfg_.targets, n), part;
+  constexpr int kChunk = 64;  // frames per forward pass, to bound the activations' memory
+  for (int f0 = 0; f0 < n; f0 += kChunk) {
+    const int m = std::min(kChunk, n - f0);
+    std::vector<CameraFrame> chunk(static_cast<size_t>(m));
+    std::vector<size_t> which(static_cast<size_t>(m));
+    for (int j = 0; j < m; ++j) {
+      which[static_cast<size_t>(j)] = static_cast<size_t>(j);
+      for (size_t c = 0; c < frames.size(); ++c) chunk[static_cast<size_t>(j)].push_back(frames[c] + static_cast<size_t>(f0 + j) * frame_bytes);
+    }
+    net_.forward(gather(cfg_, chunk, which), part);
+    targets.invert(part);
+    out.middleCols(f0, m) = part;
+  }
+  return out;
+}
+
+PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames, const Eigen::MatrixXf& targets,
+                           const std::vector<char>& heldout, const std::function<void(int)>& progress) {
+  const PoseEncoderConfig& cfg = enc.config();
+  if (targets.rows() != cfg.targets || targets.cols() != static_cast<Eigen::Index>(frames.size()) || heldout.size() != frames.size())
+    throw std::invalid_argument("pose encoder training: " + std::to_string(frames.size()) + " frames, " +
+                                std::to_string(targets.cols()) + " target columns of " + std::to_string(targets.rows()) +
+                                " (configured for " + std::to_string(cfg.targets) + "), " + std::to_string(heldout.size()) +
+                                " held-out flags");
+  if (!targets.allFinite()) throw std::invalid_argument("pose encoder training: non-finite target");
+  std::vector<size_t> train, test;
+  for (size_t i = 0; i < frames.size(); ++i) (heldout[i] ? test : train).push_back(i);
+  if (train.empty()) throw std::invalid_argument("pose encoder training: no training frames");
+
+  // Target statistics from the training frames; constant targets keep a unit scale.
+  Eigen::MatrixXd t(cfg.targets, static_cast<Eigen::Index>(train.size()));
+  for (size_t j = 0; j < train.size(); ++j) t.col(static_cast<Eigen::Index>(j)) = targets.col(static_cast<Eigen::Index>(train[j])).cast<double>();
+  const Eigen::VectorXd mean = t.rowwise().mean();
+  const Eigen::VectorXd sd = ((t.colwise() - mean).array().square().rowwise().mean()).sqrt();
+  enc.targets.mean = mean.cast<float>();
+  enc.targets.scale = (sd.array() > 1e-6).select(sd, 1.0).cast<float>();
+
+  Params<float>& p = enc.params();
+  PoseNet<float>& net = enc.net();
+  const std::vector<char> all(p.entries().size(), 1);
+  AdamWState opt;
+  AdamWOptions o;
+  Rng rng(cfg.seed ^ 0x706f7365ull);  // "pose": the data order, apart from the initial weights
+  PoseFit fit;
+  Mat<float> pred, want(cfg.targets, cfg.batch);
+  std::vector<size_t> batch(static_cast<size_t>(cfg.batch));
+  for (int step = 0; step < cfg.steps; ++step) {
+    for (int j = 0; j < cfg.batch; ++j) {
+      batch[static_cast<size_t>(j)] = train[rng.below(train.size())];
+      want.col(j) = targets.col(static_cast<Eigen::Index>(batch[static_cast<size_t>(j)]));
+    }
+    enc.targets.apply(want);
+    const std::vector<Mat<float>> cols = gather(cfg, frames, batch);
+    net.forward(cols, pred);
+    const Mat<float> diff = pred - want;
+    const double loss = diff.squaredNorm() / static_cast<double>(diff.size());
+    if (!std::isfinite(loss)) throw std::runtime_error("pose encoder training: non-finite loss at step " + std::to_string(step));
+    fit.losses.push_back(static_cast<float>(loss));
+    p.grad.setZero();
+    net.backward(diff * (2.0f / static_cast<float>(diff.size())));
+    const double norm = grad_norm(p, all);
+    adamw_step(p, opt, o, all, schedule_lr(step, cfg.steps, cfg.steps / 20, cfg.lr, cfg.lr * 0.01), norm > 1.0 ? 1.0 / norm : 1.0);
+    if (progress) progress(step + 1);
+  }
+
+  fit.heldout_rms = Eigen::VectorXf::Zero(cfg.targets);
+  if (!test.empty()) {
+    Eigen::VectorXd sq = Eigen::VectorXd::Zero(cfg.targets);
+    for (size_t i : test) sq += (enc.encode(frames[i], 1).col(0) - targets.col(static_cast<Eigen::Index>(i))).cast<double>().array().square().matrix();
+    fit.heldout_rms = (sq / static_cast<double>(test.size())).array().sqrt().cast<float>();
+  }
+  return fit;
+}
+
+}  // namespace tess::nn

@@ -1,0 +1,166 @@
+// The pose encoder's pretraining data: a sample of a dataset's frames (both cameras) with their
+// state tokens, every tenth demo held out to measure how well the encoder locates each entity,
+// and frames of new layouts of the dataset's scene with the hand wandering over the table. The
+// demos hold a few hundred layouts at most: on those alone the encoder learns them by heart and
+// does not locate objects in a layout it has not seen.
+#include "tess/runtime/pose_pretraining.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "tess/design/output.hpp"
+#include "tess/experiment/progress.hpp"
+#include "tess/experiment/tokens.hpp"
+#include "tess/nn/checkpoint.hpp"
+#include "tess/nn/observation.hpp"
+#include "tess/runtime/cache.hpp"
+#include "tess/sim/observation.hpp"
+#include "tess/sim/renderer.hpp"
+#include "tess/sim/rng.hpp"
+#include "tess/sim/world.hpp"
+
+namespace tess::runtime {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr long kMaxFrames = 20000;  // about 850 MB of 84 x 84 frames from both cameras
+constexpr int kHeldOutEvery = 10;   // demo i is held out when i % 10 == 9
+
+struct Frames {
+  std::vector<std::uint8_t> pixels;  // frame-major, then camera, then H x W x 3
+  Eigen::MatrixXf targets;           // (entities * 7, frames)
+  std::vector<char> heldout;
+};
+
+// The scene the demos were made in, from their env_args (names, table, yaw limit, camera).
+sim::SceneSpec scene_of(const data::Dataset& d) {
+  const json env = json::parse(d.info().env_args).at("env_kwargs");
+  const json& s = env.at("scene");
+  sim::SceneSpec spec = sim::select_scene(s.at("objects").get<std::vector<std::string>>(),
+                                          s.at("receptacles").get<std::vector<std::string>>(),
+                                          s.at("buttons").get<std::vector<std::string>>());
+  spec.table_half = s.at("table_half").get<double>();
+  spec.max_yaw = s.at("max_yaw").get<double>();
+  spec.sleep = s.at("sleep").get<bool>();
+  spec.camera.height = env.at("camera_height").get<int>();
+  spec.camera.width = env.at("camera_width").get<int>();
+  return spec;
+}
+
+// `layouts` new layouts, each seen at the start pose and after three moves of the hand towards a
+// random point over the table (gripper open or closed at random): four frames a layout.
+void add_layout_frames(const sim::SceneSpec& spec, int layouts, std::uint64_t seed, int entities, Frames& f,
+                       std::vector<Eigen::VectorXf>& targets) {
+  sim::Renderer renderer(spec.camera.width, spec.camera.height);
+  experiment::Progress progress("encoder layouts", layouts, "layouts");
+  for (int i = 0; i < layouts; ++i) {
+    const std::uint64_t s = derive_seed(seed, {static_cast<std::uint64_t>(i)});
+    sim::World world(spec, s);
+    sim::Rng rng(s ^ 0x6c61796fu);
+    for (int move = 0; move < 4; ++move) {
+      if (move > 0) {
+        const double h = 0.8 * spec.table_half;
+        const std::array<double, 3> goal{rng.uniform(-h, h), rng.uniform(-h, h), rng.uniform(0.02, 0.3)};
+        const double grip = rng.uniform(0, 1) < 0.5 ? -1.0 : 1.0;
+        const int steps = 5 + static_cast<int>(rng.uniform(0, 20));
+        for (int t = 0; t < steps; ++t) {
+          const sim::Pose eef = world.eef();
+          sim::Action a{};
+          for (int k = 0; k < 3; ++k) a[static_cast<size_t>(k)] = std::clamp(10.0 * (goal[static_cast<size_t>(k)] - eef.pos[static_cast<size_t>(k)]), -1.0, 1.0);
+          a[6] = grip;
+          world.step(a);
+        }
+      }
+      const sim::Observation o = sim::observe(world, &renderer);
+      for (const sim::Image* img : {&o.agentview_image, &o.robot0_eye_in_hand_image})
+        f.pixels.insert(f.pixels.end(), img->data.begin(), img->data.end());
+      targets.push_back(experiment::state_tokens(o.object.data(), 1, static_cast<int>(o.object.size()), entities).col(0));
+      f.heldout.push_back(0);
+    }
+    progress.update(i + 1);
+  }
+  progress.finish();
+}
+
+Frames sample_frames(const data::Dataset& d, int entities, int height, int width, int layouts, std::uint64_t seed) {
+  const long stride = std::max(1L, (d.total_steps() + kMaxFrames - 1) / kMaxFrames);
+  const std::size_t frame = static_cast<std::size_t>(height) * width * 3;
+  Frames f;
+  std::vector<Eigen::VectorXf> targets;
+  experiment::Progress progress("encoder frames", d.size(), "demos");
+  for (int i = 0; i < d.size(); ++i) {
+    const data::DemoRecord r = d.read(i, true);
+    if (r.image_height == 0) throw data::DataError(d.path() + ": made with images: false, so obs: \"rgb\" cannot train on it");
+    const Eigen::MatrixXf tokens = experiment::state_tokens(r.object.data(), r.steps, r.object_dim(), entities);
+    for (int t = static_cast<int>(i % stride); t < r.steps; t += static_cast<int>(stride)) {
+      for (const auto* cam : {&r.agentview_image, &r.robot0_eye_in_hand_image})
+        f.pixels.insert(f.pixels.end(), cam->begin() + static_cast<std::ptrdiff_t>(t * frame),
+                        cam->begin() + static_cast<std::ptrdiff_t>((t + 1) * frame));
+      targets.push_back(tokens.col(t));
+      f.heldout.push_back(i % kHeldOutEvery == kHeldOutEvery - 1);
+    }
+    progress.update(i + 1);
+  }
+  progress.finish();
+  if (layouts > 0) add_layout_frames(scene_of(d), layouts, seed, entities, f, targets);
+  f.targets.resize(static_cast<Eigen::Index>(entities) * nn::kPoseDim, static_cast<Eigen::Index>(targets.size()));
+  for (std::size_t j = 0; j < targets.size(); ++j) f.targets.col(static_cast<Eigen::Index>(j)) = targets[j];
+  return f;
+}
+
+// Held-out rms error of each entity's position, in millimetres, and their mean.
+json position_errors(const Eigen::VectorXf& rms, int entities) {
+  json out = json::array();
+  double sum = 0;
+  for (int e = 0; e < entities; ++e) {
+    const double mm = 1000.0 * rms.segment(e * nn::kPoseDim, 3).norm() / std::sqrt(3.0);
+    out.push_back(std::round(mm * 10) / 10);
+    sum += mm;
+  }
+  return {{"per_entity_position_rms_mm", out}, {"mean_position_rms_mm", std::round(sum / entities * 10) / 10}};
+}
+
+}  // namespace
+
+std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Interpreter& in, const data::Dataset& d,
+                                                               int entities, int height, int width, int steps, int layouts) {
+  nn::PoseEncoderConfig cfg;
+  cfg.height = height;
+  cfg.width = width;
+  cfg.targets = entities * nn::kPoseDim;
+  cfg.steps = steps;
+  const json describe{{"pose_encoder", d.info().key}, {"steps", steps}, {"layouts", layouts}, {"channels", cfg.channels}, {"features", cfg.features},
+                      {"hidden", cfg.hidden}, {"batch", cfg.batch}, {"lr", cfg.lr}, {"seed", cfg.seed}};
+  const fs::path path = cache_dir(in) / ("encoder-" + cache_key(describe.dump()) + ".tenc");
+  const StageTimer timer(in, "pretrain", path);
+  if (fs::exists(path)) {
+    auto cached = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(path.string()));
+    if (!(cached->config() == cfg)) throw nn::CheckpointError("checkpoint '" + path.string() + "': a different pose encoder");
+    timer.cached();
+    return cached;
+  }
+  const Frames f = sample_frames(d, entities, cfg.height, cfg.width, layouts, cfg.seed);
+  const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
+  std::vector<nn::CameraFrame> frames;
+  for (std::size_t j = 0; j < f.heldout.size(); ++j)
+    frames.push_back({f.pixels.data() + 2 * j * frame, f.pixels.data() + (2 * j + 1) * frame});
+  auto enc = std::make_shared<nn::PoseEncoder>(cfg);
+  experiment::Progress progress("pretrain encoder", steps, "steps");
+  const nn::PoseFit fit = nn::train_pose_encoder(*enc, frames, f.targets, f.heldout, [&](int s) {
+    if (s % 20 == 0 || s == steps) progress.update(s);
+  });
+  progress.finish();
+  nn::save_pose_encoder(*enc, path.string());
+  json info = position_errors(fit.heldout_rms, entities);
+  info["frames"] = frames.size();
+  info["final_loss"] = fit.losses.back();
+  design::write_text_file(path.string() + ".json", info.dump(1) + "\n");
+  timer.made(steps, "steps");
+  return enc;
+}
+
+}  // namespace tess::runtime

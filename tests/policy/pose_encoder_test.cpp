@@ -1,0 +1,137 @@
+// The pretrained pose encoder: its convolution and the whole network against finite
+// differences, and pretraining that locates a coloured square it was never shown at that place.
+#include <gtest/gtest.h>
+
+#include "test_util.hpp"
+#include "tess/nn/pose_encoder.hpp"
+
+namespace tess::nn {
+namespace {
+
+using test::fd_rel_error;
+using test::MatD;
+using test::random_mat;
+
+TEST(PoseEncoder, ConvolutionGradientAndTaps) {
+  Rng rng(11);
+  Params<double> p;
+  Conv3x3s2<double> conv(p, "conv", 2, 3, 5, 4);
+  p.allocate();
+  conv.init(rng);
+  const int B = 2;
+  MatD X = random_mat(rng, 2, B * 5 * 4), R = random_mat(rng, 3, B * 3 * 2), Y, dX;
+  conv.forward(X, Y);
+  ASSERT_EQ(Y.cols(), R.cols());
+  p.grad.setZero();
+  conv.backward(R, &dX);
+  auto loss = [&] {
+    MatD y;
+    conv.forward(X, y);
+    return y.cwiseProduct(R).sum();
+  };
+  EXPECT_LT(fd_rel_error(X.data(), X.size(), loss, dX.data()), 1e-6) << "input gradient";
+  EXPECT_LT(fd_rel_error(p.value.data(), p.value.size(), loss, p.grad.data()), 1e-6) << "weights";
+
+  // Output pixel (1, 1) of item 1 sees input rows 1..3 and columns 1..3 of that item; its
+  // centre tap is input pixel (2, 2).
+  MatD one = MatD::Zero(2, B * 20), y;
+  one(1, 20 + 2 * 4 + 2) = 1.0;
+  p.value.setZero();
+  p.value[(4 * 2 + 1) * 3] = 1.0;  // W(0, tap 4 of input channel 1): output channel 0 reads the centre
+  conv.forward(one, y);
+  EXPECT_EQ(y(0, 6 + 1 * 2 + 1), 1.0);
+  EXPECT_EQ(y.sum(), 1.0);
+}
+
+TEST(PoseEncoder, NetworkGradient) {
+  PoseEncoderConfig cfg;
+  cfg.height = 6, cfg.width = 5, cfg.channels = 3, cfg.features = 2, cfg.hidden = 5, cfg.targets = 3;
+  Params<double> p;
+  PoseNet<double> net(p, cfg);
+  p.allocate();
+  Rng rng(12);
+  net.init(rng);
+  for (Eigen::Index i = 0; i < p.value.size(); ++i) p.value[i] += 0.3 * rng.normal();  // biases too
+  const int B = 2, pixels = cfg.out_height() * cfg.out_width();
+  std::vector<uint8_t> images(static_cast<size_t>(cfg.cameras * B * cfg.height * cfg.width * 3));
+  for (uint8_t& v : images) v = static_cast<uint8_t>(rng.below(256));
+  std::vector<MatD> cols(2, MatD(27, B * pixels));
+  for (int c = 0; c < 2; ++c)
+    for (int b = 0; b < B; ++b)
+      im2col_3x3_stride2(images.data() + static_cast<size_t>((c * B + b) * cfg.height * cfg.width * 3), cfg.height, cfg.width,
+                         cols[static_cast<size_t>(c)], b * pixels);
+  const MatD R = random_mat(rng, cfg.targets, B);
+  MatD out;
+  net.forward(cols, out);
+  p.grad.setZero();
+  net.backward(R);
+  auto loss = [&] {
+    MatD o;
+    net.forward(cols, o);
+    return o.cwiseProduct(R).sum();
+  };
+  for (const ParamEntry& e : p.entries()) {
+    const Vec<double> g = p.grad.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()));
+    EXPECT_LT(fd_rel_error(p.value.data() + e.offset, static_cast<Eigen::Index>(e.size()), loss, g.data()), 1e-6) << e.name;
+    EXPECT_GT(g.norm(), 0.0) << e.name << " got no gradient";
+  }
+}
+
+TEST(PoseEncoder, Im2colPadsWithZeroAndCentresPixels) {
+  const uint8_t image[2 * 2 * 3] = {255, 255, 255, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  Mat<float> X(27, 1);
+  im2col_3x3_stride2(image, 2, 2, X, 0);
+  EXPECT_EQ(X(0, 0), 0.0f);        // the padded corner
+  EXPECT_EQ(X(4 * 3, 0), 0.5f);    // the centre tap sees the white pixel
+  EXPECT_EQ(X(5 * 3, 0), -0.5f);   // its black right neighbour
+}
+
+// Frames with one red square on grey, the target its centre: trained on squares in most places,
+// the encoder finds the square in held-out frames to within a pixel or two.
+TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
+  PoseEncoderConfig cfg;
+  cfg.height = cfg.width = 24, cfg.cameras = 1, cfg.channels = 8, cfg.features = 8, cfg.hidden = 32, cfg.targets = 2;
+  cfg.steps = 600, cfg.batch = 16, cfg.lr = 3e-3;
+  const int S = 4, frames = 200;
+  std::vector<std::vector<uint8_t>> images;
+  Eigen::MatrixXf targets(2, frames);
+  std::vector<char> heldout(frames);
+  Rng rng(13);
+  for (int i = 0; i < frames; ++i) {
+    std::vector<uint8_t> img(static_cast<size_t>(cfg.height * cfg.width * 3), 128);
+    const int x0 = static_cast<int>(rng.below(cfg.width - S)), y0 = static_cast<int>(rng.below(cfg.height - S));
+    for (int y = y0; y < y0 + S; ++y)
+      for (int x = x0; x < x0 + S; ++x) {
+        uint8_t* px = img.data() + (y * cfg.width + x) * 3;
+        px[0] = 230, px[1] = 20, px[2] = 20;
+      }
+    images.push_back(std::move(img));
+    targets(0, i) = x0 + S / 2.0f, targets(1, i) = y0 + S / 2.0f;
+    heldout[static_cast<size_t>(i)] = i % 5 == 0;
+  }
+  std::vector<CameraFrame> fr;
+  for (const auto& img : images) fr.push_back({img.data()});
+  PoseEncoder enc(cfg);
+  const PoseFit fit = train_pose_encoder(enc, fr, targets, heldout);
+  ASSERT_EQ(fit.losses.size(), 600u);
+  EXPECT_LT(fit.losses.back(), 0.1 * fit.losses.front());
+  EXPECT_LT(fit.heldout_rms.maxCoeff(), 1.5f) << fit.heldout_rms.transpose();  // pixels; the spread is about 6
+
+  // A copy encodes the same numbers.
+  PoseEncoder copy(enc);
+  EXPECT_EQ(copy.encode({images[0].data()}, 1), enc.encode({images[0].data()}, 1));
+}
+
+TEST(PoseEncoder, RejectsBadConfigAndInputs) {
+  PoseEncoderConfig cfg;
+  EXPECT_THROW(PoseEncoder{cfg}, std::invalid_argument);  // targets 0
+  cfg.targets = 3;
+  PoseEncoder enc(cfg);
+  EXPECT_THROW(enc.encode({nullptr}, 1), std::invalid_argument);
+  const std::vector<uint8_t> img(84 * 84 * 3);
+  EXPECT_THROW(enc.encode({img.data(), nullptr}, 1), std::invalid_argument);
+  EXPECT_THROW(train_pose_encoder(enc, {{img.data(), img.data()}}, Eigen::MatrixXf::Zero(2, 1), {0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tess::nn
