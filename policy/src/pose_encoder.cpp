@@ -44,14 +44,14 @@ void im2col_3x3_stride2(const uint8_t* image, int height, int width, Mat<S>& X, 
 
 template <class S>
 PoseNet<S>::PoseNet(Params<S>& p, const PoseEncoderConfig& cfg)
-    : cfg_(cfg), fc1_(p, "pose.fc1", cfg.cameras * cfg.flat(), cfg.hidden), fc2_(p, "pose.fc2", cfg.hidden, cfg.targets) {
+    : cfg_(cfg), fc1_(p, "pose.fc1", cfg.cameras * cfg.per_camera(), cfg.hidden), fc2_(p, "pose.fc2", cfg.hidden, cfg.targets) {
   cfg.validate();
   const int h1 = cfg.out_height(), w1 = cfg.out_width(), h2 = (h1 + 1) / 2, w2 = (w1 + 1) / 2;
   for (int c = 0; c < cfg.cameras; ++c) {
     const std::string name = "pose.camera" + std::to_string(c);
     cams_.push_back({Linear<S>(p, name + ".conv1", 27, cfg.channels),
                      Conv3x3s2<S>(p, name + ".conv2", cfg.channels, cfg.features, h1, w1),
-                     Conv3x3s2<S>(p, name + ".conv3", cfg.features, cfg.features, h2, w2), {}, {}, {}});
+                     Conv3x3s2<S>(p, name + ".conv3", cfg.features, cfg.features, h2, w2), SpatialSoftmax<S>(h2, w2), {}, {}, {}, {}});
   }
 }
 
@@ -72,8 +72,9 @@ void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out) {
     throw std::invalid_argument("pose encoder: got " + std::to_string(cols.size()) + " cameras, configured for " +
                                 std::to_string(cfg_.cameras));
   cols_ = &cols;
-  const Eigen::Index B = cols[0].cols() / (static_cast<Eigen::Index>(cfg_.out_height()) * cfg_.out_width()), F = cfg_.flat();
-  z_.resize(static_cast<Eigen::Index>(cfg_.cameras) * F, B);
+  const Eigen::Index B = cols[0].cols() / (static_cast<Eigen::Index>(cfg_.out_height()) * cfg_.out_width()), F = cfg_.flat(),
+                     Z = cfg_.per_camera();
+  z_.resize(static_cast<Eigen::Index>(cfg_.cameras) * Z, B);
   for (int c = 0; c < cfg_.cameras; ++c) {
     Camera& cam = cams_[static_cast<size_t>(c)];
     cam.conv1.forward(cols[static_cast<size_t>(c)], cam.a1);
@@ -82,8 +83,10 @@ void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out) {
     cam.a2 = cam.a2.cwiseMax(S(0));
     cam.conv3.forward(cam.a2, cam.a3);
     cam.a3 = cam.a3.cwiseMax(S(0));
+    cam.keypoints.forward(cam.a2, cam.points);
     // An item's pixel columns are contiguous, so its flattened map is one column of F numbers.
-    z_.middleRows(static_cast<Eigen::Index>(c) * F, F) = Eigen::Map<const Mat<S>>(cam.a3.data(), F, B);
+    z_.middleRows(static_cast<Eigen::Index>(c) * Z, F) = Eigen::Map<const Mat<S>>(cam.a3.data(), F, B);
+    z_.middleRows(static_cast<Eigen::Index>(c) * Z + F, Z - F) = cam.points;
   }
   fc1_.forward(z_, h_);
   h_ = h_.cwiseMax(S(0));
@@ -94,17 +97,18 @@ template <class S>
 void PoseNet<S>::backward(const Mat<S>& dout) {
   // A ReLU's gradient from its output: zero where the output is.
   auto relu_back = [](const Mat<S>& y, Mat<S>& d) { d = d.cwiseProduct((y.array() > S(0)).template cast<S>().matrix()); };
-  const Eigen::Index F = cfg_.flat(), B = dout.cols();
+  const Eigen::Index F = cfg_.flat(), Z = cfg_.per_camera(), B = dout.cols();
   Mat<S> dh, dz, d3, d2, d1;
   fc2_.backward(h_, dout, &dh, true);
   relu_back(h_, dh);
   fc1_.backward(z_, dh, &dz, true);
   for (int c = 0; c < cfg_.cameras; ++c) {
     Camera& cam = cams_[static_cast<size_t>(c)];
-    d3 = dz.middleRows(static_cast<Eigen::Index>(c) * F, F);
+    d3 = dz.middleRows(static_cast<Eigen::Index>(c) * Z, F);
     d3.resize(cfg_.features, F / cfg_.features * B);  // back to one column per pixel
     relu_back(cam.a3, d3);
     cam.conv3.backward(d3, &d2);
+    cam.keypoints.backward_add(cam.points, dz.middleRows(static_cast<Eigen::Index>(c) * Z + F, Z - F), d2);
     relu_back(cam.a2, d2);
     cam.conv2.backward(d2, &d1);
     relu_back(cam.a1, d1);

@@ -1,9 +1,10 @@
-// The pretrained pose encoder: its convolution and the whole network against finite
+// The pretrained pose encoder: its convolution, soft-argmax and the whole network against finite
 // differences, and pretraining that locates a coloured square it was never shown at that place.
 #include <gtest/gtest.h>
 
 #include "test_util.hpp"
 #include "tess/nn/pose_encoder.hpp"
+#include "tess/nn/spatial_softmax.hpp"
 
 namespace tess::nn {
 namespace {
@@ -43,13 +44,35 @@ TEST(PoseEncoder, ConvolutionGradientAndTaps) {
   EXPECT_EQ(y.sum(), 1.0);
 }
 
+TEST(PoseEncoder, SpatialSoftmaxGradientAndKeypoint) {
+  Rng rng(10);
+  SpatialSoftmax<double> ss(3, 4);
+  MatD A = random_mat(rng, 2, 2 * 12, 2.0), R = random_mat(rng, 4, 2), out;
+  ss.forward(A, out);
+  MatD dA = MatD::Zero(A.rows(), A.cols());
+  ss.backward_add(out, R, dA);
+  auto loss = [&] {
+    MatD o;
+    ss.forward(A, o);
+    return o.cwiseProduct(R).sum();
+  };
+  EXPECT_LT(fd_rel_error(A.data(), A.size(), loss, dA.data()), 1e-6);
+  // A map peaked at row 2, column 1 of a 3 x 4 image: x = 2 * 1 / 3 - 1, y = 1.
+  MatD peak = MatD::Constant(1, 12, -50.0), p;
+  peak(0, 2 * 4 + 1) = 50.0;
+  SpatialSoftmax<double> one(3, 4);
+  one.forward(peak, p);
+  EXPECT_NEAR(p(0, 0), -1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(p(1, 0), 1.0, 1e-9);
+}
+
 TEST(PoseEncoder, NetworkGradient) {
   PoseEncoderConfig cfg;
-  cfg.height = 6, cfg.width = 5, cfg.channels = 3, cfg.features = 2, cfg.hidden = 5, cfg.targets = 3;
+  cfg.height = 9, cfg.width = 8, cfg.channels = 3, cfg.features = 2, cfg.hidden = 5, cfg.targets = 3;
   Params<double> p;
   PoseNet<double> net(p, cfg);
   p.allocate();
-  Rng rng(12);
+  Rng rng(17);
   net.init(rng);
   for (Eigen::Index i = 0; i < p.value.size(); ++i) p.value[i] += 0.3 * rng.normal();  // biases too
   const int B = 2, pixels = cfg.out_height() * cfg.out_width();

@@ -13,6 +13,15 @@ def load(d, name):
         return torch.frombuffer(bytearray(f.read()), dtype=torch.float64)
 
 
+def soft_argmax(a):
+    """(B, K, H, W) maps -> (B, 2K): each channel's expected x, then y, in [-1, 1]."""
+    B, K, H, W = a.shape
+    p = torch.softmax(a.reshape(B, K, H * W), dim=2).reshape(B, K, H, W)
+    xs = torch.linspace(-1, 1, W, dtype=a.dtype) if W > 1 else torch.zeros(1, dtype=a.dtype)
+    ys = torch.linspace(-1, 1, H, dtype=a.dtype) if H > 1 else torch.zeros(1, dtype=a.dtype)
+    return torch.cat([(p.sum(2) * xs).sum(2), (p.sum(3) * ys).sum(2)], dim=1)
+
+
 def check(d):
     meta, layout = {}, []
     for line in open(os.path.join(d, "meta.txt")):
@@ -35,10 +44,13 @@ def check(d):
         # tessera's conv inputs are ordered (dy, dx, channel): the weight's (out, kh, kw, in) layout.
         w1 = P[pre + "conv1.weight"].reshape(C1, 3, 3, 3).permute(0, 3, 1, 2)
         x = F.relu(F.conv2d(x, w1, P[pre + "conv1.bias"][:, 0], stride=2, padding=1))
+        maps = []
         for conv, cin in (("conv2", C1), ("conv3", C)):
             w = P[pre + conv + ".weight"].reshape(C, 3, 3, cin).permute(0, 3, 1, 2)
             x = F.relu(F.conv2d(x, w, P[pre + conv + ".bias"][:, 0], stride=2, padding=1))
-        flat.append(x.permute(0, 2, 3, 1).reshape(B, -1))  # pixel-major, channels inside
+            maps.append(x)
+        flat.append(maps[1].permute(0, 2, 3, 1).reshape(B, -1))  # pixel-major, channels inside
+        flat.append(soft_argmax(maps[0]))
     z = torch.cat(flat, dim=1)
     h = F.relu(z @ P["pose.fc1.weight"].t() + P["pose.fc1.bias"][:, 0])
     out = h @ P["pose.fc2.weight"].t() + P["pose.fc2.bias"][:, 0]

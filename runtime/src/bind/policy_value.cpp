@@ -95,6 +95,13 @@ struct TrainingData {
   Instructions instructions;
 };
 
+// 16 hex digits of a hash of an encoder's weights: it names the encoder in a policy's key.
+std::string weights_key(const nn::PoseEncoder& e) {
+  Fnv1a h;
+  h.add(e.params().value.data(), sizeof(float) * static_cast<std::size_t>(e.params().value.size()));
+  return h.hex();
+}
+
 // Converted datasets of this process, keyed by dataset key, observation mode and pose encoder:
 // the frozen encoder's features of a dataset are computed once.
 std::map<std::string, std::shared_ptr<const TrainingData>>& converted() {
@@ -120,11 +127,7 @@ nn::EncoderConfig encoder_for(const data::Dataset& d) {
 std::shared_ptr<const TrainingData> training_data(const data::Dataset& d, const std::string& obs,
                                                   const nn::PoseEncoder* pose = nullptr) {
   std::string key = d.info().key + "/" + obs;
-  if (pose) {  // the encoder by its weights: one loaded again from the cache converts nothing twice
-    Fnv1a h;
-    h.add(pose->params().value.data(), sizeof(float) * static_cast<std::size_t>(pose->params().value.size()));
-    key += "/pose-" + h.hex();
-  }
+  if (pose) key += "/pose-" + weights_key(*pose);  // one loaded again from the cache converts nothing twice
   auto& cache = converted();
   if (auto it = cache.find(key); it != cache.end()) return it->second;
   auto td = std::make_shared<TrainingData>();
@@ -358,6 +361,7 @@ void define_policy_builtins(Interpreter& in) {
                   const nn::EncoderConfig camera = encoder_for(*d.data);
                   pose_encoder = pretrained_pose_encoder(in, *d.data, entities, camera.height, camera.width, encoder_steps,
                                                          encoder_layouts);
+                  describe["encoder"]["weights"] = weights_key(*pose_encoder);
                 }
                 auto td = training_data(*d.data, obs, pose_encoder.get());
                 std::vector<int> levels;

@@ -51,8 +51,10 @@ sim::SceneSpec scene_of(const data::Dataset& d) {
   return spec;
 }
 
-// `layouts` new layouts, each seen at the start pose and after three moves of the hand towards a
-// random point over the table (gripper open or closed at random): four frames a layout.
+// `layouts` new layouts, each seen at the start pose and after three moves of the hand (gripper
+// open or closed at random), each towards a random point over the table or, half the time, just
+// above a random object, receptacle or button, as a policy's hand comes to them: four frames a
+// layout.
 void add_layout_frames(const sim::SceneSpec& spec, int layouts, std::uint64_t seed, int entities, Frames& f,
                        std::vector<Eigen::VectorXf>& targets) {
   sim::Renderer renderer(spec.camera.width, spec.camera.height);
@@ -64,7 +66,14 @@ void add_layout_frames(const sim::SceneSpec& spec, int layouts, std::uint64_t se
     for (int move = 0; move < 4; ++move) {
       if (move > 0) {
         const double h = 0.8 * spec.table_half;
-        const std::array<double, 3> goal{rng.uniform(-h, h), rng.uniform(-h, h), rng.uniform(0.02, 0.3)};
+        std::array<double, 3> goal{rng.uniform(-h, h), rng.uniform(-h, h), rng.uniform(0.02, 0.3)};
+        if (rng.uniform(0, 1) < 0.5) {
+          const int n = static_cast<int>(spec.objects.size() + spec.receptacles.size() + spec.buttons.size());
+          const int e = std::min(n - 1, static_cast<int>(rng.uniform(0, n)));
+          const int o = static_cast<int>(spec.objects.size()), r = static_cast<int>(spec.receptacles.size());
+          const sim::Pose at = e < o ? world.object(e) : e < o + r ? world.receptacle(e - o) : world.button(e - o - r);
+          goal = {at.pos[0] + rng.uniform(-0.03, 0.03), at.pos[1] + rng.uniform(-0.03, 0.03), at.pos[2] + rng.uniform(0.03, 0.2)};
+        }
         const double grip = rng.uniform(0, 1) < 0.5 ? -1.0 : 1.0;
         const int steps = 5 + static_cast<int>(rng.uniform(0, 20));
         for (int t = 0; t < steps; ++t) {
@@ -133,7 +142,8 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
   cfg.width = width;
   cfg.targets = entities * nn::kPoseDim;
   cfg.steps = steps;
-  const json describe{{"pose_encoder", d.info().key}, {"steps", steps}, {"layouts", layouts}, {"channels", cfg.channels}, {"features", cfg.features},
+  // "version": bumped when the network or the choice of pretraining frames changes.
+  const json describe{{"pose_encoder", d.info().key}, {"version", 3}, {"steps", steps}, {"layouts", layouts}, {"channels", cfg.channels}, {"features", cfg.features},
                       {"hidden", cfg.hidden}, {"batch", cfg.batch}, {"lr", cfg.lr}, {"seed", cfg.seed}};
   const fs::path path = cache_dir(in) / ("encoder-" + cache_key(describe.dump()) + ".tenc");
   const StageTimer timer(in, "pretrain", path);

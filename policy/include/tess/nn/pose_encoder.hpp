@@ -5,10 +5,12 @@
 // frozen patch encoder (encoder.hpp) does not locate the objects well enough to grasp them. So
 // tessera pretrains its own on its rendered frames, supervised by the poses the simulator
 // recorded beside them, and freezes it before the policy trains. Per camera: three 3x3 stride-2
-// convolutions with ReLU (84 -> 42 -> 21 -> 11 pixels); both cameras' maps, flattened, go
-// through a two-layer MLP to the targets. The flattened maps keep where a feature is, which a
-// pooled or soft-argmax encoder loses or learns slowly for objects a few pixels wide. About 10 M
-// multiply-adds a frame.
+// convolutions with ReLU (84 -> 42 -> 21 -> 11 pixels); the last map flattened, and a keypoint
+// per channel of the middle one (spatial soft-argmax, robomimic's keypoint encoder), from both
+// cameras, go through a two-layer MLP to the targets. The flattened map says roughly where each
+// feature is and trains quickly; the keypoints say it to a fraction of a pixel, but learn slowly
+// alone (a flat softmax over 441 pixels barely moves for an object a few pixels wide). About
+// 10 M multiply-adds a frame.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -17,6 +19,7 @@
 #include "tess/nn/linear.hpp"
 #include "tess/nn/normalize.hpp"
 #include "tess/nn/conv.hpp"
+#include "tess/nn/spatial_softmax.hpp"
 
 namespace tess::nn {
 
@@ -34,7 +37,9 @@ struct PoseEncoderConfig {
   void validate() const;  // throws std::invalid_argument naming the bad field
   int out_height() const { return (height + 1) / 2; }  // of the first convolution
   int out_width() const { return (width + 1) / 2; }
-  int flat() const { return features * ((out_height() + 3) / 4) * ((out_width() + 3) / 4); }  // per camera
+  // Per camera: the flattened last map, then the middle map's keypoints (x then y).
+  int flat() const { return features * ((out_height() + 3) / 4) * ((out_width() + 3) / 4); }
+  int per_camera() const { return flat() + 2 * features; }
   bool operator==(const PoseEncoderConfig&) const = default;
 };
 
@@ -58,13 +63,14 @@ class PoseNet {
   struct Camera {
     Linear<S> conv1;
     Conv3x3s2<S> conv2, conv3;
-    Mat<S> a1, a2, a3;  // post-ReLU maps (channels, B*pixels)
+    SpatialSoftmax<S> keypoints;  // of a2
+    Mat<S> a1, a2, a3, points;    // post-ReLU maps (channels, B*pixels); (2 * features, B)
   };
   PoseEncoderConfig cfg_;
   std::vector<Camera> cams_;
   Linear<S> fc1_, fc2_;
   const std::vector<Mat<S>>* cols_ = nullptr;
-  Mat<S> z_, h_;  // (cams*flat, B) (hidden, B), post-ReLU
+  Mat<S> z_, h_;  // (cams*per_camera, B) (hidden, B), post-ReLU
 };
 
 class PoseEncoder {
