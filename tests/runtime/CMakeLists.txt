@@ -13,7 +13,7 @@ if(TARGET tessera)
   set_tests_properties(runtime/covering_interrupt PROPERTIES TIMEOUT 180)
 endif()
 
-foreach(module data report experiment)
+foreach(module data report experiment cache)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
