@@ -13,6 +13,7 @@
 #include "tess/experiment/workers.hpp"
 #include "tess/planner/planner.hpp"
 #include "tess/runtime/cache.hpp"
+#include "tess/runtime/cache_lock.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/task_value.hpp"
 #include "tess/sim/renderer.hpp"
@@ -193,12 +194,14 @@ std::shared_ptr<const data::Dataset> make_demos(Interpreter& in, const DemosRequ
   const std::string key = cache_key(describe(r));
   const fs::path path = cache_dir(in) / ("demos-" + r.task + "-" + key + ".hdf5");
   const StageTimer timer(in, "demos", path);
-  if (fs::exists(path)) {
+  // Another run making the same file is waited for; then its file is used.
+  const auto lock = lock_unless_made(path, "demos", [&] { return fs::exists(path); });
+  if (!lock) {
     auto cached = std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
     timer.cached();
     return cached;
   }
-  data::remove_stale_temporaries(path.string());  // left by a run killed while merging
+  lock->remove_temporaries(path);  // left by a run killed while merging
 
   data::DatasetInfo info;
   info.env_args = env_args(r).dump();
@@ -216,6 +219,7 @@ std::shared_ptr<const data::Dataset> make_demos(Interpreter& in, const DemosRequ
   // Shards already on disk from an interrupted run are complete (written atomically): keep them.
   const fs::path parts = cache_dir(in) / ("demos-" + r.task + "-" + key + ".parts");
   fs::create_directories(parts);
+  lock->remove_temporaries_in(parts);  // of a killed worker
   const int n = static_cast<int>(r.jobs.size());
   const int shards = (n + kShardDemos - 1) / kShardDemos;
   std::vector<std::string> shard_paths;

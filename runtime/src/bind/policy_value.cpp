@@ -17,6 +17,7 @@
 #include "tess/nn/observation.hpp"
 #include "tess/nn/train.hpp"
 #include "tess/runtime/cache.hpp"
+#include "tess/runtime/cache_lock.hpp"
 #include "tess/runtime/dataset_value.hpp"
 #include "tess/runtime/task_value.hpp"
 
@@ -217,7 +218,8 @@ void show_progress(nn::TrainOptions& o, experiment::Progress& progress) {
 // The cached policy of this description, or a new one from `train` (which trains with `opts`,
 // its progress shown on the terminal). Training checkpoints go to the cache file's name plus
 // ".partial" and training resumes from one; an unreadable one is reported, removed, and training
-// starts again from step 0. It is removed once the policy is saved.
+// starts again from step 0. It is removed once the policy is saved. Another run training the same
+// policy is waited for, and its policy used.
 Value cached_or_train(Interpreter& in, const std::string& kind, const json& describe, nn::TrainOptions& opts,
                       const std::function<PolicyValue*()>& train) {
   const std::string key = cache_key(describe.dump());
@@ -225,11 +227,14 @@ Value cached_or_train(Interpreter& in, const std::string& kind, const json& desc
   const std::string partial = path.string() + ".partial";
   const std::string stage = kind == "policy" ? "train" : kind;  // what the log and progress line call it
   const StageTimer timer(in, stage, path);
-  if (fs::exists(path) && fs::exists(path.string() + ".json")) {
+  const auto lock =
+      lock_unless_made(path, stage, [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); });
+  if (!lock) {
     Value cached = load_policy_value(path.string());
     timer.cached();
     return cached;
   }
+  for (const std::string& file : {path.string(), path.string() + ".json", partial}) lock->remove_temporaries(file);
   experiment::Progress progress(stage, opts.steps, "steps");
   show_progress(opts, progress);
   opts.checkpoint_path = partial;

@@ -14,6 +14,7 @@
 #include "tess/design/output.hpp"
 #include "tess/experiment/evaluate.hpp"
 #include "tess/runtime/cache.hpp"
+#include "tess/runtime/cache_lock.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/policy_value.hpp"
 #include "tess/runtime/task_value.hpp"
@@ -242,7 +243,8 @@ ResultData run_evaluation(Interpreter& in, EvalRequest& r) {
   const std::string key = cache_key(r.describe.dump());
   const fs::path path = cache_dir(in) / ("result-" + key + ".json");
   const StageTimer timer(in, "evaluate", path);
-  if (fs::exists(path)) {
+  const auto lock = lock_unless_made(path, "evaluate", [&] { return fs::exists(path); });
+  if (!lock) {
     std::ifstream file(path);
     std::stringstream text;
     text << file.rdbuf();
@@ -250,7 +252,9 @@ ResultData run_evaluation(Interpreter& in, EvalRequest& r) {
     timer.cached();
     return cached;
   }
+  lock->remove_temporaries(path);
   r.spec.video_dir = (fs::path(in.options().out_dir) / "videos" / key).string();
+  lock->remove_temporaries_in(r.spec.video_dir);  // videos a killed run was writing
   if (r.spec.videos > 0) fs::create_directories(r.spec.video_dir);
   ResultData out = r.base;
   if (r.policies.empty()) {
