@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Two runs of one script on one --out at once share its cache: both succeed, each stage (demos,
 # training, evaluation) is made once, by whichever run takes its lock, while the other waits and
-# then finds it cached, and both print what a single run prints. No lock or temporary remains.
+# then finds it cached, and both print what a single run prints. No lock or temporary remains,
+# not even one a killed run left.
 # usage: concurrent_test.sh TESSERA
 set -euo pipefail
 tessera="$1"
@@ -11,6 +12,11 @@ trap 'rm -rf "$work"' EXIT
 script="$here/concurrent_demos.tess"
 
 "$tessera" run "$script" --out "$work/ref" --jobs 1 > "$work/ref.txt"
+
+# A temporary a killed run left (a training checkpoint's): the owner of the entry removes it.
+mkdir -p "$work/shared/cache"
+policy="$(basename "$(ls "$work"/ref/cache/policy-*.tpol)")"
+echo stray > "$work/shared/cache/$policy.partial.tmp99999"
 
 "$tessera" run "$script" --out "$work/shared" --jobs 1 > "$work/a.txt" 2> "$work/a.err" &
 a=$!
