@@ -301,6 +301,31 @@ void save_policy_value(const PolicyValue& p, const std::string& path) {
   design::write_text_file(path + ".json", json{{"obs", p.obs}, {"vocab", p.vocab}, {"key", p.key}}.dump(1) + "\n");
 }
 
+namespace {
+
+// The sidecar holds no checksum, so it is checked against what the checkpoint records: an image
+// encoder exactly when obs is "rgb", and in each instruction slot as many levels as the network
+// embeds. (Level names are the sidecar's alone.)
+void check_sidecar(const PolicyValue& p, const std::string& path) {
+  const std::string where = "policy '" + path + ".json': ";
+  if (p.obs != "state" && p.obs != "rgb")
+    throw std::runtime_error(where + "obs is \"" + p.obs + "\", not \"state\" or \"rgb\"");
+  const bool rgb = p.policy->encoder.has_value();
+  if ((p.obs == "rgb") != rgb)
+    throw std::runtime_error(where + "obs \"" + p.obs + "\" does not match the checkpoint '" + path + "', which is " +
+                             (rgb ? "an rgb policy (it has an image encoder)" : "a state policy (it has no image encoder)"));
+  const std::vector<int>& levels = p.policy->config.levels;
+  if (p.vocab.size() != levels.size())
+    throw std::runtime_error(where + "vocab has " + std::to_string(p.vocab.size()) +
+                             " instruction slots, the checkpoint '" + path + "' has " + std::to_string(levels.size()));
+  for (size_t s = 0; s < levels.size(); ++s)
+    if (p.vocab[s].size() != static_cast<size_t>(levels[s]))
+      throw std::runtime_error(where + "vocab slot " + std::to_string(s) + " has " + std::to_string(p.vocab[s].size()) +
+                               " levels, the checkpoint '" + path + "' has " + std::to_string(levels[s]));
+}
+
+}  // namespace
+
 Value load_policy_value(const std::string& path) {
   return guarded("load", [&] {
     auto p = new PolicyValue();
@@ -316,6 +341,7 @@ Value load_policy_value(const std::string& path) {
     } catch (const json::exception& e) {
       throw std::runtime_error("policy '" + path + ".json': " + e.what());
     }
+    check_sidecar(*p, path);
     return result;
   });
 }
