@@ -65,6 +65,23 @@ class CacheLockTest : public ::testing::Test {
     ::close(p[0]);
     return pid;
   }
+  // An owner that stops itself: alive, but refreshing nothing, like an owner on a lost host.
+  pid_t stopped_owner() {
+    return owner([](auto&) {
+      ::raise(SIGSTOP);
+      return 0;
+    });
+  }
+  static void kill_stopped(pid_t pid) {
+    ::kill(pid, SIGKILL);
+    reap(pid);
+  }
+  // fast(), and why a takeover happened into `why`.
+  static CacheLockOptions noting_take_over(std::string& why) {
+    CacheLockOptions o = fast();
+    o.on_take_over = [&why](const std::string&, const std::string& w) { why = w; };
+    return o;
+  }
   static std::string text(const fs::path& p) {
     std::ifstream in(p);
     return std::string(std::istreambuf_iterator<char>(in), {});
@@ -117,10 +134,9 @@ void take_over_from_ended_owner(CacheLockTest& t, const fs::path& entry, pid_t p
     ASSERT_EQ(::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT), 0);
   }
   ASSERT_TRUE(fs::exists(entry.string() + ".lock"));
-  CacheLockOptions o = CacheLockTest::fast();
-  o.stale = 60s;  // so only the ended process can explain a quick takeover
   std::string why;
-  o.on_take_over = [&](const std::string&, const std::string& w) { why = w; };
+  CacheLockOptions o = CacheLockTest::noting_take_over(why);
+  o.stale = 60s;  // so only the ended process can explain a quick takeover
   const auto start = Clock::now();
   {
     CacheLock lock(entry, o);
@@ -140,22 +156,15 @@ TEST_F(CacheLockTest, TakesOverAtOnceFromAnOwnerThatIsAZombie) {
 }
 
 TEST_F(CacheLockTest, TakesOverFromAStoppedOwnerOnceItsHeartbeatIsStale) {
-  // A stopped process is alive but refreshes nothing, like an owner on a host that went away.
-  const pid_t pid = owner([](auto&) {
-    ::raise(SIGSTOP);
-    return 0;
-  });
+  const pid_t pid = stopped_owner();
   std::string why;
-  CacheLockOptions o = fast();
-  o.on_take_over = [&](const std::string&, const std::string& w) { why = w; };
   const auto start = Clock::now();
   {
-    CacheLock lock(entry_, o);
+    CacheLock lock(entry_, noting_take_over(why));
     EXPECT_GE(Clock::now() - start, 350ms);
     EXPECT_EQ(why, "its lock has not been refreshed for 0.4 s");
   }
-  ::kill(pid, SIGKILL);
-  reap(pid);
+  kill_stopped(pid);
 }
 
 TEST_F(CacheLockTest, OfTwoConcurrentTakersExactlyOneWins) {
@@ -185,10 +194,7 @@ TEST_F(CacheLockTest, OfTwoConcurrentTakersExactlyOneWins) {
 }
 
 TEST_F(CacheLockTest, TwoWaitersOnAStaleLockHoldItOneAtATimeAndOneTakesItOver) {
-  const pid_t stopped = owner([](auto&) {
-    ::raise(SIGSTOP);
-    return 0;
-  });
+  const pid_t stopped = stopped_owner();
   const fs::path inside = dir_ / "inside", takeovers = dir_ / "takeovers";
   pid_t waiters[2];
   for (pid_t& w : waiters) {
@@ -212,8 +218,7 @@ TEST_F(CacheLockTest, TwoWaitersOnAStaleLockHoldItOneAtATimeAndOneTakesItOver) {
   }
   for (pid_t w : waiters) EXPECT_EQ(reap(w), 0) << "4: two holders at once, 5: a holder lost the lock";
   EXPECT_EQ(text(takeovers), "x") << "the stale lock was taken over other than once";
-  ::kill(stopped, SIGKILL);
-  reap(stopped);
+  kill_stopped(stopped);
 }
 
 TEST_F(CacheLockTest, InterruptEndsAWait) {
