@@ -2,7 +2,7 @@
 # Two runs of one script on one --out at once share its cache: both succeed, each stage (demos,
 # training, evaluation) is made once, by whichever run takes its lock, while the other waits and
 # then finds it cached, and both print what a single run prints. No lock or temporary remains,
-# not even one a killed run left.
+# not even one a killed run left. Ctrl-C ends a run's wait for another.
 # usage: concurrent_test.sh TESSERA
 set -euo pipefail
 tessera="$1"
@@ -43,4 +43,20 @@ grep -q "^demos,.*,made,32,demos," "$log" || { echo "FAIL: the demos were not al
 
 leftover="$(cd "$work/shared/cache" && ls -a | grep -E '\.lock|\.tmp|\.parts|\.partial' || true)"
 [ -z "$leftover" ] || { echo "FAIL: left in the cache: $leftover"; exit 1; }
+
+# Ctrl-C ends a wait: the waiting run stops with an error naming the lock; the owner finishes.
+"$tessera" run "$script" --out "$work/int" --jobs 1 --set per_tuple=24 > /dev/null 2> "$work/owner.err" &
+a=$!
+for _ in $(seq 1 400); do ls "$work"/int/cache/demos-*.lock > /dev/null 2>&1 && break; sleep 0.02; done
+"$tessera" run "$script" --out "$work/int" --jobs 1 --set per_tuple=24 > /dev/null 2> "$work/waiter.err" &
+b=$!
+for _ in $(seq 1 400); do grep -q "waiting for another run" "$work/waiter.err" && break; sleep 0.02; done
+grep -q "waiting for another run" "$work/waiter.err" || { echo "FAIL: the second run did not wait"; cat "$work/waiter.err"; exit 1; }
+kill -INT "$b"
+status=0
+wait "$b" || status=$?
+[ "$status" = 1 ] || { echo "FAIL: the interrupted waiter exited $status, not 1"; cat "$work/waiter.err"; exit 1; }
+grep -q "error: demos(): interrupted while waiting for '.*demos-.*\.hdf5\.lock' (held by .* pid $a since " "$work/waiter.err" ||
+  { echo "FAIL: the interrupted waiter did not say what it waited for"; cat "$work/waiter.err"; exit 1; }
+wait "$a" || { echo "FAIL: the owner failed after its waiter was interrupted"; cat "$work/owner.err"; exit 1; }
 echo "PASS"
