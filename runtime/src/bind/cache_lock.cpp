@@ -217,7 +217,7 @@ bool CacheLock::take() {
   struct stat st {};
   const bool won = ::stat(mine.c_str(), &st) == 0 && st.st_nlink == 2;
   ::unlink(mine.c_str());
-  if (!won && linked != EEXIST)
+  if (!won && linked != 0 && linked != EEXIST)
     throw std::runtime_error("cannot create the lock '" + lock_.string() + "': " + std::strerror(linked));
   if (won) beat_ = std::thread([this] { heartbeat(); });
   return won;

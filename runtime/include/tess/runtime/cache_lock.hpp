@@ -51,6 +51,7 @@ class CacheLock {
   // As remove_temporaries, for every file "*.tmp*" in the folder `dir` of the entry's parts.
   void remove_temporaries_in(const std::filesystem::path& dir) const;
   // True when another process took the lock from this one (its heartbeat stopped for too long).
+  // Both may then be making the entry, as without a lock; the heartbeat warns on stderr.
   bool lost() const { return lost_; }
 
  private:
