@@ -125,7 +125,9 @@ planner::PlannerSettings planner_arg(const CallArgs& a) {
   if (v->type() != Type::Record) a.type_error("planner", "a record of planner settings", *v);
   const std::vector<std::string> known = {"knots", "max_speed", "max_accel", "clearance", "jitter",
                                           "approach_height", "max_attempts"};
-  for (const auto& [key, value] : v->as<lang::RecordObj>()->fields) {
+  for (const auto& field : v->as<lang::RecordObj>()->fields) {
+    const std::string& key = field.first;  // not a structured binding: clang 14 cannot capture one
+    const Value& value = field.second;
     auto number = [&] {
       if (!value.is_number()) a.type_error("planner." + key, "a number", value);
       return value.as_number();
