@@ -10,6 +10,8 @@ cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   { cat build-fuzz/configure.log; exit 1; }
 cmake --build build-fuzz -j"${JOBS:-2}" --target tess_fuzz
 mkdir -p build-fuzz/corpus build-fuzz/artifacts
-find tests/golden -name '*.tess' -exec cp {} build-fuzz/corpus/ \;
+# Not the experiment cases: they plan demos and train policies, native work that the harness's
+# step limit does not bound, so one seed alone (tiny_learns) outlasts the 10 s timeout.
+find tests/golden -path tests/golden/experiments -prune -o -name '*.tess' -exec cp {} build-fuzz/corpus/ \;
 ./build-fuzz/tests/fuzz/tess_fuzz build-fuzz/corpus -max_total_time="$seconds" -timeout=10 \
   -rss_limit_mb=2048 -max_len=4096 -artifact_prefix=build-fuzz/artifacts/ -print_final_stats=1
