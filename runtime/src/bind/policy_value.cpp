@@ -17,6 +17,7 @@
 #include "tess/nn/observation.hpp"
 #include "tess/nn/train.hpp"
 #include "tess/runtime/cache.hpp"
+#include "tess/runtime/cache_lock.hpp"
 #include "tess/runtime/dataset_value.hpp"
 #include "tess/runtime/pose_pretraining.hpp"
 #include "tess/runtime/task_value.hpp"
@@ -230,7 +231,8 @@ void show_progress(nn::TrainOptions& o, experiment::Progress& progress) {
 // The cached policy of this description, or a new one from `train` (which trains with `opts`,
 // its progress shown on the terminal). Training checkpoints go to the cache file's name plus
 // ".partial" and training resumes from one; an unreadable one is reported, removed, and training
-// starts again from step 0. It is removed once the policy is saved.
+// starts again from step 0. It is removed once the policy is saved. Another run training the same
+// policy is waited for, and its policy used.
 Value cached_or_train(Interpreter& in, const std::string& kind, const json& describe, nn::TrainOptions& opts,
                       const std::function<PolicyValue*()>& train) {
   const std::string key = cache_key(describe.dump());
@@ -238,11 +240,14 @@ Value cached_or_train(Interpreter& in, const std::string& kind, const json& desc
   const std::string partial = path.string() + ".partial";
   const std::string stage = kind == "policy" ? "train" : kind;  // what the log and progress line call it
   const StageTimer timer(in, stage, path);
-  if (fs::exists(path) && fs::exists(path.string() + ".json")) {
+  const auto lock =
+      lock_unless_made(path, stage, [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); });
+  if (!lock) {
     Value cached = load_policy_value(path.string());
     timer.cached();
     return cached;
   }
+  for (const std::string& file : {path.string(), path.string() + ".json", partial}) lock->remove_temporaries(file);
   experiment::Progress progress(stage, opts.steps, "steps");
   show_progress(opts, progress);
   opts.checkpoint_path = partial;
@@ -309,6 +314,31 @@ void save_policy_value(const PolicyValue& p, const std::string& path) {
   design::write_text_file(path + ".json", json{{"obs", p.obs}, {"vocab", p.vocab}, {"key", p.key}}.dump(1) + "\n");
 }
 
+namespace {
+
+// The sidecar holds no checksum, so it is checked against what the checkpoint records: an image
+// encoder exactly when obs is "rgb", and in each instruction slot as many levels as the network
+// embeds. (Level names are the sidecar's alone.)
+void check_sidecar(const PolicyValue& p, const std::string& path) {
+  const std::string where = "policy '" + path + ".json': ";
+  if (p.obs != "state" && p.obs != "rgb")
+    throw std::runtime_error(where + "obs is \"" + p.obs + "\", not \"state\" or \"rgb\"");
+  const bool rgb = p.policy->encoder.has_value();
+  if ((p.obs == "rgb") != rgb)
+    throw std::runtime_error(where + "obs \"" + p.obs + "\" does not match the checkpoint '" + path + "', which is " +
+                             (rgb ? "an rgb policy (it has an image encoder)" : "a state policy (it has no image encoder)"));
+  const std::vector<int>& levels = p.policy->config.levels;
+  if (p.vocab.size() != levels.size())
+    throw std::runtime_error(where + "vocab has " + std::to_string(p.vocab.size()) +
+                             " instruction slots, the checkpoint '" + path + "' has " + std::to_string(levels.size()));
+  for (size_t s = 0; s < levels.size(); ++s)
+    if (p.vocab[s].size() != static_cast<size_t>(levels[s]))
+      throw std::runtime_error(where + "vocab slot " + std::to_string(s) + " has " + std::to_string(p.vocab[s].size()) +
+                               " levels, the checkpoint '" + path + "' has " + std::to_string(levels[s]));
+}
+
+}  // namespace
+
 Value load_policy_value(const std::string& path) {
   return guarded("load", [&] {
     auto p = new PolicyValue();
@@ -324,6 +354,7 @@ Value load_policy_value(const std::string& path) {
     } catch (const json::exception& e) {
       throw std::runtime_error("policy '" + path + ".json': " + e.what());
     }
+    check_sidecar(*p, path);
     return result;
   });
 }
