@@ -323,7 +323,7 @@ void check_sidecar(const PolicyValue& p, const std::string& path) {
   const std::string where = "policy '" + path + ".json': ";
   if (p.obs != "state" && p.obs != "rgb")
     throw std::runtime_error(where + "obs is \"" + p.obs + "\", not \"state\" or \"rgb\"");
-  const bool rgb = p.policy->encoder.has_value();
+  const bool rgb = p.policy->encoder.has_value() || p.policy->pose_encoder != nullptr;
   if ((p.obs == "rgb") != rgb)
     throw std::runtime_error(where + "obs \"" + p.obs + "\" does not match the checkpoint '" + path + "', which is " +
                              (rgb ? "an rgb policy (it has an image encoder)" : "a state policy (it has no image encoder)"));
