@@ -363,7 +363,7 @@ void define_policy_builtins(Interpreter& in) {
   in.define("experiments",
             "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
             "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, start_repeat: 16, "
-            "identity_init: 1.0, checkpoint_every: 1000, encoder: \"random\", encoder_steps: 4000, encoder_layouts: 2000)",
+            "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, encoder_layouts: 8000)",
             "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss curve.",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(1, 1);
@@ -372,9 +372,9 @@ void define_policy_builtins(Interpreter& in) {
               if (obs != "state" && obs != "rgb") throw lang::Error("train_policy(): obs must be \"state\" or \"rgb\"");
               json describe{{"data", d.data->info().key}, {"obs", obs}};
               // rgb: the pose encoder pretrained on the dataset's frames, or the frozen random one.
-              const std::string encoder = a.get_string(CallArgs::keyword_only, "encoder", "random");
-              const int encoder_steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 4000));
-              const int encoder_layouts = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 2000));
+              const std::string encoder = a.get_string(CallArgs::keyword_only, "encoder", "pose");
+              const int encoder_steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 8000));
+              const int encoder_layouts = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 8000));
               if (encoder != "pose" && encoder != "random")
                 throw lang::Error("train_policy(): encoder must be \"pose\" or \"random\"" + lang::suggest(encoder, {"pose", "random"}));
               auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
