@@ -163,7 +163,7 @@ std::shared_ptr<PoseEncoder> read_pose_encoder(Reader& r) {
 }
 
 // The policy's part of a payload; read_policy is its inverse.
-void write_policy(Writer& w, const Policy& policy) {
+void write_policy(Writer& w, const Policy& policy, const std::string* description = nullptr) {
   write_config(w, policy.config);
   write_normalizer(w, policy.norm.obs);
   write_normalizer(w, policy.norm.proprio);
@@ -189,6 +189,7 @@ void write_policy(Writer& w, const Policy& policy) {
   }
   w.pod<uint8_t>(policy.pose_encoder ? 1 : 0);
   if (policy.pose_encoder) write_pose_encoder(w, *policy.pose_encoder);
+  w.str(description ? *description : policy.description);
 }
 
 Policy read_policy(Reader& r, uint32_t version) {
@@ -236,6 +237,7 @@ Policy read_policy(Reader& r, uint32_t version) {
       r.fail("the pose encoder estimates " + std::to_string(policy.pose_encoder->config().targets) + " numbers, the policy reads " +
              std::to_string(cfg.obs_tokens * cfg.obs_dim));
   }
+  if (version >= 4) policy.description = r.str();
   if (!p.value.allFinite()) r.fail("non-finite parameter values");
   return policy;
 }
@@ -295,9 +297,9 @@ std::string read_framed(const std::string& path, const char (&magic)[8], const c
 
 }  // namespace
 
-void save_policy(const Policy& policy, const std::string& path) {
+void save_policy(const Policy& policy, const std::string& path, const std::string* description) {
   Writer w;
-  write_policy(w, policy);
+  write_policy(w, policy, description);
   write_framed(path, kMagic, kCheckpointVersion, w.bytes());
 }
 
@@ -345,7 +347,10 @@ TrainingCheckpoint load_training(const std::string& path) {
   uint32_t version;
   const std::string payload = read_framed(path, kTrainingMagic, "training checkpoint", kTrainingCheckpointVersion, version);
   Reader r(path, payload.data(), payload.size());
-  TrainingCheckpoint c{read_policy(r, version >= 2 ? 3 : 2), {}};
+  if (version != kTrainingCheckpointVersion)
+    r.fail("version " + std::to_string(version) + ", from an older build (this one reads version " +
+           std::to_string(kTrainingCheckpointVersion) + ")");
+  TrainingCheckpoint c{read_policy(r, kCheckpointVersion), {}};
   TrainingState& s = c.state;
   s.step = r.pod<int64_t>();
   s.steps = r.pod<int64_t>();

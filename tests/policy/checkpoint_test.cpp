@@ -67,6 +67,7 @@ TEST_F(Checkpoint, RoundTripIsExact) {
   EncoderConfig enc;
   enc.seed = 77;
   p.encoder = enc;
+  p.description = "{\"obs\": \"rgb\"}";
   save_policy(p, path("a.ckpt"));
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1) << "temporary file left behind";
   Policy q = load_policy(path("a.ckpt"), c);
@@ -74,6 +75,11 @@ TEST_F(Checkpoint, RoundTripIsExact) {
   expect_same_training(q, p);
   ASSERT_TRUE(q.encoder.has_value());
   EXPECT_EQ(*q.encoder, enc);
+  EXPECT_EQ(q.description, p.description);
+  const std::string other = "{}";
+  save_policy(p, path("b.ckpt"), &other);
+  EXPECT_EQ(load_policy(path("b.ckpt")).description, "{}");
+  fs::remove(path("b.ckpt"));
   EXPECT_EQ(q.norm.obs.scale, p.norm.obs.scale);
   EXPECT_EQ(q.norm.action.mean, p.norm.action.mean);
   Rng r1(4), r2(4);
@@ -154,7 +160,7 @@ TEST_F(Checkpoint, DamagedFilesAreRejected) {
   bad = good;
   bad[8] = 7;  // version field
   write_all(path("version.ckpt"), bad);
-  expect_rejected(path("version.ckpt"), "version 7, this build reads versions 1 to 3");
+  expect_rejected(path("version.ckpt"), "version 7, this build reads versions 1 to 4");
 
   expect_rejected(path("missing.ckpt"), "cannot open");
 }

@@ -81,7 +81,8 @@ TEST(Relative, FlagSurvivesCheckpointsAndVersionOneLoadsWithItOff) {
   save_policy(p, path);
   EXPECT_TRUE(load_policy(path, c).config.relative_positions);
   // A version 1 file: the same payload without the flag byte (after the levels) and without
-  // version 3's pose-encoder flag (the last byte, 0), checksum redone.
+  // version 3's pose-encoder flag (0) and version 4's empty description (its length, 8 zero
+  // bytes) at the end, checksum redone.
   std::ifstream in(path, std::ios::binary);
   std::string file((std::istreambuf_iterator<char>(in)), {});
   in.close();
@@ -89,8 +90,8 @@ TEST(Relative, FlagSurvivesCheckpointsAndVersionOneLoadsWithItOff) {
   ASSERT_EQ(file[flag], 1);
   std::string payload = file.substr(header, file.size() - header - 8);
   payload.erase(flag - header, 1);
-  ASSERT_EQ(payload.back(), 0);
-  payload.pop_back();
+  ASSERT_EQ(payload.substr(payload.size() - 9), std::string(9, '\0'));
+  payload.resize(payload.size() - 9);
   uint64_t h = 1469598103934665603ull;
   for (char ch : payload) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
   const uint32_t version = 1;

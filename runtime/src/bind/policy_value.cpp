@@ -309,16 +309,19 @@ const PolicyValue& policy_arg(const CallArgs& a, size_t i, std::string_view name
   a.type_error(name, "a policy", v);
 }
 
+// The sidecar's text is kept inside the checkpoint too, under its checksum, so that load can
+// tell an edited sidecar.
 void save_policy_value(const PolicyValue& p, const std::string& path) {
-  nn::save_policy(*p.policy, path);
-  design::write_text_file(path + ".json", json{{"obs", p.obs}, {"vocab", p.vocab}, {"key", p.key}}.dump(1) + "\n");
+  const std::string sidecar = json{{"obs", p.obs}, {"vocab", p.vocab}, {"key", p.key}}.dump(1) + "\n";
+  nn::save_policy(*p.policy, path, &sidecar);
+  design::write_text_file(path + ".json", sidecar);
 }
 
 namespace {
 
-// The sidecar holds no checksum, so it is checked against what the checkpoint records: an image
-// encoder exactly when obs is "rgb", and in each instruction slot as many levels as the network
-// embeds. (Level names are the sidecar's alone.)
+// A sidecar of a checkpoint older than version 4 (which holds no copy of it) is checked against
+// what the checkpoint records: an image encoder exactly when obs is "rgb", and in each
+// instruction slot as many levels as the network embeds.
 void check_sidecar(const PolicyValue& p, const std::string& path) {
   const std::string where = "policy '" + path + ".json': ";
   if (p.obs != "state" && p.obs != "rgb")
@@ -348,6 +351,11 @@ Value load_policy_value(const std::string& path) {
     if (!in) throw std::runtime_error("policy '" + path + "': its description '" + path + ".json' is missing");
     try {
       json j = json::parse(in);
+      // Checkpoints since version 4 keep the sidecar's text: it must say the same.
+      const std::string& kept = p->policy->description;
+      if (!kept.empty() && json::parse(kept) != j)
+        throw std::runtime_error("policy '" + path + ".json' differs from the description kept inside the checkpoint '" + path +
+                                 "' (was it edited?); the checkpoint's says " + json::parse(kept).dump());
       p->obs = j.at("obs").get<std::string>();
       p->vocab = j.at("vocab").get<std::vector<std::vector<std::string>>>();
       p->key = j.at("key").get<std::string>();

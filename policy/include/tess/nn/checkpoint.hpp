@@ -16,8 +16,8 @@
 namespace tess::nn {
 
 // Version 2 added PolicyConfig::relative_positions; version 1 files still load (flag off).
-// Version 3 added the pretrained pose encoder; older files have none.
-inline constexpr uint32_t kCheckpointVersion = 3;
+// Version 3 added the pretrained pose encoder, version 4 the description; older files have neither.
+inline constexpr uint32_t kCheckpointVersion = 4;
 
 // Every rejected checkpoint: what() starts with "checkpoint '<path>': ".
 class CheckpointError : public std::runtime_error {
@@ -25,15 +25,17 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-void save_policy(const Policy& policy, const std::string& path);
+// `description` is stored in place of policy.description when given.
+void save_policy(const Policy& policy, const std::string& path, const std::string* description = nullptr);
 Policy load_policy(const std::string& path);
 // As load_policy, and rejects a checkpoint whose network configuration differs from `expected`.
 Policy load_policy(const std::string& path, const PolicyConfig& expected);
 
 // Where a training run is in its schedule: with the policy's weights, AdamW state, EMA and losses,
 // everything the remaining steps depend on.
-// Version 2 holds a version-3 policy payload, version 1 a version-2 one.
-inline constexpr uint32_t kTrainingCheckpointVersion = 2;
+// Only the current version is read: an older one is a killed run's leftover of an older build, and
+// its training starts again.
+inline constexpr uint32_t kTrainingCheckpointVersion = 3;
 struct TrainingState {
   int64_t step = 0;              // steps done
   int64_t steps = 0;             // the schedule's length

@@ -24,6 +24,7 @@ struct Policy {
   std::vector<float> losses;  // training loss of every step, train then finetune appended
   std::optional<EncoderConfig> encoder;  // rgb mode: the frozen random encoder the features came from
   std::shared_ptr<const PoseEncoder> pose_encoder;  // rgb mode: the pretrained one, whose estimates are the tokens
+  std::string description;  // what its user says of it (tessera: the sidecar's JSON), under the checksum
 };
 
 }  // namespace tess::nn
