@@ -15,6 +15,7 @@
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/observation.hpp"
 #include "tess/runtime/cache.hpp"
+#include "tess/runtime/cache_lock.hpp"
 #include "tess/sim/observation.hpp"
 #include "tess/sim/renderer.hpp"
 #include "tess/sim/rng.hpp"
@@ -147,12 +148,14 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
                       {"hidden", cfg.hidden}, {"batch", cfg.batch}, {"lr", cfg.lr}, {"seed", cfg.seed}};
   const fs::path path = cache_dir(in) / ("encoder-" + cache_key(describe.dump()) + ".tenc");
   const StageTimer timer(in, "pretrain", path);
-  if (fs::exists(path)) {
+  const auto lock = lock_unless_made(path, "pretrain", [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); });
+  if (!lock) {
     auto cached = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(path.string()));
     if (!(cached->config() == cfg)) throw nn::CheckpointError("checkpoint '" + path.string() + "': a different pose encoder");
     timer.cached();
     return cached;
   }
+  for (const std::string& file : {path.string(), path.string() + ".json"}) lock->remove_temporaries(file);
   const Frames f = sample_frames(d, entities, cfg.height, cfg.width, layouts, cfg.seed);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   std::vector<nn::CameraFrame> frames;
@@ -164,11 +167,11 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
     if (s % 20 == 0 || s == steps) progress.update(s);
   });
   progress.finish();
-  nn::save_pose_encoder(*enc, path.string());
   json info = position_errors(fit.heldout_rms, entities);
   info["frames"] = frames.size();
   info["final_loss"] = fit.losses.back();
   design::write_text_file(path.string() + ".json", info.dump(1) + "\n");
+  nn::save_pose_encoder(*enc, path.string());  // last: its presence says the entry is finished
   timer.made(steps, "steps");
   return enc;
 }
