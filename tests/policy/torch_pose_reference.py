@@ -13,6 +13,16 @@ def load(d, name):
         return torch.frombuffer(bytearray(f.read()), dtype=torch.float64)
 
 
+def compare_tensor(name, g_tess, g_ref, tol):
+    """Prints one tensor's largest relative difference; returns it and whether it failed."""
+    r, k = g_ref.shape
+    scale = g_ref.abs().max().item()
+    rel = (g_tess - g_ref).abs().max().item() / max(scale, 1e-30)
+    failed = not (rel < tol and scale > 0)
+    print("%-28s %4dx%-4d max|g| %.3e  max rel diff %.2e%s" % (name, r, k, scale, rel, "   <-- FAIL" if failed else ""))
+    return rel, failed
+
+
 def soft_argmax(a):
     """(B, K, H, W) maps -> (B, 2K): each channel's expected x, then y, in [-1, 1]."""
     B, K, H, W = a.shape
@@ -60,12 +70,7 @@ def check(d):
     print("pose encoder output: max rel diff %.2e" % worst)
     grads, failed = load(d, "grads.bin"), 0
     for name, r, k, off in layout:
-        g_tess = grads[off:off + r * k].reshape(k, r).t()
-        g_ref = P[name].grad
-        scale = g_ref.abs().max().item()
-        rel = (g_tess - g_ref).abs().max().item() / max(scale, 1e-30)
+        rel, bad = compare_tensor(name, grads[off:off + r * k].reshape(k, r).t(), P[name].grad, TOL)
         worst = max(worst, rel)
-        flag = "" if rel < TOL and scale > 0 else "   <-- FAIL"
-        failed += bool(flag)
-        print("%-28s %4dx%-4d max|g| %.3e  max rel diff %.2e%s" % (name, r, k, scale, rel, flag))
+        failed += bad
     return failed == 0 and worst < TOL

@@ -64,15 +64,11 @@ def main(d):
     grads = load(d, "grads.bin")
     off, failed = 0, 0
     for name, r, k in want_layout:
-        g_tess = grads[off:off + r * k].reshape(k, r).t()
-        g_ref = P[name].grad.reshape(r, k)
+        rel, bad = torch_pose_reference.compare_tensor(name, grads[off:off + r * k].reshape(k, r).t(),
+                                                       P[name].grad.reshape(r, k), TOL)
         off += r * k
-        scale = g_ref.abs().max().item()
-        rel = (g_tess - g_ref).abs().max().item() / max(scale, 1e-30)
         worst = max(worst, rel)
-        flag = "" if rel < TOL and scale > 0 else "   <-- FAIL"
-        failed += bool(flag)
-        print("%-28s %4dx%-4d max|g| %.3e  max rel diff %.2e%s" % (name, r, k, scale, rel, flag))
+        failed += bad
     print("largest relative difference %.2e over %d tensors (tolerance %.0e)" % (worst, len(want_layout), TOL))
     if failed or abs(loss.item() - tess_loss) > TOL * abs(loss.item()):
         print("FAIL: %d tensors differ" % failed)
