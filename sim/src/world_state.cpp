@@ -1,6 +1,7 @@
 // Reading a World: poses, finger and button state, the object vector, drawables and cameras.
 #include <cmath>
 
+#include "tess/sim/camera.hpp"
 #include "tess/sim/observation.hpp"
 #include "world_impl.hpp"
 
@@ -134,26 +135,6 @@ std::vector<Drawable> World::drawables() const {
   return out;
 }
 
-CameraView World::camera(CameraId id) const {
-  CameraView v;
-  if (id == CameraId::agentview) {
-    v.eye = {0.62, 0, 0.62};
-    v.target = {-0.04, 0, 0};
-    v.fovy_deg = 50;
-    return v;
-  }
-  // Eye in hand: just ahead of the palm, looking down past the fingers.
-  const Pose e = eef();
-  const Eigen::Quaterniond q(e.quat[3], e.quat[0], e.quat[1], e.quat[2]);
-  const Eigen::Vector3d p(e.pos[0], e.pos[1], e.pos[2]);
-  const Eigen::Vector3d eye = p + q * Eigen::Vector3d(0.05, 0, 0.05);
-  const Eigen::Vector3d target = p + q * Eigen::Vector3d(0.02, 0, -0.1);
-  const Eigen::Vector3d up = q * Eigen::Vector3d(1, 0, 0);
-  v.eye = {eye.x(), eye.y(), eye.z()};
-  v.target = {target.x(), target.y(), target.z()};
-  v.up = {up.x(), up.y(), up.z()};
-  v.fovy_deg = 75;
-  return v;
-}
+CameraView World::camera(CameraId id) const { return camera_view(id, eef()); }
 
 }  // namespace tess::sim
