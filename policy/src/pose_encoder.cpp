@@ -1,6 +1,7 @@
 // The pretrained keypoint encoder (see pose_encoder.hpp for why it exists and how it is built).
 #include "tess/nn/pose_encoder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -42,6 +43,19 @@ void im2col_3x3_stride2(const uint8_t* image, int height, int width, Mat<S>& X, 
     }
 }
 
+KeypointTarget keypoint_target(const PoseEncoderConfig& cfg, double x, double y) {
+  KeypointTarget t;
+  if (!(x >= 0 && x < cfg.width && y >= 0 && y < cfg.height)) return t;
+  const int h2 = (cfg.out_height() + 1) / 2, w2 = (cfg.out_width() + 1) / 2;
+  const double r = std::clamp((y - 0.5) / 4, 0.0, h2 - 1.0), c = std::clamp((x - 0.5) / 4, 0.0, w2 - 1.0);
+  const int r0 = static_cast<int>(r), c0 = static_cast<int>(c);
+  const int r1 = std::min(r0 + 1, h2 - 1), c1 = std::min(c0 + 1, w2 - 1);
+  const float fy = static_cast<float>(r - r0), fx = static_cast<float>(c - c0);
+  t.cell = {r0 * w2 + c0, r0 * w2 + c1, r1 * w2 + c0, r1 * w2 + c1};
+  t.weight = {(1 - fy) * (1 - fx), (1 - fy) * fx, fy * (1 - fx), fy * fx};
+  return t;
+}
+
 template <class S>
 PoseNet<S>::PoseNet(Params<S>& p, const PoseEncoderConfig& cfg)
     : cfg_(cfg), fc1_(p, "pose.fc1", cfg.cameras * cfg.per_camera(), cfg.hidden), fc2_(p, "pose.fc2", cfg.hidden, cfg.targets) {
@@ -72,6 +86,7 @@ void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out) {
     throw std::invalid_argument("pose encoder: got " + std::to_string(cols.size()) + " cameras, configured for " +
                                 std::to_string(cfg_.cameras));
   cols_ = &cols;
+  key_targets_ = nullptr;
   const Eigen::Index B = cols[0].cols() / (static_cast<Eigen::Index>(cfg_.out_height()) * cfg_.out_width()), F = cfg_.flat(),
                      Z = cfg_.per_camera();
   z_.resize(static_cast<Eigen::Index>(cfg_.cameras) * Z, B);
@@ -94,6 +109,34 @@ void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out) {
 }
 
 template <class S>
+double PoseNet<S>::keypoint_loss(const KeypointTarget* t, int channels, S weight) {
+  if (channels < 0 || channels > cfg_.features)
+    throw std::invalid_argument("pose encoder: " + std::to_string(channels) + " supervised keypoints, the middle map has " +
+                                std::to_string(cfg_.features) + " channels");
+  const int N = ((cfg_.out_height() + 1) / 2) * ((cfg_.out_width() + 1) / 2);
+  double loss = 0;
+  long visible = 0;
+  for (int c = 0; c < cfg_.cameras; ++c) {
+    const Mat<S>& P = cams_[static_cast<size_t>(c)].keypoints.weights();
+    const Eigen::Index B = P.cols() / N;
+    for (Eigen::Index b = 0; b < B; ++b)
+      for (int e = 0; e < channels; ++e) {
+        const KeypointTarget& k = t[(b * cfg_.cameras + c) * channels + e];
+        if (!k.visible()) continue;
+        ++visible;
+        for (int j = 0; j < 4; ++j)
+          if (k.weight[static_cast<size_t>(j)] > 0)
+            loss -= k.weight[static_cast<size_t>(j)] *
+                    std::log(std::max(static_cast<double>(P(e, b * N + k.cell[static_cast<size_t>(j)])), 1e-30));
+      }
+  }
+  key_targets_ = visible > 0 ? t : nullptr;
+  key_channels_ = channels;
+  key_scale_ = visible > 0 ? weight / static_cast<S>(visible) : S(0);
+  return visible > 0 ? static_cast<double>(weight) * loss / static_cast<double>(visible) : 0.0;
+}
+
+template <class S>
 void PoseNet<S>::backward(const Mat<S>& dout) {
   // A ReLU's gradient from its output: zero where the output is.
   auto relu_back = [](const Mat<S>& y, Mat<S>& d) { d = d.cwiseProduct((y.array() > S(0)).template cast<S>().matrix()); };
@@ -109,11 +152,27 @@ void PoseNet<S>::backward(const Mat<S>& dout) {
     relu_back(cam.a3, d3);
     cam.conv3.backward(d3, &d2);
     cam.keypoints.backward_add(cam.points, dz.middleRows(static_cast<Eigen::Index>(c) * Z + F, Z - F), d2);
+    if (key_targets_) add_keypoint_gradient(c, d2);
     relu_back(cam.a2, d2);
     cam.conv2.backward(d2, &d1);
     relu_back(cam.a1, d1);
     cam.conv1.backward((*cols_)[static_cast<size_t>(c)], d1, nullptr);
   }
+}
+
+// The cross-entropy's gradient with respect to the softmax's inputs: scale * (P - target).
+template <class S>
+void PoseNet<S>::add_keypoint_gradient(int c, Mat<S>& d2) const {
+  const Mat<S>& P = cams_[static_cast<size_t>(c)].keypoints.weights();
+  const int N = ((cfg_.out_height() + 1) / 2) * ((cfg_.out_width() + 1) / 2);
+  const Eigen::Index B = P.cols() / N;
+  for (Eigen::Index b = 0; b < B; ++b)
+    for (int e = 0; e < key_channels_; ++e) {
+      const KeypointTarget& k = key_targets_[(b * cfg_.cameras + c) * key_channels_ + e];
+      if (!k.visible()) continue;
+      d2.row(e).segment(b * N, N) += key_scale_ * P.row(e).segment(b * N, N);
+      for (int j = 0; j < 4; ++j) d2(e, b * N + k.cell[static_cast<size_t>(j)]) -= key_scale_ * S(k.weight[static_cast<size_t>(j)]);
+    }
 }
 
 template class PoseNet<float>;
@@ -174,8 +233,14 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
 }
 
 PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames, const Eigen::MatrixXf& targets,
-                           const std::vector<char>& heldout, const std::function<void(int)>& progress) {
+                           const std::vector<char>& heldout, const std::function<void(int)>& progress,
+                           const KeypointSupervision* keypoints) {
   const PoseEncoderConfig& cfg = enc.config();
+  const size_t per_frame = keypoints ? static_cast<size_t>(cfg.cameras * keypoints->channels) : 0;
+  if (keypoints && keypoints->targets.size() != frames.size() * per_frame)
+    throw std::invalid_argument("pose encoder training: " + std::to_string(keypoints->targets.size()) + " keypoint targets for " +
+                                std::to_string(frames.size()) + " frames of " + std::to_string(cfg.cameras) + " cameras and " +
+                                std::to_string(keypoints->channels) + " keypoints");
   if (targets.rows() != cfg.targets || targets.cols() != static_cast<Eigen::Index>(frames.size()) || heldout.size() != frames.size())
     throw std::invalid_argument("pose encoder training: " + std::to_string(frames.size()) + " frames, " +
                                 std::to_string(targets.cols()) + " target columns of " + std::to_string(targets.rows()) +
@@ -203,10 +268,15 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
   PoseFit fit;
   Mat<float> pred, want(cfg.targets, cfg.batch);
   std::vector<size_t> batch(static_cast<size_t>(cfg.batch));
+  std::vector<KeypointTarget> batch_keypoints(static_cast<size_t>(cfg.batch) * per_frame);
   for (int step = 0; step < cfg.steps; ++step) {
     for (int j = 0; j < cfg.batch; ++j) {
-      batch[static_cast<size_t>(j)] = train[rng.below(train.size())];
-      want.col(j) = targets.col(static_cast<Eigen::Index>(batch[static_cast<size_t>(j)]));
+      const size_t i = train[rng.below(train.size())];
+      batch[static_cast<size_t>(j)] = i;
+      want.col(j) = targets.col(static_cast<Eigen::Index>(i));
+      if (keypoints)
+        std::copy_n(keypoints->targets.begin() + static_cast<std::ptrdiff_t>(i * per_frame), per_frame,
+                    batch_keypoints.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(j) * per_frame));
     }
     enc.targets.apply(want);
     const std::vector<Mat<float>> cols = gather(cfg, frames, batch);
@@ -215,6 +285,11 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
     const double loss = diff.squaredNorm() / static_cast<double>(diff.size());
     if (!std::isfinite(loss)) throw std::runtime_error("pose encoder training: non-finite loss at step " + std::to_string(step));
     fit.losses.push_back(static_cast<float>(loss));
+    if (keypoints) {
+      const double ce = net.keypoint_loss(batch_keypoints.data(), keypoints->channels, keypoints->weight);
+      if (!std::isfinite(ce)) throw std::runtime_error("pose encoder training: non-finite keypoint loss at step " + std::to_string(step));
+      fit.keypoint_losses.push_back(static_cast<float>(ce));
+    }
     p.grad.setZero();
     net.backward(diff * (2.0f / static_cast<float>(diff.size())));
     const double norm = grad_norm(p, all);

@@ -98,6 +98,49 @@ TEST(PoseEncoder, NetworkGradient) {
     EXPECT_LT(fd_rel_error(p.value.data() + e.offset, static_cast<Eigen::Index>(e.size()), loss, g.data()), 1e-6) << e.name;
     EXPECT_GT(g.norm(), 0.0) << e.name << " got no gradient";
   }
+
+  // With the keypoints' cross-entropy: both supervised channels of both cameras, one target out
+  // of view, the others at random places.
+  std::vector<KeypointTarget> kt;
+  for (int i = 0; i < B * 2 * 2; ++i)
+    kt.push_back(i == 3 ? KeypointTarget{} : keypoint_target(cfg, rng.uniform() * cfg.width, rng.uniform() * cfg.height));
+  auto with_keypoints = [&] {
+    MatD o;
+    net.forward(cols, o);
+    return o.cwiseProduct(R).sum() + net.keypoint_loss(kt.data(), 2, 0.7);
+  };
+  const double first = with_keypoints();
+  p.grad.setZero();
+  net.backward(R);
+  EXPECT_LT(fd_rel_error(p.value.data(), p.value.size(), with_keypoints, p.grad.data()), 1e-6);
+  EXPECT_EQ(with_keypoints(), first);
+  // A forward without keypoint_loss forgets its gradient.
+  net.forward(cols, out);
+  p.grad.setZero();
+  net.backward(R);
+  EXPECT_LT(fd_rel_error(p.value.data(), p.value.size(), loss, p.grad.data()), 1e-6);
+  EXPECT_THROW(net.keypoint_loss(kt.data(), 3, 1.0), std::invalid_argument);  // more than the 2 channels
+}
+
+// The four cells' weights put the keypoint on the point itself: cell (r, c) of the middle map is
+// centred on input pixel (4r, 4c), whose centre is at (4c + 0.5, 4r + 0.5) in sim::project's pixels.
+TEST(PoseEncoder, KeypointTargetIsBilinearAroundThePoint) {
+  PoseEncoderConfig cfg;  // 84 x 84: a 21 x 21 middle map
+  const KeypointTarget t = keypoint_target(cfg, 10.5, 30.0);
+  ASSERT_TRUE(t.visible());
+  double r = 0, c = 0, sum = 0;
+  for (int j = 0; j < 4; ++j) {
+    sum += t.weight[static_cast<size_t>(j)];
+    r += t.weight[static_cast<size_t>(j)] * (t.cell[static_cast<size_t>(j)] / 21);
+    c += t.weight[static_cast<size_t>(j)] * (t.cell[static_cast<size_t>(j)] % 21);
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+  EXPECT_NEAR(c, 10.0 / 4, 1e-6);
+  EXPECT_NEAR(r, 29.5 / 4, 1e-6);
+  EXPECT_EQ(keypoint_target(cfg, 0.2, 0.2).cell[0], 0);  // clamped into the first cell
+  EXPECT_EQ(keypoint_target(cfg, 83.9, 83.9).cell[3], 21 * 21 - 1);
+  EXPECT_FALSE(keypoint_target(cfg, -1, 5).visible());
+  EXPECT_FALSE(keypoint_target(cfg, 5, 84).visible());
 }
 
 TEST(PoseEncoder, Im2colPadsWithZeroAndCentresPixels) {
@@ -143,6 +186,33 @@ TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
   // A copy encodes the same numbers.
   PoseEncoder copy(enc);
   EXPECT_EQ(copy.encode({images[0].data()}, 1), enc.encode({images[0].data()}, 1));
+
+  // Supervised, channel 0's softmax learns to sit on the square in held-out frames: its
+  // cross-entropy comes close to the target's own entropy (the least it can be), far from a
+  // flat map's over the 6 x 6 middle map.
+  KeypointSupervision ks;
+  ks.channels = 1;
+  ks.weight = 1;
+  for (int i = 0; i < frames; ++i) ks.targets.push_back(keypoint_target(cfg, targets(0, i), targets(1, i)));
+  PoseEncoder supervised(cfg);
+  const PoseFit sfit = train_pose_encoder(supervised, fr, targets, heldout, {}, &ks);
+  ASSERT_EQ(sfit.keypoint_losses.size(), 600u);
+  EXPECT_LT(sfit.heldout_rms.maxCoeff(), 1.5f) << sfit.heldout_rms.transpose();
+  double excess = 0, flat = 0;  // over the target's entropy, held out
+  int n = 0;
+  for (int i = 0; i < frames; i += 5, ++n) {
+    const KeypointTarget& t = ks.targets[static_cast<size_t>(i)];
+    double entropy = 0;
+    for (float w : t.weight) entropy -= w > 0 ? w * std::log(w) : 0;
+    Mat<float> cols(27, cfg.out_height() * cfg.out_width()), o;
+    im2col_3x3_stride2(images[static_cast<size_t>(i)].data(), cfg.height, cfg.width, cols, 0);
+    supervised.net().forward({cols}, o);
+    excess += supervised.net().keypoint_loss(&t, 1, 1.0f) - entropy;
+    flat += std::log(36.0) - entropy;
+  }
+  EXPECT_LT(excess / n, 0.1 * flat / n) << "a flat map's: " << flat / n;
+  ks.targets.pop_back();  // one target short
+  EXPECT_THROW(train_pose_encoder(supervised, fr, targets, heldout, {}, &ks), std::invalid_argument);
 }
 
 TEST(PoseEncoder, RejectsBadConfigAndInputs) {

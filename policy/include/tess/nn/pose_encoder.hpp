@@ -9,9 +9,12 @@
 // per channel of the middle one (spatial soft-argmax, robomimic's keypoint encoder), from both
 // cameras, go through a two-layer MLP to the targets. The flattened map says roughly where each
 // feature is and trains quickly; the keypoints say it to a fraction of a pixel, but learn slowly
-// alone (a flat softmax over 441 pixels barely moves for an object a few pixels wide). About
-// 10 M multiply-adds a frame.
+// alone (a flat softmax over 441 pixels barely moves for an object a few pixels wide) unless
+// they are supervised: where the frames are labelled with each entity's projection into the
+// cameras, channel e's softmax is trained by a cross-entropy to peak on entity e. About 10 M
+// multiply-adds a frame.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -43,6 +46,27 @@ struct PoseEncoderConfig {
   bool operator==(const PoseEncoderConfig&) const = default;
 };
 
+// Where one supervised channel of a camera's middle map should put its softmax: up to four cells
+// (row-major in the map) whose weights sum to 1, bilinear around an entity's projection, so that
+// the channel's keypoint is the projection itself; no cells when the entity is out of view.
+struct KeypointTarget {
+  std::array<int32_t, 4> cell{-1, -1, -1, -1};
+  std::array<float, 4> weight{};
+  bool visible() const { return cell[0] >= 0; }
+};
+
+// The target of a point at image position (x, y) in pixels (sim::project's convention): the
+// middle map's cell (r, c) is centred on input pixel (4r, 4c) after two stride-2 convolutions.
+KeypointTarget keypoint_target(const PoseEncoderConfig& cfg, double x, double y);
+
+// Direct supervision of the keypoints: channel e of every camera's middle map learns, by a
+// cross-entropy on its softmax, to peak where entity e is in that camera's frame.
+struct KeypointSupervision {
+  int channels = 0;                     // entities supervised, channels 0 .. channels-1
+  float weight = 0.1f;                  // of the mean cross-entropy beside the regression's error
+  std::vector<KeypointTarget> targets;  // per frame, then camera, then entity
+};
+
 // Frame `image` (height x width x 3 uint8 RGB, row-major) as the 3x3 stride-2 zero-padded
 // convolution's input: 27 rows, out_height*out_width columns from column `first` of X.
 template <class S>
@@ -56,7 +80,12 @@ class PoseNet {
   void init(Rng& rng);
   // cols[c]: camera c's im2col (27, B*out_height*out_width). Returns (targets, B), normalised.
   void forward(const std::vector<Mat<S>>& cols, Mat<S>& out);
-  // Accumulates the parameter gradients of sum(out .* dout) from the last forward.
+  // After forward: the supervised channels' mean cross-entropy against `t` (B * cameras *
+  // channels entries, per item, camera, entity) over the visible ones, times `weight`; the next
+  // backward adds its gradient.
+  double keypoint_loss(const KeypointTarget* t, int channels, S weight);
+  // Accumulates the parameter gradients of sum(out .* dout) from the last forward, plus the
+  // keypoint loss's when it was computed after that forward.
   void backward(const Mat<S>& dout);
 
  private:
@@ -66,10 +95,15 @@ class PoseNet {
     SpatialSoftmax<S> keypoints;  // of a2
     Mat<S> a1, a2, a3, points;    // post-ReLU maps (channels, B*pixels); (2 * features, B)
   };
+  void add_keypoint_gradient(int camera, Mat<S>& d2) const;
+
   PoseEncoderConfig cfg_;
   std::vector<Camera> cams_;
   Linear<S> fc1_, fc2_;
   const std::vector<Mat<S>>* cols_ = nullptr;
+  const KeypointTarget* key_targets_ = nullptr;  // of keypoint_loss, until the next forward
+  int key_channels_ = 0;
+  S key_scale_ = 0;  // weight / visible targets
   Mat<S> z_, h_;  // (cams*per_camera, B) (hidden, B), post-ReLU
 };
 
@@ -100,13 +134,16 @@ class PoseEncoder {
 using CameraFrame = std::vector<const uint8_t*>;
 
 struct PoseFit {
-  std::vector<float> losses;     // mean squared error of the normalised targets, per step
+  std::vector<float> losses;           // mean squared error of the normalised targets, per step
+  std::vector<float> keypoint_losses;  // the supervised keypoints' cross-entropy, per step
   Eigen::VectorXf heldout_rms;   // (targets) rms error on the held-out frames, raw units
 };
 
 // Pretrains `enc` on frames[i] -> targets.col(i); frames with heldout[i] set are only measured.
-// Sets enc.targets from the training frames. `progress(step)` is called after every step.
+// Sets enc.targets from the training frames. `keypoints`, when given, adds its cross-entropy to
+// the loss. `progress(step)` is called after every step.
 PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames, const Eigen::MatrixXf& targets,
-                           const std::vector<char>& heldout, const std::function<void(int)>& progress = {});
+                           const std::vector<char>& heldout, const std::function<void(int)>& progress = {},
+                           const KeypointSupervision* keypoints = nullptr);
 
 }  // namespace tess::nn

@@ -34,6 +34,9 @@ class SpatialSoftmax {
     }
   }
 
+  // The softmax weights of the last forward, (K, B*H*W).
+  const Mat<S>& weights() const { return P_; }
+
   // dA += P .* (gx (x - x_mean) + gy (y - y_mean)), from the weights of the last forward and its
   // output `out`; dA must already have A's shape.
   void backward_add(const Mat<S>& out, const Mat<S>& dout, Mat<S>& dA) const {
