@@ -2,7 +2,9 @@
 // state tokens, every tenth demo held out to measure how well the encoder locates each entity,
 // and frames of new layouts of the dataset's scene with the hand wandering over the table. The
 // demos hold a few hundred layouts at most: on those alone the encoder learns them by heart and
-// does not locate objects in a layout it has not seen.
+// does not locate objects in a layout it has not seen. Every frame is also labelled with where
+// each entity is in both cameras (the renderer's projection of its recorded position), which
+// trains one keypoint channel per entity directly.
 #include "tess/runtime/pose_pretraining.hpp"
 
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "tess/nn/observation.hpp"
 #include "tess/runtime/cache.hpp"
 #include "tess/runtime/cache_lock.hpp"
+#include "tess/sim/camera.hpp"
 #include "tess/sim/observation.hpp"
 #include "tess/sim/renderer.hpp"
 #include "tess/sim/rng.hpp"
@@ -35,7 +38,20 @@ struct Frames {
   std::vector<std::uint8_t> pixels;  // frame-major, then camera, then H x W x 3
   Eigen::MatrixXf targets;           // (entities * 7, frames)
   std::vector<char> heldout;
+  nn::KeypointSupervision keypoints;  // where each entity is in both cameras' frames
 };
+
+// Where each entity of state tokens `tokens` is in both cameras' frames with the hand at `eef`.
+void add_keypoints(const nn::PoseEncoderConfig& cfg, const Eigen::VectorXf& tokens, const sim::Pose& eef, Frames& f) {
+  for (sim::CameraId id : {sim::CameraId::agentview, sim::CameraId::eye_in_hand}) {
+    const sim::CameraView view = sim::camera_view(id, eef);
+    for (int e = 0; e < f.keypoints.channels; ++e) {
+      const float* p = tokens.data() + static_cast<std::ptrdiff_t>(e) * nn::kPoseDim;
+      const auto at = sim::project(view, {p[0], p[1], p[2]}, cfg.width, cfg.height);
+      f.keypoints.targets.push_back(at ? nn::keypoint_target(cfg, (*at)[0], (*at)[1]) : nn::KeypointTarget{});
+    }
+  }
+}
 
 // The scene the demos were made in, from their env_args (names, table, yaw limit, camera).
 sim::SceneSpec scene_of(const data::Dataset& d) {
@@ -56,12 +72,12 @@ sim::SceneSpec scene_of(const data::Dataset& d) {
 // open or closed at random), each towards a random point over the table or, half the time, just
 // above a random object, receptacle or button, as a policy's hand comes to them: four frames a
 // layout.
-void add_layout_frames(const sim::SceneSpec& spec, int layouts, std::uint64_t seed, int entities, Frames& f,
+void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& spec, int layouts, int entities, Frames& f,
                        std::vector<Eigen::VectorXf>& targets) {
   sim::Renderer renderer(spec.camera.width, spec.camera.height);
   experiment::Progress progress("encoder layouts", layouts, "layouts");
   for (int i = 0; i < layouts; ++i) {
-    const std::uint64_t s = derive_seed(seed, {static_cast<std::uint64_t>(i)});
+    const std::uint64_t s = derive_seed(cfg.seed, {static_cast<std::uint64_t>(i)});
     sim::World world(spec, s);
     sim::Rng rng(s ^ 0x6c61796fu);
     for (int move = 0; move < 4; ++move) {
@@ -89,6 +105,7 @@ void add_layout_frames(const sim::SceneSpec& spec, int layouts, std::uint64_t se
       for (const sim::Image* img : {&o.agentview_image, &o.robot0_eye_in_hand_image})
         f.pixels.insert(f.pixels.end(), img->data.begin(), img->data.end());
       targets.push_back(experiment::state_tokens(o.object.data(), 1, static_cast<int>(o.object.size()), entities).col(0));
+      add_keypoints(cfg, targets.back(), {o.robot0_eef_pos, o.robot0_eef_quat}, f);
       f.heldout.push_back(0);
     }
     progress.update(i + 1);
@@ -96,10 +113,11 @@ void add_layout_frames(const sim::SceneSpec& spec, int layouts, std::uint64_t se
   progress.finish();
 }
 
-Frames sample_frames(const data::Dataset& d, int entities, int height, int width, int layouts, std::uint64_t seed) {
+Frames sample_frames(const data::Dataset& d, int entities, const nn::PoseEncoderConfig& cfg, int layouts) {
   const long stride = std::max(1L, (d.total_steps() + kMaxFrames - 1) / kMaxFrames);
-  const std::size_t frame = static_cast<std::size_t>(height) * width * 3;
+  const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   Frames f;
+  f.keypoints.channels = std::min(entities, cfg.features);
   std::vector<Eigen::VectorXf> targets;
   experiment::Progress progress("encoder frames", d.size(), "demos");
   for (int i = 0; i < d.size(); ++i) {
@@ -111,12 +129,16 @@ Frames sample_frames(const data::Dataset& d, int entities, int height, int width
         f.pixels.insert(f.pixels.end(), cam->begin() + static_cast<std::ptrdiff_t>(t * frame),
                         cam->begin() + static_cast<std::ptrdiff_t>((t + 1) * frame));
       targets.push_back(tokens.col(t));
+      sim::Pose eef;
+      std::copy_n(r.robot0_eef_pos.begin() + 3 * t, 3, eef.pos.begin());
+      std::copy_n(r.robot0_eef_quat.begin() + 4 * t, 4, eef.quat.begin());
+      add_keypoints(cfg, targets.back(), eef, f);
       f.heldout.push_back(i % kHeldOutEvery == kHeldOutEvery - 1);
     }
     progress.update(i + 1);
   }
   progress.finish();
-  if (layouts > 0) add_layout_frames(scene_of(d), layouts, seed, entities, f, targets);
+  if (layouts > 0) add_layout_frames(cfg, scene_of(d), layouts, entities, f, targets);
   f.targets.resize(static_cast<Eigen::Index>(entities) * nn::kPoseDim, static_cast<Eigen::Index>(targets.size()));
   for (std::size_t j = 0; j < targets.size(); ++j) f.targets.col(static_cast<Eigen::Index>(j)) = targets[j];
   return f;
@@ -143,8 +165,8 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
   cfg.width = width;
   cfg.targets = entities * nn::kPoseDim;
   cfg.steps = steps;
-  // "version": bumped when the network or the choice of pretraining frames changes.
-  const json describe{{"pose_encoder", d.info().key}, {"version", 3}, {"steps", steps}, {"layouts", layouts}, {"channels", cfg.channels}, {"features", cfg.features},
+  // "version": bumped when the network, its loss or the choice of pretraining frames change.
+  const json describe{{"pose_encoder", d.info().key}, {"version", 4}, {"steps", steps}, {"layouts", layouts}, {"channels", cfg.channels}, {"features", cfg.features},
                       {"hidden", cfg.hidden}, {"batch", cfg.batch}, {"lr", cfg.lr}, {"seed", cfg.seed}};
   const fs::path path = cache_dir(in) / ("encoder-" + cache_key(describe.dump()) + ".tenc");
   const StageTimer timer(in, "pretrain", path);
@@ -156,20 +178,20 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
     return cached;
   }
   for (const std::string& file : {path.string(), path.string() + ".json"}) lock->remove_temporaries(file);
-  const Frames f = sample_frames(d, entities, cfg.height, cfg.width, layouts, cfg.seed);
+  const Frames f = sample_frames(d, entities, cfg, layouts);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   std::vector<nn::CameraFrame> frames;
   for (std::size_t j = 0; j < f.heldout.size(); ++j)
     frames.push_back({f.pixels.data() + 2 * j * frame, f.pixels.data() + (2 * j + 1) * frame});
   auto enc = std::make_shared<nn::PoseEncoder>(cfg);
   experiment::Progress progress("pretrain encoder", steps, "steps");
-  const nn::PoseFit fit = nn::train_pose_encoder(*enc, frames, f.targets, f.heldout, [&](int s) {
-    if (s % 20 == 0 || s == steps) progress.update(s);
-  });
+  const nn::PoseFit fit = nn::train_pose_encoder(
+      *enc, frames, f.targets, f.heldout, [&](int s) { if (s % 20 == 0 || s == steps) progress.update(s); }, &f.keypoints);
   progress.finish();
   json info = position_errors(fit.heldout_rms, entities);
   info["frames"] = frames.size();
   info["final_loss"] = fit.losses.back();
+  info["final_keypoint_loss"] = fit.keypoint_losses.back();
   design::write_text_file(path.string() + ".json", info.dump(1) + "\n");
   nn::save_pose_encoder(*enc, path.string());  // last: its presence says the entry is finished
   timer.made(steps, "steps");
