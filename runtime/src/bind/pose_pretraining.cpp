@@ -39,6 +39,7 @@ struct Frames {
   Eigen::MatrixXf targets;           // (entities * 7, frames)
   std::vector<char> heldout;
   nn::KeypointSupervision keypoints;  // where each entity is in both cameras' frames
+  std::vector<double> hands;          // the hand's position, 3 a frame
 };
 
 // Where each entity of state tokens `tokens` is in both cameras' frames with the hand at `eef`.
@@ -106,6 +107,7 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
         f.pixels.insert(f.pixels.end(), img->data.begin(), img->data.end());
       targets.push_back(experiment::state_tokens(o.object.data(), 1, static_cast<int>(o.object.size()), entities).col(0));
       add_keypoints(cfg, targets.back(), {o.robot0_eef_pos, o.robot0_eef_quat}, f);
+      f.hands.insert(f.hands.end(), o.robot0_eef_pos.begin(), o.robot0_eef_pos.end());
       f.heldout.push_back(0);
     }
     progress.update(i + 1);
@@ -133,6 +135,7 @@ Frames sample_frames(const data::Dataset& d, int entities, const nn::PoseEncoder
       std::copy_n(r.robot0_eef_pos.begin() + 3 * t, 3, eef.pos.begin());
       std::copy_n(r.robot0_eef_quat.begin() + 4 * t, 4, eef.quat.begin());
       add_keypoints(cfg, targets.back(), eef, f);
+      f.hands.insert(f.hands.end(), eef.pos.begin(), eef.pos.end());
       f.heldout.push_back(i % kHeldOutEvery == kHeldOutEvery - 1);
     }
     progress.update(i + 1);
@@ -154,6 +157,32 @@ json position_errors(const Eigen::VectorXf& rms, int entities) {
     sum += mm;
   }
   return {{"per_entity_position_rms_mm", out}, {"mean_position_rms_mm", std::round(sum / entities * 10) / 10}};
+}
+
+// The held-out objects' position error (rms over x, y, z, mm) by the hand's distance from them:
+// a policy grasps where the hand is close, so that is where the encoder must be accurate.
+json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::CameraFrame>& frames, const Frames& f, int objects) {
+  constexpr double kEdges[] = {0.03, 0.06, 0.12, 1e9};  // m
+  double sq[4] = {};
+  long n[4] = {};
+  for (std::size_t j = 0; j < frames.size(); ++j) {
+    if (!f.heldout[j]) continue;
+    const Eigen::VectorXf est = enc.encode(frames[j], 1).col(0);
+    const Eigen::Vector3d hand(f.hands[3 * j], f.hands[3 * j + 1], f.hands[3 * j + 2]);
+    for (int o = 0; o < objects; ++o) {
+      const Eigen::Vector3d truth = f.targets.col(static_cast<Eigen::Index>(j)).segment(o * nn::kPoseDim, 3).cast<double>();
+      int b = 0;
+      while ((truth - hand).norm() > kEdges[b]) ++b;
+      sq[b] += (est.segment(o * nn::kPoseDim, 3).cast<double>() - truth).squaredNorm() / 3;
+      ++n[b];
+    }
+  }
+  json out = json::array();
+  for (int b = 0; b < 4; ++b)
+    out.push_back({{"hand_distance_up_to_m", b < 3 ? json(kEdges[b]) : json(nullptr)},
+                   {"object_frames", n[b]},
+                   {"rms_mm", n[b] ? json(std::round(10000.0 * std::sqrt(sq[b] / n[b])) / 10) : json(nullptr)}});
+  return out;
 }
 
 }  // namespace
@@ -192,6 +221,7 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
   info["frames"] = frames.size();
   info["final_loss"] = fit.losses.back();
   info["final_keypoint_loss"] = fit.keypoint_losses.back();
+  info["object_errors_by_hand_distance"] = errors_by_hand_distance(*enc, frames, f, static_cast<int>(scene_of(d).objects.size()));
   design::write_text_file(path.string() + ".json", info.dump(1) + "\n");
   nn::save_pose_encoder(*enc, path.string());  // last: its presence says the entry is finished
   timer.made(steps, "steps");
