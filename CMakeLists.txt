@@ -45,6 +45,8 @@ find_package(OpenMP)
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 
+# The shared primitives first: every folder below links them.
+add_subdirectory(runtime/base)
 foreach(folder interpreter sim policy runtime)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})

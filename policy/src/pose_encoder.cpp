@@ -205,7 +205,7 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
   std::vector<size_t> batch(static_cast<size_t>(cfg.batch));
   for (int step = 0; step < cfg.steps; ++step) {
     for (int j = 0; j < cfg.batch; ++j) {
-      batch[static_cast<size_t>(j)] = train[rng.below(train.size())];
+      batch[static_cast<size_t>(j)] = train[rng.below_modulo(train.size())];
       want.col(j) = targets.col(static_cast<Eigen::Index>(batch[static_cast<size_t>(j)]));
     }
     enc.targets.apply(want);

@@ -103,7 +103,7 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
     // Epochs of a fresh Fisher-Yates shuffle: every window once per epoch.
     for (int b = 0; b < o.batch; ++b) {
       if (cursor == order.size()) {
-        for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[data_rng.below(i)]);
+        for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[data_rng.below_modulo(i)]);
         cursor = 0;
       }
       picked[static_cast<size_t>(b)] = all[order[cursor++]];

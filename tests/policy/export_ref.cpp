@@ -34,7 +34,7 @@ void export_pose_encoder(const std::filesystem::path& dir) {
   for (Eigen::Index i = 0; i < p.value.size(); ++i) p.value[i] += 0.2 * rng.normal();
   const int B = 2, frame = cfg.height * cfg.width * 3, pixels = cfg.out_height() * cfg.out_width();
   std::vector<uint8_t> images(static_cast<size_t>(cfg.cameras * B * frame));  // camera-major, then item
-  for (uint8_t& v : images) v = static_cast<uint8_t>(rng.below(256));
+  for (uint8_t& v : images) v = static_cast<uint8_t>(rng.below_modulo(256));
   std::vector<tess::nn::Mat<double>> cols(2, tess::nn::Mat<double>(27, B * pixels));
   for (int c = 0; c < 2; ++c)
     for (int b = 0; b < B; ++b)

@@ -77,7 +77,7 @@ TEST(PoseEncoder, NetworkGradient) {
   for (Eigen::Index i = 0; i < p.value.size(); ++i) p.value[i] += 0.3 * rng.normal();  // biases too
   const int B = 2, pixels = cfg.out_height() * cfg.out_width();
   std::vector<uint8_t> images(static_cast<size_t>(cfg.cameras * B * cfg.height * cfg.width * 3));
-  for (uint8_t& v : images) v = static_cast<uint8_t>(rng.below(256));
+  for (uint8_t& v : images) v = static_cast<uint8_t>(rng.below_modulo(256));
   std::vector<MatD> cols(2, MatD(27, B * pixels));
   for (int c = 0; c < 2; ++c)
     for (int b = 0; b < B; ++b)
@@ -122,7 +122,7 @@ TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
   Rng rng(13);
   for (int i = 0; i < frames; ++i) {
     std::vector<uint8_t> img(static_cast<size_t>(cfg.height * cfg.width * 3), 128);
-    const int x0 = static_cast<int>(rng.below(cfg.width - S)), y0 = static_cast<int>(rng.below(cfg.height - S));
+    const int x0 = static_cast<int>(rng.below_modulo(cfg.width - S)), y0 = static_cast<int>(rng.below_modulo(cfg.height - S));
     for (int y = y0; y < y0 + S; ++y)
       for (int x = x0; x < x0 + S; ++x) {
         uint8_t* px = img.data() + (y * cfg.width + x) * 3;

@@ -33,7 +33,7 @@ Layout random_layout(Rng& rng) {
     if (apart) break;
   }
   for (int k = 0; k < kObjects; ++k) l.order[k] = k;
-  for (int i = kObjects; i > 1; --i) std::swap(l.order[i - 1], l.order[rng.below(static_cast<uint64_t>(i))]);
+  for (int i = kObjects; i > 1; --i) std::swap(l.order[i - 1], l.order[rng.below_modulo(static_cast<uint64_t>(i))]);
   l.eef[0] = 2 * rng.uniform() - 1;
   l.eef[1] = 2 * rng.uniform() - 1;
   return l;

@@ -46,7 +46,7 @@ inline FlowBatch<double> random_batch(const PolicyConfig& c, int B, Rng& rng) {
   fb.cond.obs = random_mat(rng, c.obs_dim, B * c.obs_tokens);
   fb.cond.proprio = random_mat(rng, c.proprio_dim, B);
   for (int b = 0; b < B; ++b)
-    for (int s = 0; s < c.slots(); ++s) fb.cond.instruction.push_back(static_cast<int>(rng.below(c.levels[s])));
+    for (int s = 0; s < c.slots(); ++s) fb.cond.instruction.push_back(static_cast<int>(rng.below_modulo(c.levels[s])));
   fb.actions = random_mat(rng, c.action_dim, B * c.chunk);
   fb.noise = random_mat(rng, c.action_dim, B * c.chunk);
   fb.t.resize(B);

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "tess/base/seed.hpp"
 #include "tess/experiment/workers.hpp"
 
 namespace tess::runtime {
@@ -32,14 +33,9 @@ std::filesystem::path cache_dir(const lang::Interpreter& in) {
 }
 
 std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_t> indices) {
-  auto splitmix = [](std::uint64_t x) {
-    x += 0x9e3779b97f4a7c15ull;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-  };
-  std::uint64_t h = splitmix(base);
-  for (std::uint64_t i : indices) h = splitmix(h ^ splitmix(i + 1));
+  using tess::base::splitmix64;  // `base` here is the parameter
+  std::uint64_t h = splitmix64(base);
+  for (std::uint64_t i : indices) h = splitmix64(h ^ splitmix64(i + 1));
   return h;
 }
 

@@ -2,3 +2,4 @@
 file(GLOB sources CONFIGURE_DEPENDS *.cpp)
 add_library(tess_design STATIC ${sources})
 target_include_directories(tess_design PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include)
+target_link_libraries(tess_design PUBLIC tess_base)

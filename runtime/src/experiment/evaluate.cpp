@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "tess/base/seed.hpp"
 #include "tess/experiment/progress.hpp"
 #include "tess/experiment/workers.hpp"
 #include "wire.hpp"
@@ -15,13 +16,6 @@
 namespace tess::experiment {
 
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 std::string episode_name(const EvalSpec& spec, const Episode& e) {
   return "tuple " + std::to_string(e.tuple) + " (" + tuple_name(spec.tuples[static_cast<std::size_t>(e.tuple)]) +
@@ -184,6 +178,7 @@ std::string tuple_name(const EvalTuple& t) {
 }
 
 std::uint64_t episode_seed(std::uint64_t seed, int tuple, int trial) {
+  using base::splitmix64;
   return splitmix64(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(tuple)) ^ static_cast<std::uint64_t>(trial));
 }
 

@@ -2,4 +2,4 @@
 file(GLOB sources CONFIGURE_DEPENDS *.cpp)
 add_library(tess_report STATIC ${sources})
 target_include_directories(tess_report PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include)
-target_link_libraries(tess_report PUBLIC ${OpenCV_LIBS})
+target_link_libraries(tess_report PUBLIC tess_base ${OpenCV_LIBS})

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "frame.hpp"
+#include "tess/base/seed.hpp"
 #include "io.hpp"
 
 namespace tess::report {
@@ -14,14 +15,6 @@ namespace {
 
 using detail::fail;
 using detail::P;
-
-// splitmix64: one well-mixed 64-bit value per input, no state.
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 std::string group_name(const PointGroup& g, size_t i) {
   return g.name.empty() ? "group " + std::to_string(i) : "group '" + g.name + "'";
@@ -50,7 +43,7 @@ void check(const ScatterPlot& plot) {
 double jittered_x(const ScatterPlot& plot, int g, int i) {
   const double x = plot.groups.at(g).x.at(i);
   if (plot.jitter == 0) return x;
-  const std::uint64_t h = mix(plot.seed ^ mix((std::uint64_t(g) << 32) | std::uint32_t(i)));
+  const std::uint64_t h = base::splitmix64(plot.seed ^ base::splitmix64((std::uint64_t(g) << 32) | std::uint32_t(i)));
   const double u = double(h >> 11) * 0x1.0p-53;  // [0, 1)
   return x + plot.jitter * (2 * u - 1);
 }

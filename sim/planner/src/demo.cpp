@@ -3,18 +3,12 @@
 #include <functional>
 #include <stdexcept>
 
+#include "tess/base/seed.hpp"
 #include "tess/planner/planner.hpp"
 
 namespace tess::planner {
 
 namespace {
-
-// splitmix64's finaliser: well-mixed sub-seeds from (seed, attempt).
-std::uint64_t mix(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
 
 // Runs one episode recording observations, actions and the state before every action; `label`
 // gives the label of the action just taken (the action itself when null).
@@ -51,8 +45,9 @@ std::vector<double> world_state(const sim::World& world) {
 }
 
 std::uint64_t attempt_seed(std::uint64_t seed, int attempt) {
+  // Attempt a > 0 takes the a-th output of a SplitMix64 generator seeded with `seed`.
   return attempt == 0 ? seed
-                      : mix(seed + 0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(attempt));
+                      : base::splitmix64(seed + base::kGoldenGamma * static_cast<std::uint64_t>(attempt - 1));
 }
 
 PlannedDemo plan_demo(const sim::SceneSpec& spec, const sim::Task& task, std::uint64_t seed,

@@ -68,7 +68,7 @@ Waypoints pick_waypoints(const sim::SceneSpec& spec, const sim::Stage& s,
   w.skip = {o};
   pb.grip_before = -1;
   pb.grip_after = 1;
-  pb.dwell = 5 + static_cast<int>(rng.index(3));
+  pb.dwell = 5 + static_cast<int>(rng.below(3));
   return w;
 }
 
@@ -107,7 +107,7 @@ Waypoints place_waypoints(const sim::SceneSpec& spec, const sim::Stage& s,
   w.skip = {o};
   pb.grip_before = 1;
   pb.grip_after = -1;
-  pb.dwell = 4 + static_cast<int>(rng.index(3));
+  pb.dwell = 4 + static_cast<int>(rng.below(3));
   return w;
 }
 

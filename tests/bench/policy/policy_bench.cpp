@@ -31,7 +31,7 @@ Dataset synthetic_data(const PolicyConfig& c, int demos, int T) {
     for (Eigen::Index i = 0; i < demo.obs.size(); ++i) demo.obs.data()[i] = static_cast<float>(rng.normal());
     for (Eigen::Index i = 0; i < demo.proprio.size(); ++i) demo.proprio.data()[i] = static_cast<float>(rng.normal());
     for (Eigen::Index i = 0; i < demo.actions.size(); ++i) demo.actions.data()[i] = static_cast<float>(2 * rng.uniform() - 1);
-    for (int s = 0; s < c.slots(); ++s) demo.instruction.push_back(static_cast<int>(rng.below(c.levels[s])));
+    for (int s = 0; s < c.slots(); ++s) demo.instruction.push_back(static_cast<int>(rng.below_modulo(c.levels[s])));
     data.demos.push_back(std::move(demo));
   }
   return data;

@@ -50,7 +50,7 @@ std::function<std::unique_ptr<Agent>()> oracle_of(const Space& space) {
 // The tuple an instruction-blind agent does: drawn from its episode seed alone.
 int blind_choice(const Space& space, std::uint64_t seed) {
   sim::Rng rng(seed ^ 0x5DEECE66Dull);
-  return static_cast<int>(rng.index(space.tuples().size()));
+  return static_cast<int>(rng.below(space.tuples().size()));
 }
 
 std::function<std::unique_ptr<Agent>()> blind_of(const Space& space) {
