@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tess/base/fnv1a.hpp"
 #include "tess/nn/rng.hpp"
 
 namespace tess::nn {
@@ -18,12 +19,6 @@ constexpr char kMagic[8] = {'T', 'E', 'S', 'S', 'P', 'O', 'L', '\0'};
 constexpr char kTrainingMagic[8] = {'T', 'E', 'S', 'S', 'T', 'R', 'N', '\0'};
 constexpr char kEncoderMagic[8] = {'T', 'E', 'S', 'S', 'E', 'N', 'C', '\0'};
 constexpr uint32_t kEncoderVersion = 1;
-
-uint64_t fnv1a(const char* p, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(p[i])) * 1099511628211ull;
-  return h;
-}
 
 class Writer {
  public:
@@ -245,7 +240,7 @@ Policy read_policy(Reader& r, uint32_t version) {
 // Magic, version, payload size, payload and checksum, to a temporary name renamed onto `path`;
 // the temporary is removed when any step fails.
 void write_framed(const std::string& path, const char (&magic)[8], uint32_t version, const std::string& payload) {
-  const uint64_t size = payload.size(), sum = fnv1a(payload.data(), payload.size());
+  const uint64_t size = payload.size(), sum = base::fnv1a(payload.data(), payload.size());
   const std::string tmp = path + ".tmp" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -291,7 +286,7 @@ std::string read_framed(const std::string& path, const char (&magic)[8], const c
     head.fail("payload size " + std::to_string(size) + " does not match the file size " + std::to_string(file.size()) +
               " (truncated or padded)");
   std::memcpy(&sum, file.data() + header + size, sizeof sum);
-  if (fnv1a(file.data() + header, size) != sum) head.fail("checksum mismatch (the file is corrupt)");
+  if (base::fnv1a(file.data() + header, size) != sum) head.fail("checksum mismatch (the file is corrupt)");
   return file.substr(header, size);
 }
 

@@ -8,19 +8,8 @@
 
 namespace tess::runtime {
 
-void Fnv1a::add(const void* data, std::size_t bytes) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < bytes; ++i) h_ = (h_ ^ p[i]) * 1099511628211ull;
-}
-
-std::string Fnv1a::hex() const {
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h_));
-  return out;
-}
-
 std::string cache_key(const std::string& description) {
-  Fnv1a h;
+  base::Fnv1a h;
   h.add(std::string(kCacheVersion) + "\n");
   h.add(description);
   return h.hex();

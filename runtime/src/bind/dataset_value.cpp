@@ -287,7 +287,7 @@ void write_demo_video(const data::DemoRecord& d, const std::string& path) {
 
 // FNV-1a over a demo's actions, states and low-dimensional observations: equal demos, equal text.
 std::string demo_checksum(const data::DemoRecord& d) {
-  Fnv1a h;
+  base::Fnv1a h;
   h.add(d.actions.data(), d.actions.size() * sizeof(float));
   for (const auto* v : {&d.states, &d.robot0_eef_pos, &d.robot0_eef_quat, &d.robot0_gripper_qpos, &d.object})
     h.add(v->data(), v->size() * sizeof(double));

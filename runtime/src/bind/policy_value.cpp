@@ -98,7 +98,7 @@ struct TrainingData {
 
 // 16 hex digits of a hash of an encoder's weights: it names the encoder in a policy's key.
 std::string weights_key(const nn::PoseEncoder& e) {
-  Fnv1a h;
+  base::Fnv1a h;
   h.add(e.params().value.data(), sizeof(float) * static_cast<std::size_t>(e.params().value.size()));
   return h.hex();
 }

@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <string>
 
+#include "tess/base/fnv1a.hpp"
 #include "tess/lang/interpreter.hpp"
 
 namespace tess::runtime {
@@ -14,18 +15,7 @@ namespace tess::runtime {
 // Bumped whenever a change to the code changes what a cached stage would contain.
 inline constexpr const char* kCacheVersion = "tessera-cache-2";
 
-// A 64-bit FNV-1a hash over bytes added in turn; hex() is its 16 hex digits.
-class Fnv1a {
- public:
-  void add(const void* data, std::size_t bytes);
-  void add(const std::string& s) { add(s.data(), s.size()); }
-  std::string hex() const;
-
- private:
-  std::uint64_t h_ = 1469598103934665603ull;
-};
-
-// 16 hex digits of a 64-bit FNV-1a hash of kCacheVersion and `description`.
+// 16 hex digits of the content hash (base::Fnv1a) of kCacheVersion and `description`.
 std::string cache_key(const std::string& description);
 
 // <out>/cache, created on first use.
