@@ -1,7 +1,5 @@
 // The core builtins: values and conversion, lists, records, strings, math, files, checks.
 // Each carries the signature and one-line doc that `:help` and docs/language.md show.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -11,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tess/base/atomic_file.hpp"
 #include "tess/lang/interpreter.hpp"
 
 namespace tess::lang {
@@ -95,22 +94,13 @@ int64_t to_int(const CallArgs& a, double d) {
 std::string atomic_write(const std::string& path, const std::string& text) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error("write(): '" + path + "' is a directory");
-  std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw Error("write(): cannot create '" + path + "'");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw Error("write(): failed writing '" + path + "'");
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::string reason = ec.message();
-    std::filesystem::remove(tmp, ec);  // no stray temporary file
-    throw Error("write(): cannot rename into '" + path + "': " + reason);
+  try {
+    base::write_file_atomic(path, text);
+  } catch (const base::AtomicWriteError& e) {
+    using Step = base::AtomicWriteError::Step;
+    if (e.step == Step::create) throw Error("write(): cannot create '" + path + "'");
+    if (e.step == Step::write) throw Error("write(): failed writing '" + path + "'");
+    throw Error("write(): cannot rename into '" + path + "': " + e.reason);
   }
   return path;
 }

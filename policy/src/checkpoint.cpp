@@ -1,13 +1,11 @@
 // Checkpoint serialisation: a little-endian byte buffer, checked on every read.
 #include "tess/nn/checkpoint.hpp"
 
-#include <unistd.h>
-
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "tess/base/atomic_file.hpp"
 #include "tess/base/fnv1a.hpp"
 #include "tess/nn/rng.hpp"
 
@@ -241,27 +239,20 @@ Policy read_policy(Reader& r, uint32_t version) {
 // the temporary is removed when any step fails.
 void write_framed(const std::string& path, const char (&magic)[8], uint32_t version, const std::string& payload) {
   const uint64_t size = payload.size(), sum = base::fnv1a(payload.data(), payload.size());
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw CheckpointError("checkpoint '" + path + "': cannot open '" + tmp + "' for writing");
-    out.write(magic, sizeof magic);
-    out.write(reinterpret_cast<const char*>(&version), sizeof version);
-    out.write(reinterpret_cast<const char*>(&size), sizeof size);
-    out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
-    out.write(reinterpret_cast<const char*>(&sum), sizeof sum);
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp);
-      throw CheckpointError("checkpoint '" + path + "': write to '" + tmp + "' failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw CheckpointError("checkpoint '" + path + "': rename failed: " + ec.message());
+  try {
+    base::write_file_atomic(path, [&](std::ostream& out) {
+      out.write(magic, sizeof magic);
+      out.write(reinterpret_cast<const char*>(&version), sizeof version);
+      out.write(reinterpret_cast<const char*>(&size), sizeof size);
+      out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+      out.write(reinterpret_cast<const char*>(&sum), sizeof sum);
+    });
+  } catch (const base::AtomicWriteError& e) {
+    using Step = base::AtomicWriteError::Step;
+    const std::string where = "checkpoint '" + path + "': ";
+    if (e.step == Step::create) throw CheckpointError(where + "cannot open '" + e.temp + "' for writing");
+    if (e.step == Step::write) throw CheckpointError(where + "write to '" + e.temp + "' failed");
+    throw CheckpointError(where + "rename failed: " + e.reason);
   }
 }
 

@@ -1,11 +1,11 @@
 // save(x, path) and load(path) for the experiment values: datasets (HDF5), policies
 // (checkpoint + JSON sidecar) and results (JSON); every file is written atomically.
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "tess/base/atomic_file.hpp"
 #include "tess/design/output.hpp"
 #include "tess/runtime/dataset_value.hpp"
 #include "tess/runtime/policy_value.hpp"
@@ -30,9 +30,9 @@ bool starts_with_bytes(const std::string& path, std::string_view magic) {
 }
 
 void copy_atomically(const std::string& from, const std::string& to) {
-  const std::string tmp = to + ".tmp-" + std::to_string(getpid());
-  fs::copy_file(from, tmp, fs::copy_options::overwrite_existing);
-  fs::rename(tmp, to);
+  base::TempFile tmp(to);
+  fs::copy_file(from, tmp.temp(), fs::copy_options::overwrite_existing);
+  if (const std::error_code ec = tmp.commit()) throw fs::filesystem_error("cannot rename", tmp.temp(), to, ec);
 }
 
 }  // namespace

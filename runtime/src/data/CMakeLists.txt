@@ -2,4 +2,4 @@
 file(GLOB sources CONFIGURE_DEPENDS *.cpp)
 add_library(tess_data STATIC ${sources})
 target_include_directories(tess_data PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include)
-target_link_libraries(tess_data PUBLIC hdf5::hdf5 hdf5::hdf5_cpp)
+target_link_libraries(tess_data PUBLIC tess_base hdf5::hdf5 hdf5::hdf5_cpp)

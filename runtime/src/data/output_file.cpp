@@ -51,15 +51,11 @@ void sync_file(const std::string& path) {
 
 }  // namespace
 
-std::string temp_path_for(const std::string& path, long pid) {
-  return path + ".tmp-" + std::to_string(pid);
-}
-
 int remove_stale_temporaries(const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const std::string prefix = target.filename().string() + ".tmp-";
+  const std::string prefix = target.filename().string() + ".tmp-";  // base::temp_path_for's names
   std::error_code ec;
   int removed = 0;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
@@ -75,18 +71,17 @@ int remove_stale_temporaries(const std::string& path) {
 }
 
 OutputFile::OutputFile(std::string path, DatasetInfo info, WriteOptions options)
-    : path_(std::move(path)), info_(std::move(info)), options_(options) {
+    : path_(std::move(path)), temp_(path_), info_(std::move(info)), options_(options) {
   Hdf5Lock lock;
   check_options(path_, info_, options_);
-  temp_ = temp_path_for(path_, ::getpid());
   // The 1.8 format keeps files readable by HDF5 1.8 and later and checksums the metadata, so
   // damaged headers are detected rather than misread.
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
   H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
-  file_ = Handle(H5Fcreate(temp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), temp_, "",
+  file_ = Handle(H5Fcreate(temp_.temp().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), temp_.temp(), "",
                  "cannot create the file");
-  data_ = Handle(H5Gcreate2(file_, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), temp_, "data",
+  data_ = Handle(H5Gcreate2(file_, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), temp_.temp(), "data",
                  "cannot create");
 }
 
@@ -97,12 +92,12 @@ OutputFile::~OutputFile() {
   if (file_.valid()) H5Fclose(file_.get());
   file_ = Handle();
   H5Eclear2(H5E_DEFAULT);
-  std::remove(temp_.c_str());
+  // temp_'s destructor removes the closed file.
 }
 
 void OutputFile::commit(int demos, long total, long demo_attempts) {
   Hdf5Lock lock;
-  const Where w{temp_, "data"};
+  const Where w{temp_.temp(), "data"};
   long attempts = info_.attempts == 0 ? demo_attempts : info_.attempts;
   if (attempts < demo_attempts)
     fail(path_, "data",
@@ -115,20 +110,19 @@ void OutputFile::commit(int demos, long total, long demo_attempts) {
   write_int(data_, "format_version", kFormatVersion, w);
   for (const auto& [name, value] : info_.attributes) write_string(data_, name, value, w);
 
-  const Where mw{temp_, "mask"};
-  Handle mask(H5Gcreate2(file_, "mask", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), temp_, "mask",
+  const Where mw{temp_.temp(), "mask"};
+  Handle mask(H5Gcreate2(file_, "mask", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), temp_.temp(), "mask",
               "cannot create");
   Split split = split_demos(demos, options_.valid_fraction, options_.mask_seed);
   write_mask(mask, "train", split.train, mw);
   write_mask(mask, "valid", split.valid, mw);
   mask.reset();
   data_.reset();
-  check(H5Fclose(file_.get()), temp_, "", "cannot close the file");
+  check(H5Fclose(file_.get()), temp_.temp(), "", "cannot close the file");
   file_ = Handle();
-  sync_file(temp_);
-  Dataset::open(temp_);  // a file at the final path is always one that opens
-  if (std::rename(temp_.c_str(), path_.c_str()) != 0)
-    fail(path_, "", "cannot rename " + temp_ + " onto it");
+  sync_file(temp_.temp());
+  Dataset::open(temp_.temp());  // a file at the final path is always one that opens
+  if (temp_.commit()) fail(path_, "", "cannot rename " + temp_.temp() + " onto it");
   committed_ = true;
 }
 

@@ -5,12 +5,10 @@
 #include <string>
 
 #include "hdf5_util.hpp"
+#include "tess/base/atomic_file.hpp"
 #include "tess/data/dataset.hpp"
 
 namespace tess::data {
-
-// "<path>.tmp-<pid>": where process `pid` writes the file that becomes `path`.
-std::string temp_path_for(const std::string& path, long pid);
 
 class OutputFile {
  public:
@@ -21,7 +19,7 @@ class OutputFile {
 
   hid_t data() const { return data_; }
   const std::string& path() const { return path_; }
-  const std::string& temp_path() const { return temp_; }
+  const std::string& temp_path() const { return temp_.temp(); }
   const WriteOptions& options() const { return options_; }
 
   // `demos` groups demo_0.. are in `data`, holding `total` samples and `demo_attempts` planner
@@ -29,7 +27,8 @@ class OutputFile {
   void commit(int demos, long total, long demo_attempts);
 
  private:
-  std::string path_, temp_;
+  std::string path_;
+  base::TempFile temp_;  // destroyed after the body of ~OutputFile closed the HDF5 file
   DatasetInfo info_;
   WriteOptions options_;
   Handle file_, data_;

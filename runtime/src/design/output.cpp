@@ -2,10 +2,9 @@
 #include "tess/design/output.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
-#include <unistd.h>
+#include "tess/base/atomic_file.hpp"
 
 namespace tess::design {
 
@@ -163,17 +162,14 @@ std::string to_table(const ShiftReport& r) {
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
-  std::string temp = path + ".tmp." + std::to_string(getpid());  // per process: writers never share it
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw DesignError("cannot write '" + path + "': cannot create '" + temp + "'");
-    out << text;
-    out.flush();
-    if (!out) throw DesignError("cannot write '" + path + "': writing '" + temp + "' failed");
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw DesignError("cannot write '" + path + "': renaming the temporary file failed");
+  try {
+    base::write_file_atomic(path, text);
+  } catch (const base::AtomicWriteError& e) {
+    using Step = base::AtomicWriteError::Step;
+    const std::string where = "cannot write '" + path + "': ";
+    if (e.step == Step::create) throw DesignError(where + "cannot create '" + e.temp + "'");
+    if (e.step == Step::write) throw DesignError(where + "writing '" + e.temp + "' failed");
+    throw DesignError(where + "renaming the temporary file failed");
   }
 }
 

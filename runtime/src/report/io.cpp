@@ -1,38 +1,19 @@
 // Atomic writes (temporary file + rename) and shared input checks.
 #include "io.hpp"
 
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <stdexcept>
+
+#include "tess/base/atomic_file.hpp"
 
 namespace tess::report::detail {
 
 void write_file_atomic(const std::string& path, const std::string& bytes) {
   if (path.empty()) throw std::invalid_argument("report: empty output path");
-  // The pid keeps two processes writing the same file from sharing a temporary.
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-    }
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error("cannot write '" + path + "': write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+  try {
+    base::write_file_atomic(path, bytes);
+  } catch (const base::AtomicWriteError& e) {
+    throw std::runtime_error("cannot write '" + path + "': " + e.reason);
   }
 }
 
