@@ -1,65 +1,16 @@
-// The episode loop: observe, act, step, judge; video frames via OpenCV, files renamed into place.
+// The episode loop: observe, act, step, judge; videos and images written whole, renamed into place.
 #include "tess/sim/episode.hpp"
 
-#include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <stdexcept>
 
+#include "bgr.hpp"
+#include "tess/base/atomic_file.hpp"
+#include "tess/sim/mp4_writer.hpp"
+
 namespace tess::sim {
-
-namespace {
-
-cv::Mat to_bgr(const Image& img) {
-  cv::Mat rgb(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.data.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  return bgr;
-}
-
-// A temporary sibling that keeps the extension, which OpenCV uses to pick the codec.
-std::string temp_name(const std::string& path) {
-  const std::filesystem::path p(path);
-  return (p.parent_path() / (p.stem().string() + ".tmp" + p.extension().string())).string();
-}
-
-void commit(const std::string& tmp, const std::string& path) {
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
-  }
-}
-
-class Video {
- public:
-  Video(const std::string& path, const CameraSpec& size) : path_(path), tmp_(temp_name(path)) {
-    writer_.open(tmp_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 20.0,
-                 cv::Size(size.width, size.height));
-    if (!writer_.isOpened())
-      throw std::runtime_error("cannot write video '" + path_ + "' (through '" + tmp_ + "')");
-  }
-  ~Video() {
-    if (writer_.isOpened()) {
-      writer_.release();
-      std::remove(tmp_.c_str());
-    }
-  }
-  void add(const Image& img) { writer_.write(to_bgr(img)); }
-  void finish() {
-    writer_.release();
-    commit(tmp_, path_);
-  }
-
- private:
-  std::string path_, tmp_;
-  cv::VideoWriter writer_;
-};
-
-}  // namespace
 
 Outcome run_episode(World& world, const Task& task, const Controller& controller,
                     const EpisodeOptions& options, Renderer* renderer) {
@@ -70,8 +21,8 @@ Outcome run_episode(World& world, const Task& task, const Controller& controller
     throw std::invalid_argument("run_episode: rendering or a video needs a renderer");
   StageTracker tracker(world.spec(), task);
   const CameraSpec& vs = world.spec().video;
-  std::unique_ptr<Video> video;
-  if (!options.video_path.empty()) video = std::make_unique<Video>(options.video_path, vs);
+  std::unique_ptr<Mp4Writer> video;
+  if (!options.video_path.empty()) video = std::make_unique<Mp4Writer>(options.video_path, vs.width, vs.height);
   int steps = 0;
   while (steps < options.horizon) {
     if (video) video->add(renderer->render(world, CameraId::agentview, vs.width, vs.height));
@@ -89,15 +40,16 @@ Outcome run_episode(World& world, const Task& task, const Controller& controller
 }
 
 void write_image(const Image& image, const std::string& path) {
-  const std::string tmp = temp_name(path);
+  // The temporary keeps the extension, which OpenCV picks the format by.
+  base::TempFile tmp(path, std::filesystem::path(path).extension().string());
   bool ok = false;
   try {
-    ok = cv::imwrite(tmp, to_bgr(image));
+    ok = cv::imwrite(tmp.temp(), to_bgr(image));
   } catch (const cv::Exception& e) {
     throw std::runtime_error("cannot write image '" + path + "': " + e.what());
   }
   if (!ok) throw std::runtime_error("cannot write image '" + path + "'");
-  commit(tmp, path);
+  if (tmp.commit()) throw std::runtime_error("cannot rename '" + tmp.temp() + "' to '" + path + "'");
 }
 
 void save_png(const World& world, Renderer& renderer, const std::string& path) {

@@ -2,12 +2,9 @@
 // worker processes and caches the HDF5 file; `show` writes a demo's video.
 #include "tess/runtime/dataset_value.hpp"
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "tess/experiment/progress.hpp"
 #include "tess/experiment/workers.hpp"
@@ -16,6 +13,7 @@
 #include "tess/runtime/cache_lock.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/task_value.hpp"
+#include "tess/sim/mp4_writer.hpp"
 #include "tess/sim/renderer.hpp"
 
 namespace tess::runtime {
@@ -268,21 +266,26 @@ std::shared_ptr<const data::Dataset> make_demos(Interpreter& in, const DemosRequ
 void write_demo_video(const data::DemoRecord& d, const std::string& path) {
   if (d.image_height == 0) throw lang::Error("show(): the dataset was made with images: false");
   const int h = d.image_height, w = d.image_width, scale = std::max(1, 256 / h);
-  const std::string tmp = path + ".tmp-" + std::to_string(getpid()) + ".mp4";
-  cv::VideoWriter video(tmp, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 20, cv::Size(2 * w * scale, h * scale));
-  if (!video.isOpened()) throw lang::Error("show(): cannot write a video at '" + path + "'");
+  std::unique_ptr<sim::Mp4Writer> video;
+  try {
+    video = std::make_unique<sim::Mp4Writer>(path, 2 * w * scale, h * scale);
+  } catch (const std::runtime_error&) {
+    throw lang::Error("show(): cannot write a video at '" + path + "'");
+  }
   const size_t frame = static_cast<size_t>(h) * w * 3;
+  sim::Image big;
+  big.height = h * scale;
+  big.width = 2 * w * scale;
   for (int t = 0; t < d.steps; ++t) {
     cv::Mat a(h, w, CV_8UC3, const_cast<uint8_t*>(d.agentview_image.data() + t * frame));
     cv::Mat b(h, w, CV_8UC3, const_cast<uint8_t*>(d.robot0_eye_in_hand_image.data() + t * frame));
-    cv::Mat both, big;
+    cv::Mat both, scaled;
     cv::hconcat(a, b, both);
-    cv::cvtColor(both, both, cv::COLOR_RGB2BGR);
-    cv::resize(both, big, cv::Size(), scale, scale, cv::INTER_NEAREST);
-    video.write(big);
+    cv::resize(both, scaled, cv::Size(), scale, scale, cv::INTER_NEAREST);  // RGB still: the writer converts
+    big.data.assign(scaled.data, scaled.data + scaled.total() * 3);
+    video->add(big);
   }
-  video.release();
-  fs::rename(tmp, path);
+  video->finish();
 }
 
 // FNV-1a over a demo's actions, states and low-dimensional observations: equal demos, equal text.
