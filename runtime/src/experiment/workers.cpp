@@ -11,7 +11,7 @@
 #include <poll.h>
 #include <unistd.h>
 
-#include "tess/nn/eigen.hpp"
+#include "tess/base/eigen.hpp"
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>

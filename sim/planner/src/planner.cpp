@@ -8,7 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "tess/planner/eigen.hpp"
+#include "tess/base/eigen.hpp"
 #include "tess/planner/stage_plan.hpp"
 
 namespace tess::planner {

@@ -10,7 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "tess/nn/eigen.hpp"
+#include "tess/base/eigen.hpp"
 #include <cerrno>
 #include <chrono>
 #include <regex>

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "tess/base/eigen.hpp"
 #include "tess/nn/config.hpp"
-#include "tess/nn/eigen.hpp"
 
 namespace tess::nn {
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "tess/nn/eigen.hpp"
+#include "tess/base/eigen.hpp"
 
 namespace tess::nn {
 

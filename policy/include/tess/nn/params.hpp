@@ -1,7 +1,7 @@
 // One flat buffer of parameters and one of gradients; layers own named slices of it, so the
 // optimizer, checkpoints, freezing and the PyTorch export all see the same list of tensors.
 #pragma once
-#include "tess/nn/eigen.hpp"
+#include "tess/base/eigen.hpp"
 #include <cstddef>
 #include <stdexcept>
 #include <string>

@@ -1,8 +1,8 @@
 // Egocentric state tokens: each token's position made relative to the eef (PolicyConfig::
 // relative_positions). Training statistics, training batches and sampling all go through here.
 #pragma once
+#include "tess/base/eigen.hpp"
 #include "tess/nn/config.hpp"
-#include "tess/nn/eigen.hpp"
 
 namespace tess::nn {
 

@@ -5,7 +5,7 @@
 #include <array>
 #include <vector>
 
-#include "tess/planner/eigen.hpp"
+#include "tess/base/eigen.hpp"
 
 namespace tess::planner {
 
