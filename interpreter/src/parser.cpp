@@ -1,5 +1,6 @@
-// Recursive-descent parser with a precedence ladder for operators; names are resolved as they
-// are parsed (locals to slots, captured variables to upvalues, the rest to module globals).
+// Recursive-descent parser, with precedence climbing over one table of binary operators. Names
+// are resolved as they are parsed (locals to slots, captured variables to upvalues, the rest to
+// module globals).
 // After a syntax error the parser skips to the next statement and goes on, so one run reports
 // several errors. The grammar is written out in docs/language.md.
 #include "parser.hpp"
@@ -8,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "tess/lang/lexer.hpp"
@@ -20,6 +22,47 @@ constexpr int kMaxErrors = 20;
 constexpr int kMaxNesting = 200;
 
 struct Abort {};  // unwinds to the statement loop after an error was recorded
+
+// ---- binary operators -----------------------------------------------------------------------
+// Every binary operator in one table, parsed by precedence climbing (binary_expression). Levels
+// go from loosest (1) to tightest; the prefix 'not' sits at its own level between 'and' and the
+// comparisons, and unary '-' binds tighter than every binary operator.
+enum class Assoc { Left, None };  // None: `a < b < c` and `1..2..3` are syntax errors
+
+struct BinaryOperator {
+  Tok token;
+  int level;
+  Assoc assoc;
+  std::optional<Op> op;  // none for 'and' / 'or', which make (short-circuit) Logical nodes
+};
+
+constexpr int kLoosestLevel = 1;
+constexpr int kNotLevel = 3;
+constexpr int kComparisonLevel = 4;
+constexpr int kTightestLevel = 9;
+
+constexpr BinaryOperator kBinaryOperators[] = {
+    {Tok::Or, 1, Assoc::Left, std::nullopt},
+    {Tok::And, 2, Assoc::Left, std::nullopt},
+    // level 3: the prefix 'not'
+    {Tok::EqEq, kComparisonLevel, Assoc::None, Op::Eq},
+    {Tok::NotEq, kComparisonLevel, Assoc::None, Op::Ne},
+    {Tok::Less, kComparisonLevel, Assoc::None, Op::Lt},
+    {Tok::LessEq, kComparisonLevel, Assoc::None, Op::Le},
+    {Tok::Greater, kComparisonLevel, Assoc::None, Op::Gt},
+    {Tok::GreaterEq, kComparisonLevel, Assoc::None, Op::Ge},
+    {Tok::In, kComparisonLevel, Assoc::None, Op::In},
+    {Tok::Not, kComparisonLevel, Assoc::None, Op::NotIn},  // 'not in'
+    {Tok::Pipe, 5, Assoc::Left, Op::Union},
+    {Tok::Amp, 6, Assoc::Left, Op::Intersect},
+    {Tok::DotDot, 7, Assoc::None, Op::Range},
+    {Tok::Plus, 8, Assoc::Left, Op::Add},
+    {Tok::Minus, 8, Assoc::Left, Op::Sub},
+    {Tok::Star, kTightestLevel, Assoc::Left, Op::Mul},
+    {Tok::Slash, kTightestLevel, Assoc::Left, Op::Div},
+    {Tok::SlashSlash, kTightestLevel, Assoc::Left, Op::FloorDiv},
+    {Tok::Percent, kTightestLevel, Assoc::Left, Op::Mod},
+};
 
 struct Scope {
   std::vector<Decl*> decls;
@@ -588,11 +631,11 @@ class Parser {
     Parser& parser;
   };
 
-  // expression := lambda | or_expr
+  // expression := lambda | binary(kLoosestLevel)
   NodePtr expression() {
     Nest nest(*this);
     if (lambda_ahead()) return lambda();
-    return or_expr();
+    return binary_expression(kLoosestLevel);
   }
 
   // Conditions of for/while are followed by a block, never a record.
@@ -610,123 +653,57 @@ class Parser {
     return e;
   }
 
-  // or_expr := and_expr {'or' and_expr}
-  NodePtr or_expr() {
-    NodePtr left = and_expr();
-    while (check(Tok::Or)) {
+  // binary(L) := prefix {OP binary(level(OP) + 1)}, for the operators OP of kBinaryOperators
+  // whose level is L or tighter; prefix := 'not' binary(kNotLevel) (only when L allows it) | unary
+  NodePtr binary_expression(int min_level) {
+    NodePtr left = min_level <= kNotLevel && check(Tok::Not) ? not_expression() : unary();
+    int max_level = kTightestLevel;
+    while (const BinaryOperator* op = binary_operator_here()) {
+      if (op->level < min_level || op->level > max_level) break;
       SourcePos p = position(advance());
-      left = std::make_unique<Logical>(p, false, std::move(left), and_expr());
+      if (op->token == Tok::Not) advance();  // 'not in'
+      left = combine(*op, p, std::move(left), binary_expression(op->level + 1));
+      if (op->level == kComparisonLevel) reject_chained_comparison();
+      // The right operand took every tighter operator, so what follows is of this level or
+      // looser; after a non-associative one (`1..2`), strictly looser: a second '..' is left
+      // for the statement's end to reject.
+      max_level = op->assoc == Assoc::Left ? op->level : op->level - 1;
     }
     return left;
   }
 
-  // and_expr := not_expr {'and' not_expr}
-  NodePtr and_expr() {
-    NodePtr left = not_expr();
-    while (check(Tok::And)) {
-      SourcePos p = position(advance());
-      left = std::make_unique<Logical>(p, true, std::move(left), not_expr());
-    }
-    return left;
+  // The binary operator at the current token: 'not' only as 'not in', and '-' not at the start
+  // of a line (there it begins a new statement).
+  const BinaryOperator* binary_operator_here() const {
+    const Token& t = peek();
+    if (t.kind == Tok::Not && peek(1).kind != Tok::In) return nullptr;
+    if (t.kind == Tok::Minus && t.newline_before) return nullptr;
+    for (const BinaryOperator& op : kBinaryOperators)
+      if (op.token == t.kind) return &op;
+    return nullptr;
   }
 
-  // not_expr := 'not' not_expr | comparison
-  NodePtr not_expr() {
-    if (check(Tok::Not)) {
-      Nest nest(*this);
-      SourcePos p = position(advance());
-      return std::make_unique<Unary>(p, Op::Not, not_expr());
-    }
-    return comparison();
+  static NodePtr combine(const BinaryOperator& op, SourcePos p, NodePtr left, NodePtr right) {
+    if (!op.op) return std::make_unique<Logical>(p, op.token == Tok::And, std::move(left),
+                                                 std::move(right));
+    return std::make_unique<Binary>(p, *op.op, std::move(left), std::move(right));
   }
 
-  static bool comparison_op(Tok t, Op& op) {
-    switch (t) {
-      case Tok::EqEq: op = Op::Eq; return true;
-      case Tok::NotEq: op = Op::Ne; return true;
-      case Tok::Less: op = Op::Lt; return true;
-      case Tok::LessEq: op = Op::Le; return true;
-      case Tok::Greater: op = Op::Gt; return true;
-      case Tok::GreaterEq: op = Op::Ge; return true;
-      case Tok::In: op = Op::In; return true;
-      default: return false;
+  // `a < b < c` is an error with a hint; a 'not in' after a comparison is left to the
+  // statement's end to reject, as the grammar has always done.
+  void reject_chained_comparison() {
+    const BinaryOperator* next = binary_operator_here();
+    if (next && next->level == kComparisonLevel && next->token != Tok::Not) {
+      error_here("comparisons do not chain; write 'a < b and b < c'");
+      throw Abort{};
     }
   }
 
-  // comparison := union [compare_op union] ; compare_op := == != < <= > >= in | not in
-  NodePtr comparison() {
-    NodePtr left = union_expr();
-    Op op;
-    bool is_not_in = check(Tok::Not) && peek(1).kind == Tok::In;
-    if (is_not_in || comparison_op(peek().kind, op)) {
-      SourcePos p = position(advance());
-      if (is_not_in) { advance(); op = Op::NotIn; }
-      left = std::make_unique<Binary>(p, op, std::move(left), union_expr());
-      Op again;
-      if (comparison_op(peek().kind, again)) {
-        error_here("comparisons do not chain; write 'a < b and b < c'");
-        throw Abort{};
-      }
-    }
-    return left;
-  }
-
-  // union := intersection {'|' intersection}
-  NodePtr union_expr() {
-    NodePtr left = intersection();
-    while (check(Tok::Pipe)) {
-      SourcePos p = position(advance());
-      left = std::make_unique<Binary>(p, Op::Union, std::move(left), intersection());
-    }
-    return left;
-  }
-
-  // intersection := range {'&' range}
-  NodePtr intersection() {
-    NodePtr left = range();
-    while (check(Tok::Amp)) {
-      SourcePos p = position(advance());
-      left = std::make_unique<Binary>(p, Op::Intersect, std::move(left), range());
-    }
-    return left;
-  }
-
-  // range := additive ['..' additive]
-  NodePtr range() {
-    NodePtr left = additive();
-    if (check(Tok::DotDot)) {
-      SourcePos p = position(advance());
-      left = std::make_unique<Binary>(p, Op::Range, std::move(left), additive());
-    }
-    return left;
-  }
-
-  // additive := term {('+' | '-') term}   ('-' at the start of a line begins a new statement)
-  NodePtr additive() {
-    NodePtr left = term();
-    while (check(Tok::Plus) || (check(Tok::Minus) && !peek().newline_before)) {
-      const Token& t = advance();
-      Op op = t.kind == Tok::Plus ? Op::Add : Op::Sub;
-      left = std::make_unique<Binary>(position(t), op, std::move(left), term());
-    }
-    return left;
-  }
-
-  // term := unary {('*' | '/' | '//' | '%') unary}
-  NodePtr term() {
-    NodePtr left = unary();
-    for (;;) {
-      Op op;
-      switch (peek().kind) {
-        case Tok::Star: op = Op::Mul; break;
-        case Tok::Slash: op = Op::Div; break;
-        case Tok::SlashSlash: op = Op::FloorDiv; break;
-        case Tok::Percent: op = Op::Mod; break;
-        default: return left;
-      }
-      SourcePos p = position(advance());
-      left = std::make_unique<Binary>(p, op, std::move(left), unary());
-    }
+  // 'not' binds looser than the comparisons: `not a == b` is `not (a == b)`.
+  NodePtr not_expression() {
+    Nest nest(*this);
+    SourcePos p = position(advance());
+    return std::make_unique<Unary>(p, Op::Not, binary_expression(kNotLevel));
   }
 
   // unary := '-' unary | postfix
