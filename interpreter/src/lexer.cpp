@@ -1,8 +1,9 @@
-// Lexer. Strings are kept raw (escapes and ${...} are handled by the parser, which needs to parse
-// the interpolated expressions anyway).
+// Lexer. Strings are kept raw: the parser reads their escapes with unescape() (at the end of this
+// file) and parses their ${...} parts, which it needs to do anyway.
 #include "tess/lang/lexer.hpp"
 
 #include <cctype>
+#include <optional>
 #include <unordered_map>
 
 namespace tess::lang {
@@ -256,6 +257,42 @@ class Lexer {
 
 std::vector<Token> lex(const Source& source, size_t begin, size_t end, int line, int col) {
   return Lexer(source.text, begin, end, line, col).run();
+}
+
+namespace {
+
+// What the character after a backslash stands for, or nothing for an unknown escape.
+std::optional<char> escaped_char(char e) {
+  switch (e) {
+    case 'n': return '\n';
+    case 't': return '\t';
+    case 'r': return '\r';
+    case '0': return '\0';
+    case '\\': return '\\';
+    case '"': return '"';
+    case '$': return '$';
+    default: return std::nullopt;
+  }
+}
+
+}  // namespace
+
+Unescaped unescape(std::string_view raw) {
+  Unescaped out;
+  for (size_t i = 0; i < raw.size(); ++i) {
+    if (raw[i] != '\\') {
+      out.text += raw[i];
+      continue;
+    }
+    std::optional<char> c = i + 1 < raw.size() ? escaped_char(raw[i + 1]) : std::nullopt;
+    if (!c) {
+      out.bad = i;
+      return out;
+    }
+    out.text += *c;
+    ++i;
+  }
+  return out;
 }
 
 bool input_incomplete(const std::string& text) {

@@ -912,57 +912,64 @@ class Parser {
     SourcePos p = position(t);
     std::string_view s = t.text;
     auto interp = std::make_unique<Interpolation>(p);
-    std::string text;
-    auto flush = [&] {
+    size_t text_start = 0;
+    auto add_text_up_to = [&](size_t end) {
+      std::string text = unescaped(t, text_start, end);
       if (!text.empty()) interp->parts.push_back(std::make_unique<Literal>(p, make_string(text)));
-      text.clear();
     };
     for (size_t i = 0; i < s.size(); ++i) {
-      char c = s[i];
-      int col = t.col + 1 + static_cast<int>(i);
-      if (c == '\\') {
-        char e = i + 1 < s.size() ? s[++i] : '\0';
-        switch (e) {
-          case 'n': text += '\n'; break;
-          case 't': text += '\t'; break;
-          case 'r': text += '\r'; break;
-          case '0': text += '\0'; break;
-          case '\\': text += '\\'; break;
-          case '"': text += '"'; break;
-          case '$': text += '$'; break;
-          default:
-            error_pos(SourcePos{p.source, t.line, col},
-                      std::string("unknown escape '\\") + e + "' in string");
-            throw Abort{};
-        }
-      } else if (c == '$' && i + 1 < s.size() && s[i + 1] == '{') {
-        size_t open = i + 2, close = open;
-        int depth = 1;
-        while (close < s.size()) {
-          if (s[close] == '"') {  // skip a nested string
-            for (++close; close < s.size() && s[close] != '"'; ++close)
-              if (s[close] == '\\') ++close;
-          } else if (s[close] == '{') ++depth;
-          else if (s[close] == '}' && --depth == 0) break;
-          ++close;
-        }
-        if (close >= s.size()) {
-          error_pos(SourcePos{p.source, t.line, col}, "unterminated '${' in string");
-          throw Abort{};
-        }
-        flush();
-        interp->parts.push_back(sub_expression(t.offset + 1 + open, t.offset + 1 + close, t.line,
-                                               t.col + 1 + static_cast<int>(open)));
-        i = close;
-      } else {
-        text += c;
+      if (s[i] == '\\') {
+        ++i;  // an escaped '$' starts no interpolation
+        continue;
       }
+      if (s[i] != '$' || i + 1 >= s.size() || s[i + 1] != '{') continue;
+      add_text_up_to(i);
+      size_t open = i + 2, close = interpolation_end(s, open);
+      if (close >= s.size()) {
+        error_pos(column_of(t, i), "unterminated '${' in string");
+        throw Abort{};
+      }
+      interp->parts.push_back(sub_expression(t.offset + 1 + open, t.offset + 1 + close, t.line,
+                                             t.col + 1 + static_cast<int>(open)));
+      i = close;
+      text_start = close + 1;
     }
-    flush();
+    add_text_up_to(s.size());
     if (interp->parts.empty()) return std::make_unique<Literal>(p, make_string(""));
     if (interp->parts.size() == 1 && dynamic_cast<Literal*>(interp->parts[0].get()))
       return std::move(interp->parts[0]);
     return interp;
+  }
+
+  // The index of the '}' that closes a '${' whose expression starts at `open`, or s.size().
+  static size_t interpolation_end(std::string_view s, size_t open) {
+    size_t close = open;
+    int depth = 1;
+    while (close < s.size()) {
+      if (s[close] == '"') {  // skip a nested string
+        for (++close; close < s.size() && s[close] != '"'; ++close)
+          if (s[close] == '\\') ++close;
+      } else if (s[close] == '{') ++depth;
+      else if (s[close] == '}' && --depth == 0) break;
+      ++close;
+    }
+    return std::min(close, s.size());
+  }
+
+  // The text t.text[begin, end) of a string token with its escapes replaced; an unknown escape
+  // is a syntax error at its backslash.
+  std::string unescaped(const Token& t, size_t begin = 0, size_t end = std::string::npos) {
+    std::string_view raw = t.text.substr(begin, end - begin);
+    Unescaped u = unescape(raw);
+    if (u.bad == std::string::npos) return std::move(u.text);
+    char e = u.bad + 1 < raw.size() ? raw[u.bad + 1] : '\0';
+    error_pos(column_of(t, begin + u.bad), std::string("unknown escape '\\") + e + "' in string");
+    throw Abort{};
+  }
+
+  // The position of byte i of a string token's contents (after the opening quote).
+  SourcePos column_of(const Token& t, size_t i) const {
+    return SourcePos{program_.source.get(), t.line, t.col + 1 + static_cast<int>(i)};
   }
 
   NodePtr sub_expression(size_t begin, size_t end, int line, int col) {
@@ -1041,7 +1048,7 @@ class Parser {
         const Token& v = peek();
         Value value;
         if (v.kind == Tok::Ident && !negative) value = make_string(std::string(v.text));
-        else if (v.kind == Tok::String && !negative) value = make_string(unescape(v.text));
+        else if (v.kind == Tok::String && !negative) value = make_string(unescaped(v));
         else if (v.kind == Tok::Int || v.kind == Tok::Float) {
           value = number_value(v);
           if (negative) value = value.is_int() ? Value::integer(-value.as_int())
@@ -1063,19 +1070,6 @@ class Parser {
       f.levels = expression();
     }
     space.factors.push_back(std::move(f));
-  }
-
-  static std::string unescape(std::string_view s) {
-    std::string out;
-    for (size_t i = 0; i < s.size(); ++i) {
-      if (s[i] == '\\' && i + 1 < s.size()) {
-        char e = s[++i];
-        out += e == 'n' ? '\n' : e == 't' ? '\t' : e;
-      } else {
-        out += s[i];
-      }
-    }
-    return out;
   }
 
   using Cond = SpaceSpec::Cond;
@@ -1191,7 +1185,7 @@ class Parser {
         return c;
       case Tok::String:
         c.kind = Cond::Kind::Literal;
-        c.literal = make_string(unescape(advance().text));
+        c.literal = make_string(unescaped(advance()));
         return c;
       case Tok::Int:
       case Tok::Float:

@@ -53,5 +53,19 @@ TEST(Lexer, IncompleteInput) {
   EXPECT_FALSE(input_incomplete("\"open\n"));  // an error to report, not more input
 }
 
+TEST(Unescape, EveryEscapeOfTheReference) {
+  Unescaped u = unescape(R"(a\n\t\r\\\"\$\0z)");
+  EXPECT_EQ(u.text, std::string("a\n\t\r\\\"$\0z", 9));
+  EXPECT_EQ(u.bad, std::string::npos);
+  EXPECT_EQ(unescape("${x}").text, "${x}");  // interpolation is the parser's business
+  EXPECT_EQ(unescape("").text, "");
+}
+
+TEST(Unescape, AnUnknownEscapeIsFoundAtItsBackslash) {
+  EXPECT_EQ(unescape(R"(ab\qc)").bad, 2u);
+  EXPECT_EQ(unescape(R"(\n\x)").bad, 2u);
+  EXPECT_EQ(unescape("a\\").bad, 1u);  // a lone backslash at the end
+}
+
 }  // namespace
 }  // namespace tess::lang

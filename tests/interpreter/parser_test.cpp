@@ -195,5 +195,22 @@ TEST(Escapes, InStringLiterals) {
   EXPECT_EQ(string_value(R"("a\qb")"), "t.tess:1:3: error: unknown escape '\\q' in string");
 }
 
+// Level names and constraint strings read the same escapes as string literals (they used to
+// keep the letter of \r and \0, and of unknown escapes).
+TEST(Escapes, InLevelNamesAndConstraints) {
+  std::vector<Value> v = levels(R"(["a\rb", "n\0", "\$x", "\t\n\\\"", "${y}"])");
+  ASSERT_EQ(v.size(), 5u);
+  EXPECT_EQ(str(v[0]), "a\rb");
+  EXPECT_EQ(str(v[1]), std::string("n\0", 2));
+  EXPECT_EQ(str(v[2]), "$x");
+  EXPECT_EQ(str(v[3]), "\t\n\\\"");
+  EXPECT_EQ(str(v[4]), "${y}");  // levels are not interpolated
+  EXPECT_EQ(expr("space S {\n  a: [\"a\\qb\"]\n}"),
+            "t.tess:2:9: error: unknown escape '\\q' in string");
+  EXPECT_EQ(constraints(R"(require a == "x\r")"), "(a@11 == <\"x\\r\">@16)@13 {a == \"x\\r\"}\n");
+  EXPECT_EQ(constraints(R"(require a == "x\q")"),
+            "t.tess:3:18: error: unknown escape '\\q' in string");
+}
+
 }  // namespace
 }  // namespace tess::lang

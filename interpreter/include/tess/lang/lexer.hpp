@@ -35,6 +35,15 @@ struct Token {
 std::vector<Token> lex(const Source& source, size_t begin = 0, size_t end = std::string::npos,
                        int line = 1, int col = 1);
 
+// The contents of a string token (or a stretch of them) with the escapes of docs/language.md
+// replaced: \n \t \r \\ \" \$ \0. Level names, constraint strings and string literals all
+// read escapes through it. `bad` is the offset of the first unknown escape's backslash.
+struct Unescaped {
+  std::string text;
+  size_t bad = std::string::npos;
+};
+Unescaped unescape(std::string_view raw);
+
 // True when the text leaves a bracket or string open (the REPL keeps reading lines).
 bool input_incomplete(const std::string& text);
 
