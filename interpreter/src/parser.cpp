@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "tess/lang/lexer.hpp"
 
@@ -26,22 +27,25 @@ struct Abort {};  // unwinds to the statement loop after an error was recorded
 // ---- binary operators -----------------------------------------------------------------------
 // Every binary operator in one table, parsed by precedence climbing (binary_expression). Levels
 // go from loosest (1) to tightest; the prefix 'not' sits at its own level between 'and' and the
-// comparisons, and unary '-' binds tighter than every binary operator.
-enum class Assoc { Left, None };  // None: `a < b < c` and `1..2..3` are syntax errors
+// comparisons, and unary '-' binds tighter than every binary operator. Inside `require`, '=>'
+// (implication) is an operator too, looser than all; elsewhere it belongs to lambdas.
+enum class Assoc { Left, Right, None };  // None: `a < b < c` and `1..2..3` are syntax errors
 
 struct BinaryOperator {
   Tok token;
   int level;
   Assoc assoc;
-  std::optional<Op> op;  // none for 'and' / 'or', which make (short-circuit) Logical nodes
+  std::optional<Op> op;  // none for 'and', 'or' and '=>', which make Logical / Implication nodes
 };
 
+constexpr int kImplicationLevel = 0;
 constexpr int kLoosestLevel = 1;
 constexpr int kNotLevel = 3;
 constexpr int kComparisonLevel = 4;
 constexpr int kTightestLevel = 9;
 
 constexpr BinaryOperator kBinaryOperators[] = {
+    {Tok::Arrow, kImplicationLevel, Assoc::Right, std::nullopt},  // only inside `require`
     {Tok::Or, 1, Assoc::Left, std::nullopt},
     {Tok::And, 2, Assoc::Left, std::nullopt},
     // level 3: the prefix 'not'
@@ -62,6 +66,31 @@ constexpr BinaryOperator kBinaryOperators[] = {
     {Tok::Slash, kTightestLevel, Assoc::Left, Op::Div},
     {Tok::SlashSlash, kTightestLevel, Assoc::Left, Op::FloorDiv},
     {Tok::Percent, kTightestLevel, Assoc::Left, Op::Mod},
+};
+
+// Nodes that only a `require` constraint's tree holds: it is analysed into a SpaceSpec::Cond as
+// soon as it is parsed, and never evaluated.
+[[noreturn]] Value never_evaluated() { throw std::logic_error("a constraint's tree is not evaluated"); }
+
+// A bare word: a factor or a level of the space (the runtime tells which), not a variable.
+struct ConstraintWord : Node {
+  ConstraintWord(SourcePos p, std::string w) : Node(p), word(std::move(w)) {}
+  Value eval(Machine&) const override { never_evaluated(); }
+  std::string word;
+};
+
+struct Implication : Node {
+  Implication(SourcePos p, NodePtr l, NodePtr r)
+      : Node(p), left(std::move(l)), right(std::move(r)) {}
+  Value eval(Machine&) const override { never_evaluated(); }
+  NodePtr left, right;
+};
+
+// `(c)`: kept because a parenthesised condition may stand where a level may (`a == (b == c)`).
+struct Parenthesised : Node {
+  Parenthesised(SourcePos p, NodePtr e) : Node(p), inner(std::move(e)) {}
+  Value eval(Machine&) const override { never_evaluated(); }
+  NodePtr inner;
 };
 
 struct Scope {
@@ -631,9 +660,10 @@ class Parser {
     Parser& parser;
   };
 
-  // expression := lambda | binary(kLoosestLevel)
+  // expression := lambda | binary(kLoosestLevel) ; in a constraint, binary(kImplicationLevel)
   NodePtr expression() {
     Nest nest(*this);
+    if (in_constraint_) return binary_expression(kImplicationLevel);
     if (lambda_ahead()) return lambda();
     return binary_expression(kLoosestLevel);
   }
@@ -656,18 +686,19 @@ class Parser {
   // binary(L) := prefix {OP binary(level(OP) + 1)}, for the operators OP of kBinaryOperators
   // whose level is L or tighter; prefix := 'not' binary(kNotLevel) (only when L allows it) | unary
   NodePtr binary_expression(int min_level) {
-    NodePtr left = min_level <= kNotLevel && check(Tok::Not) ? not_expression() : unary();
+    NodePtr left = min_level <= kNotLevel && prefix_not_here() ? not_expression() : unary();
     int max_level = kTightestLevel;
     while (const BinaryOperator* op = binary_operator_here()) {
       if (op->level < min_level || op->level > max_level) break;
       SourcePos p = position(advance());
       if (op->token == Tok::Not) advance();  // 'not in'
-      left = combine(*op, p, std::move(left), binary_expression(op->level + 1));
-      if (op->level == kComparisonLevel) reject_chained_comparison();
+      left = combine(*op, p, std::move(left), right_operand(*op));
+      // In a constraint a second comparison is left for the statement's end to reject.
+      if (op->level == kComparisonLevel && !in_constraint_) reject_chained_comparison();
       // The right operand took every tighter operator, so what follows is of this level or
       // looser; after a non-associative one (`1..2`), strictly looser: a second '..' is left
       // for the statement's end to reject.
-      max_level = op->assoc == Assoc::Left ? op->level : op->level - 1;
+      max_level = op->assoc == Assoc::None ? op->level - 1 : op->level;
     }
     return left;
   }
@@ -678,12 +709,25 @@ class Parser {
     const Token& t = peek();
     if (t.kind == Tok::Not && peek(1).kind != Tok::In) return nullptr;
     if (t.kind == Tok::Minus && t.newline_before) return nullptr;
+    if (t.kind == Tok::Arrow && !in_constraint_) return nullptr;
     for (const BinaryOperator& op : kBinaryOperators)
-      if (op.token == t.kind) return &op;
+      if (op.token == t.kind) return in_constraint_ && !in_constraints(op) ? nullptr : &op;
     return nullptr;
   }
 
+  // A constraint compares atoms: arithmetic, set and range operators end it (as the statement's
+  // end then reports).
+  static bool in_constraints(const BinaryOperator& op) { return op.level <= kComparisonLevel; }
+
+  NodePtr right_operand(const BinaryOperator& op) {
+    if (op.assoc != Assoc::Right) return binary_expression(op.level + 1);
+    Nest nest(*this);  // `a => b => ...` recurses once per operator
+    return binary_expression(op.level);
+  }
+
   static NodePtr combine(const BinaryOperator& op, SourcePos p, NodePtr left, NodePtr right) {
+    if (op.token == Tok::Arrow)
+      return std::make_unique<Implication>(p, std::move(left), std::move(right));
     if (!op.op) return std::make_unique<Logical>(p, op.token == Tok::And, std::move(left),
                                                  std::move(right));
     return std::make_unique<Binary>(p, *op.op, std::move(left), std::move(right));
@@ -699,6 +743,11 @@ class Parser {
     }
   }
 
+  // In a constraint, 'not in' never starts a negation: `require not in [x]` fails at the 'not'.
+  bool prefix_not_here() const {
+    return check(Tok::Not) && !(in_constraint_ && peek(1).kind == Tok::In);
+  }
+
   // 'not' binds looser than the comparisons: `not a == b` is `not (a == b)`.
   NodePtr not_expression() {
     Nest nest(*this);
@@ -711,13 +760,14 @@ class Parser {
     if (check(Tok::Minus)) {
       Nest nest(*this);
       const Token& t = advance();
-      // Fold negative literals so that -9223372036854775808 is an int.
-      if (check(Tok::Int) && peek().text == "9223372036854775808") {
+      // Fold negative literals so that -9223372036854775808 is an int (constraints never did).
+      if (!in_constraint_ && check(Tok::Int) && peek().text == "9223372036854775808") {
         advance();
         return std::make_unique<Literal>(position(t), Value::integer(INT64_MIN));
       }
       return std::make_unique<Unary>(position(t), Op::Neg, unary());
     }
+    if (in_constraint_) return primary();  // a call or field after an atom ends the constraint
     return postfix(primary());
   }
 
@@ -805,11 +855,17 @@ class Parser {
     switch (t.kind) {
       case Tok::Int:
       case Tok::Float: advance(); return std::make_unique<Literal>(p, number_value(t));
-      case Tok::String: advance(); return string_literal(t);
+      case Tok::String:
+        advance();
+        if (in_constraint_) return std::make_unique<Literal>(p, make_string(unescaped(t)));
+        return string_literal(t);
       case Tok::True: advance(); return std::make_unique<Literal>(p, Value::boolean(true));
       case Tok::False: advance(); return std::make_unique<Literal>(p, Value::boolean(false));
       case Tok::Nil: advance(); return std::make_unique<Literal>(p, Value());
-      case Tok::Ident: advance(); return reference(std::string(t.text), p);
+      case Tok::Ident:
+        advance();
+        if (in_constraint_) return std::make_unique<ConstraintWord>(p, std::string(t.text));
+        return reference(std::string(t.text), p);
       case Tok::LParen: {
         advance();
         bool saved = no_record_;
@@ -817,6 +873,7 @@ class Parser {
         NodePtr e = expression();
         no_record_ = saved;
         expect(Tok::RParen, "to close the parenthesis");
+        if (in_constraint_) return std::make_unique<Parenthesised>(p, std::move(e));
         return e;
       }
       case Tok::LBracket: return list_literal();
@@ -828,7 +885,7 @@ class Parser {
       case Tok::Error: error_at(t, ""); advance(); throw Abort{};
       default: break;
     }
-    error_here("expected an expression");
+    error_here(in_constraint_ ? kNotAnAtom : "expected an expression");
     throw Abort{};
   }
 
@@ -1012,7 +1069,7 @@ class Parser {
       if (match(Tok::Semicolon)) continue;
       if (match(Tok::Require)) {
         size_t start = peek().offset;
-        SpaceSpec::Cond c = condition();
+        SpaceSpec::Cond c = constraint();
         c.text = program_.source->text.substr(start, token_end(tokens_[pos_ - 1]) - start);
         node->constraints.push_back(std::move(c));
       } else {
@@ -1072,151 +1129,168 @@ class Parser {
     space.factors.push_back(std::move(f));
   }
 
+  // ---- constraints -------------------------------------------------------------------------
+  // require := 'require' expression, where '=>' is implication, names are bare words and strings
+  // are not interpolated. The tree is then analysed into a Cond: condition := a => b | a or b
+  // | a and b | not a | atom cmp atom | atom ['not'] in '[' atom {',' atom} ']' | atom, where
+  // atom := word | level literal | '-' number | '(' condition ')'. What is not a constraint is
+  // reported at its first offending token, with what the constraint grammar expected there.
   using Cond = SpaceSpec::Cond;
 
-  // condition := disjunction ['=>' condition]
-  Cond condition() {
-    Nest nest(*this);
-    Cond left = disjunction();
-    if (check(Tok::Arrow)) {
-      Cond c;
-      c.kind = Cond::Kind::Implies;
-      c.pos = position(advance());
-      c.kids.push_back(std::move(left));
-      c.kids.push_back(condition());
-      return c;
+  static constexpr const char* kNotAnAtom = "expected a factor, a level or '(' in the constraint";
+  static constexpr const char* kStatementEnd = "expected a new line or ';' after the statement";
+  static constexpr const char* kListEnd = "expected ']' to close the list";
+  static constexpr const char* kNotAList = "expected '[' after 'in' (a list of levels)";
+
+  struct Violation {
+    SourcePos pos;
+    const char* message;
+  };
+
+  Cond constraint() {
+    bool saved = in_constraint_;
+    in_constraint_ = true;
+    NodePtr e;
+    try {
+      e = expression();
+    } catch (...) {
+      in_constraint_ = saved;
+      throw;
     }
-    return left;
+    in_constraint_ = saved;
+    first_violation_.reset();
+    Cond c = condition_of(*e);
+    if (first_violation_) {
+      error_at(token_at(first_violation_->pos), first_violation_->message);
+      throw Abort{};
+    }
+    return c;
   }
 
-  // disjunction := conjunction {'or' conjunction}
-  Cond disjunction() {
-    Cond left = conjunction();
-    while (check(Tok::Or)) {
-      Cond c;
-      c.kind = Cond::Kind::Or;
-      c.pos = position(advance());
-      c.kids.push_back(std::move(left));
-      c.kids.push_back(conjunction());
-      left = std::move(c);
-    }
-    return left;
+  // Only the earliest problem is reported, as a parser reading left to right would.
+  void violation(SourcePos p, const char* message) {
+    auto& v = first_violation_;
+    if (!v || p.line < v->pos.line || (p.line == v->pos.line && p.col < v->pos.col))
+      v = Violation{p, message};
   }
 
-  // conjunction := negation {'and' negation}
-  Cond conjunction() {
-    Cond left = negation();
-    while (check(Tok::And)) {
-      Cond c;
-      c.kind = Cond::Kind::And;
-      c.pos = position(advance());
-      c.kids.push_back(std::move(left));
-      c.kids.push_back(negation());
-      left = std::move(c);
+  Cond condition_of(const Node& n) {
+    if (auto* paren = dynamic_cast<const Parenthesised*>(&n)) return condition_of(*paren->inner);
+    if (auto* i = dynamic_cast<const Implication*>(&n))
+      return joined(Cond::Kind::Implies, n.pos, condition_of(*i->left), condition_of(*i->right));
+    if (auto* l = dynamic_cast<const Logical*>(&n))
+      return joined(l->is_and ? Cond::Kind::And : Cond::Kind::Or, n.pos, condition_of(*l->left),
+                    condition_of(*l->right));
+    if (auto* u = dynamic_cast<const Unary*>(&n); u && u->op == Op::Not)
+      return negated(condition_of(*u->operand), n.pos);
+    if (auto* b = dynamic_cast<const Binary*>(&n)) {
+      if (b->op == Op::In || b->op == Op::NotIn) return membership(*b);
+      if (const char* op = comparison_text(b->op))
+        return joined(Cond::Kind::Compare, n.pos, atom_of(*b->left, kStatementEnd),
+                      atom_of(*b->right, kStatementEnd), op);
     }
-    return left;
+    return atom_of(n, kStatementEnd);
   }
 
-  // negation := 'not' negation | relation
-  Cond negation() {
-    if (check(Tok::Not) && peek(1).kind != Tok::In) {
-      Nest nest(*this);
-      Cond c;
-      c.kind = Cond::Kind::Not;
-      c.pos = position(advance());
-      c.kids.push_back(negation());
-      return c;
+  static const char* comparison_text(Op op) {
+    switch (op) {
+      case Op::Eq: case Op::Ne: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge:
+        return op_text(op);
+      default: return nullptr;
     }
-    return relation();
   }
 
-  // relation := atom [(== != < <= > >=) atom | ['not'] 'in' '[' atom {',' atom} ']']
-  Cond relation() {
-    Cond left = atom();
-    if (check(Tok::In) || (check(Tok::Not) && peek(1).kind == Tok::In)) {
-      bool negated = match(Tok::Not);
-      Cond c;
-      c.kind = Cond::Kind::In;
-      c.pos = position(advance());
-      Cond list;
-      list.kind = Cond::Kind::List;
-      list.pos = here();
-      expect(Tok::LBracket, "after 'in' (a list of levels)");
-      while (!check(Tok::RBracket)) {
-        list.kids.push_back(atom());
-        if (!match(Tok::Comma)) break;
-      }
-      expect(Tok::RBracket, "to close the list");
-      c.kids.push_back(std::move(left));
-      c.kids.push_back(std::move(list));
-      if (!negated) return c;
-      Cond n;
-      n.kind = Cond::Kind::Not;
-      n.pos = c.pos;
-      n.kids.push_back(std::move(c));
-      return n;
-    }
-    static const std::pair<Tok, const char*> ops[] = {
-        {Tok::EqEq, "=="}, {Tok::NotEq, "!="}, {Tok::Less, "<"}, {Tok::LessEq, "<="},
-        {Tok::Greater, ">"}, {Tok::GreaterEq, ">="}};
-    for (auto& [tok, text] : ops) {
-      if (check(tok)) {
-        Cond c;
-        c.kind = Cond::Kind::Compare;
-        c.op = text;
-        c.pos = position(advance());
-        c.kids.push_back(std::move(left));
-        c.kids.push_back(atom());
-        return c;
-      }
-    }
-    return left;
-  }
-
-  // atom := NAME | STRING | number | 'true' | 'false' | '(' condition ')'
-  Cond atom() {
+  static Cond joined(Cond::Kind kind, SourcePos p, Cond left, Cond right, std::string op = "") {
     Cond c;
-    c.pos = here();
-    const Token& t = peek();
-    switch (t.kind) {
-      case Tok::Ident:
-        c.kind = Cond::Kind::Name;
-        c.name = std::string(advance().text);
-        return c;
-      case Tok::String:
-        c.kind = Cond::Kind::Literal;
-        c.literal = make_string(unescaped(advance()));
-        return c;
-      case Tok::Int:
-      case Tok::Float:
-      case Tok::Minus: {
-        bool negative = match(Tok::Minus);
-        if (!check(Tok::Int) && !check(Tok::Float)) {
-          error_here("expected a number after '-'");
-          throw Abort{};
-        }
-        c.kind = Cond::Kind::Literal;
-        c.literal = number_value(advance());
-        if (negative)
-          c.literal = c.literal.is_int() ? Value::integer(-c.literal.as_int())
-                                         : Value::number(-c.literal.as_float());
-        return c;
-      }
-      case Tok::True:
-      case Tok::False:
-        c.kind = Cond::Kind::Literal;
-        c.literal = Value::boolean(advance().kind == Tok::True);
-        return c;
-      case Tok::LParen: {
-        advance();
-        Cond inner = condition();
-        expect(Tok::RParen, "to close the parenthesis");
-        return inner;
-      }
-      default:
-        error_here("expected a factor, a level or '(' in the constraint");
-        throw Abort{};
+    c.kind = kind;
+    c.pos = p;
+    c.op = std::move(op);
+    c.kids.push_back(std::move(left));
+    c.kids.push_back(std::move(right));
+    return c;
+  }
+
+  static Cond negated(Cond kid, SourcePos p) {
+    Cond c;
+    c.kind = Cond::Kind::Not;
+    c.pos = p;
+    c.kids.push_back(std::move(kid));
+    return c;
+  }
+
+  // `a in [...]`, and `a not in [...]` as not (a in [...]); both placed at the 'in'.
+  Cond membership(const Binary& b) {
+    SourcePos at_in = b.pos;
+    if (b.op == Op::NotIn) at_in = position(*(&token_at(b.pos) + 1));
+    Cond c = joined(Cond::Kind::In, at_in, atom_of(*b.left, kStatementEnd), level_list(*b.right));
+    return b.op == Op::NotIn ? negated(std::move(c), at_in) : c;
+  }
+
+  Cond level_list(const Node& n) {
+    if (auto* list = dynamic_cast<const ListLiteral*>(&n)) {
+      Cond c;
+      c.kind = Cond::Kind::List;
+      c.pos = n.pos;
+      for (const NodePtr& item : list->items) c.kids.push_back(atom_of(*item, kListEnd));
+      return c;
     }
+    violation(first_pos(n), kNotAList);  // a Parenthesised node's pos is its '('
+    return Cond{};
+  }
+
+  // An atom; what follows a complete atom (an operator, a call) gets `after_atom`'s message.
+  Cond atom_of(const Node& n, const char* after_atom) {
+    Cond c;
+    c.pos = n.pos;
+    if (auto* paren = dynamic_cast<const Parenthesised*>(&n)) return condition_of(*paren->inner);
+    if (auto* w = dynamic_cast<const ConstraintWord*>(&n)) {
+      c.kind = Cond::Kind::Name;
+      c.name = w->word;
+      return c;
+    }
+    if (auto* lit = dynamic_cast<const Literal*>(&n); lit && !lit->value.is_nil()) {
+      c.kind = Cond::Kind::Literal;
+      c.literal = lit->value;
+      return c;
+    }
+    if (auto* u = dynamic_cast<const Unary*>(&n); u && u->op == Op::Neg) {
+      auto* number = dynamic_cast<const Literal*>(u->operand.get());
+      if (!number || !(number->value.is_int() || number->value.is_float())) {
+        violation(first_pos(*u->operand), "expected a number after '-'");
+        return c;
+      }
+      c.kind = Cond::Kind::Literal;
+      const Value& v = number->value;
+      c.literal = v.is_int() ? Value::integer(-v.as_int()) : Value::number(-v.as_float());
+      return c;
+    }
+    if (const Node* left = left_operand(n)) {  // a condition where a level belongs
+      atom_of(*left, after_atom);
+      violation(n.pos, after_atom);
+      return c;
+    }
+    violation(first_pos(n), kNotAnAtom);
+    return c;
+  }
+
+  // The left operand of a binary operator (whose pos is the operator's), else null.
+  static const Node* left_operand(const Node& n) {
+    if (auto* b = dynamic_cast<const Binary*>(&n)) return b->left.get();
+    if (auto* l = dynamic_cast<const Logical*>(&n)) return l->left.get();
+    if (auto* i = dynamic_cast<const Implication*>(&n)) return i->left.get();
+    return nullptr;
+  }
+
+  static SourcePos first_pos(const Node& n) {
+    const Node* left = left_operand(n);
+    return left ? first_pos(*left) : n.pos;
+  }
+
+  // The token a node's position was taken from.
+  const Token& token_at(SourcePos p) const {
+    for (const Token& t : tokens_)
+      if (t.line == p.line && t.col == p.col) return t;
+    return peek();
   }
 
   Program& program_;
@@ -1229,6 +1303,8 @@ class Parser {
   std::vector<Diagnostic> errors_;
   bool gave_up_ = false;
   bool no_record_ = false;
+  bool in_constraint_ = false;  // parsing a `require` condition
+  std::optional<Violation> first_violation_;
   int nesting_ = 0;
   std::vector<std::pair<std::string, SourcePos>> uses_;
   std::vector<std::string> local_names_seen_;

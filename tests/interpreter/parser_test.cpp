@@ -185,6 +185,28 @@ TEST(Constraints, ErrorsOfMalformedConditions) {
             "t.tess:3:12: error: expected a new line or ';' after the statement, found '('");
   EXPECT_EQ(constraints("require a == [x]"),
             "t.tess:3:16: error: expected a factor, a level or '(' in the constraint, found '['");
+  EXPECT_EQ(constraints("require a == b == c"),
+            "t.tess:3:18: error: expected a new line or ';' after the statement, found '=='");
+  EXPECT_EQ(constraints("require --3"), "t.tess:3:12: error: expected a number after '-', found '-'");
+  EXPECT_EQ(constraints("require a in (x)"),
+            "t.tess:3:16: error: expected '[' after 'in' (a list of levels), found '('");
+  EXPECT_EQ(constraints("require a in [a == b]"),
+            "t.tess:3:19: error: expected ']' to close the list, found '=='");
+  EXPECT_EQ(constraints("require a in [(a == b)]"),
+            "(a@11 in [(a@18 == b@23)@20]@16)@13 {a in [(a == b)]}\n");
+  EXPECT_EQ(constraints("require not in [x]"),
+            "t.tess:3:11: error: expected a factor, a level or '(' in the constraint, found 'not'");
+  EXPECT_EQ(constraints("require a == nil"),
+            "t.tess:3:16: error: expected a factor, a level or '(' in the constraint, found 'nil'");
+  EXPECT_EQ(constraints("require x => y"), "(x@11 => y@16)@13 {x => y}\n");  // not a lambda
+  EXPECT_EQ(constraints("require a => b or c => d"),
+            "(a@11 => ((b@16 or c@21)@18 => d@26)@23)@13 {a => b or c => d}\n");
+  EXPECT_EQ(constraints("require a."),  // an operator at the line's end does not continue it
+            "t.tess:3:12: error: expected a new line or ';' after the statement, found '.'");
+  EXPECT_EQ(constraints("require a |"),
+            "t.tess:3:13: error: expected a new line or ';' after the statement, found '|'");
+  EXPECT_EQ(constraints("require -9223372036854775808 == a"),
+            "t.tess:3:12: error: integer literal 9223372036854775808 is too large");
   EXPECT_EQ(constraints("require a == \"${x}\""), "(a@11 == <\"\\${x}\">@16)@13 {a == \"${x}\"}\n");
 }
 
