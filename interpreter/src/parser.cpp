@@ -669,17 +669,20 @@ class Parser {
   }
 
   // Conditions of for/while are followed by a block, never a record.
-  NodePtr expression_no_record() {
-    bool saved = no_record_;
-    no_record_ = true;
+  NodePtr expression_no_record() { return expression_with(no_record_, true); }
+
+  // An expression parsed with `flag` set to `value`; the flag is restored, also after an error.
+  NodePtr expression_with(bool& flag, bool value) {
+    bool saved = flag;
+    flag = value;
     NodePtr e;
     try {
       e = expression();
     } catch (...) {
-      no_record_ = saved;
+      flag = saved;
       throw;
     }
-    no_record_ = saved;
+    flag = saved;
     return e;
   }
 
@@ -1148,16 +1151,7 @@ class Parser {
   };
 
   Cond constraint() {
-    bool saved = in_constraint_;
-    in_constraint_ = true;
-    NodePtr e;
-    try {
-      e = expression();
-    } catch (...) {
-      in_constraint_ = saved;
-      throw;
-    }
-    in_constraint_ = saved;
+    NodePtr e = expression_with(in_constraint_, true);
     first_violation_.reset();
     Cond c = condition_of(*e);
     if (first_violation_) {
@@ -1238,7 +1232,7 @@ class Parser {
     return Cond{};
   }
 
-  // An atom; what follows a complete atom (an operator, a call) gets `after_atom`'s message.
+  // An atom; an operator after a complete atom (in a list item) gets `after_atom`'s message.
   Cond atom_of(const Node& n, const char* after_atom) {
     Cond c;
     c.pos = n.pos;
