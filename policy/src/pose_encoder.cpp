@@ -271,7 +271,7 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
   std::vector<KeypointTarget> batch_keypoints(static_cast<size_t>(cfg.batch) * per_frame);
   for (int step = 0; step < cfg.steps; ++step) {
     for (int j = 0; j < cfg.batch; ++j) {
-      const size_t i = train[rng.below(train.size())];
+      const size_t i = train[rng.below_modulo(train.size())];
       batch[static_cast<size_t>(j)] = i;
       want.col(j) = targets.col(static_cast<Eigen::Index>(i));
       if (keypoints)
