@@ -65,6 +65,129 @@ void drop_arguments(Machine& m, Value* base) {
   while (m.sp > base) *--m.sp = Value();
 }
 
+// A script function's name in error messages.
+std::string display_name(const FunctionObj& f) {
+  return f.name.empty() ? std::string("function") : f.name;
+}
+
+// Moves the arguments at base..sp into a CallArgs, checks the keywords against the builtin's
+// and runs it. Its errors are reported at the call, outside the builtin.
+Value call_builtin(Machine& m, FunctionObj& f, Value* base,
+                   std::vector<std::pair<std::string, Value>>& keywords, SourcePos pos) {
+  std::vector<Value> args(std::make_move_iterator(base), std::make_move_iterator(m.sp));
+  drop_arguments(m, base);
+  if (!keywords.empty()) {
+    std::vector<std::string> accepted = f.builtin->keywords();
+    for (auto& [name, value] : keywords)
+      if (std::find(accepted.begin(), accepted.end(), name) == accepted.end())
+        m.fail(pos, "unknown keyword argument '" + name + "' for " + f.name + "()" +
+                        suggest(name, accepted) + "; it takes " + f.builtin->signature);
+  }
+  CallArgs call_args(f.name, std::move(args), std::move(keywords));
+  std::string message;
+  {
+    // The builtin's frame shows in tracebacks of script functions it calls (map, sort...).
+    m.frames.push_back(Machine::Frame{&f.name, pos});
+    struct Pop {
+      std::vector<Machine::Frame>& frames;
+      ~Pop() { frames.pop_back(); }
+    } pop{m.frames};
+    try {
+      return f.builtin->fn(m.in, call_args);
+    } catch (const Error& e) {
+      message = e.what();
+    }
+  }
+  m.fail(pos, message);
+}
+
+// Fails, dropping the arguments, when one more call would exceed the call depth or the slots.
+void check_room_for_frame(Machine& m, const FunctionObj& f, Value* base, SourcePos pos) {
+  if (m.frames.size() >= static_cast<size_t>(m.in.options().max_call_depth)) {
+    drop_arguments(m, base);
+    m.fail(pos, "stack overflow: more than " + std::to_string(m.in.options().max_call_depth) +
+                    " nested calls (is a recursion missing its base case?)");
+  }
+  if (base + f.decl->slots + 1 >= m.stack.get() + m.capacity) {
+    drop_arguments(m, base);
+    m.fail(pos, "stack overflow: out of local slots");
+  }
+}
+
+// Puts the keyword arguments into their parameters' slots; the n positional ones are at base
+// already. Returns which parameters were given (empty when all were, by position); fails,
+// dropping the arguments, on too many, unknown, repeated or missing ones.
+std::vector<bool> bind_arguments(Machine& m, const FunctionObj& f, Value* base, size_t n,
+                                 std::vector<std::pair<std::string, Value>>& keywords,
+                                 SourcePos pos) {
+  const FunctionDecl* d = f.decl;
+  size_t params = d->params.size();
+  if (n > params) {
+    drop_arguments(m, base);
+    m.fail(pos, display_name(f) + "() takes " + std::to_string(params) + " argument" +
+                    (params == 1 ? "" : "s") + " but " + std::to_string(n) + " were given");
+  }
+  std::vector<bool> given;
+  if (!keywords.empty() || n < params) {
+    given.assign(params, false);
+    for (size_t i = 0; i < n; ++i) given[i] = true;
+    for (auto& [kw, value] : keywords) {
+      size_t i = 0;
+      while (i < params && d->params[i]->name != kw) ++i;
+      if (i == params) {
+        std::vector<std::string> names;
+        for (const Decl* p : d->params) names.push_back(p->name);
+        drop_arguments(m, base);
+        m.fail(pos, display_name(f) + "() has no parameter '" + kw + "'" + suggest(kw, names));
+      }
+      if (given[i]) {
+        drop_arguments(m, base);
+        m.fail(pos, display_name(f) + "() got two values for '" + kw + "'");
+      }
+      base[i] = std::move(value);
+      given[i] = true;
+    }
+    for (size_t i = 0; i < params; ++i)
+      if (!given[i] && !d->defaults[i]) {
+        drop_arguments(m, base);
+        m.fail(pos, display_name(f) + "() is missing argument '" + d->params[i]->name + "'");
+      }
+  }
+  return given;
+}
+
+// Makes base the current frame: evaluates the defaults of parameters not given (in the callee's
+// frame, so they see its module) and boxes the parameters that closures capture.
+void set_up_frame(Machine& m, FunctionObj& f, Value* base, const std::vector<bool>& given) {
+  const FunctionDecl* d = f.decl;
+  size_t params = d->params.size();
+  m.fp = base;
+  m.closure = &f;
+  m.module = f.module;
+  if (!given.empty())
+    for (size_t i = 0; i < params; ++i)
+      if (!given[i]) m.fp[i] = d->defaults[i]->eval(m);
+  for (size_t i = 0; i < params; ++i)
+    if (d->params[i]->captured) m.fp[i] = Value(new CellObj(std::move(m.fp[i])));
+}
+
+// Runs f's body in a new frame at base; the caller's frame is restored however it ends.
+Value run_function(Machine& m, FunctionObj& f, Value* base, const std::vector<bool>& given,
+                   SourcePos pos) {
+  m.frames.push_back(Machine::Frame{&f.name, pos});
+  m.sp = base + f.decl->slots;
+  FrameGuard guard(m, base);
+  set_up_frame(m, f, base, given);
+  m.poll(pos);
+  Value result = f.decl->body->eval(m);
+  if (m.control == Machine::Control::Return) {
+    result = std::move(m.returned);
+    m.returned = Value();
+    m.control = Machine::Control::None;
+  }
+  return result;
+}
+
 }  // namespace
 
 Machine::Machine(Interpreter& interpreter)
@@ -121,97 +244,10 @@ Value Machine::call(const Value& callee, size_t n,
     fail(pos, "cannot call " + type_name(callee) + " " + repr(callee));
   }
   auto* f = callee.as<FunctionObj>();
-  if (f->builtin) {
-    std::vector<Value> args(std::make_move_iterator(base), std::make_move_iterator(sp));
-    drop_arguments(*this, base);
-    if (!keywords.empty()) {
-      std::vector<std::string> accepted = f->builtin->keywords();
-      for (auto& [name, value] : keywords)
-        if (std::find(accepted.begin(), accepted.end(), name) == accepted.end())
-          fail(pos, "unknown keyword argument '" + name + "' for " + f->name + "()" +
-                        suggest(name, accepted) + "; it takes " + f->builtin->signature);
-    }
-    CallArgs call_args(f->name, std::move(args), std::move(keywords));
-    std::string message;
-    {
-      // The builtin's frame shows in tracebacks of script functions it calls (map, sort...).
-      frames.push_back(Frame{&f->name, pos});
-      struct Pop {
-        std::vector<Frame>& frames;
-        ~Pop() { frames.pop_back(); }
-      } pop{frames};
-      try {
-        return f->builtin->fn(in, call_args);
-      } catch (const Error& e) {
-        message = e.what();
-      }
-    }
-    fail(pos, message);  // reported at the call, outside the builtin
-  }
-
-  const FunctionDecl* d = f->decl;
-  size_t params = d->params.size();
-  auto name = [f] { return f->name.empty() ? std::string("function") : f->name; };
-  if (frames.size() >= static_cast<size_t>(in.options().max_call_depth)) {
-    drop_arguments(*this, base);
-    fail(pos, "stack overflow: more than " + std::to_string(in.options().max_call_depth) +
-                  " nested calls (is a recursion missing its base case?)");
-  }
-  if (base + d->slots + 1 >= stack.get() + capacity) {
-    drop_arguments(*this, base);
-    fail(pos, "stack overflow: out of local slots");
-  }
-  if (n > params) {
-    drop_arguments(*this, base);
-    fail(pos, name() + "() takes " + std::to_string(params) + " argument" + (params == 1 ? "" : "s") +
-                  " but " + std::to_string(n) + " were given");
-  }
-  std::vector<bool> given;
-  if (!keywords.empty() || n < params) {
-    given.assign(params, false);
-    for (size_t i = 0; i < n; ++i) given[i] = true;
-    for (auto& [kw, value] : keywords) {
-      size_t i = 0;
-      while (i < params && d->params[i]->name != kw) ++i;
-      if (i == params) {
-        std::vector<std::string> names;
-        for (const Decl* p : d->params) names.push_back(p->name);
-        drop_arguments(*this, base);
-        fail(pos, name() + "() has no parameter '" + kw + "'" + suggest(kw, names));
-      }
-      if (given[i]) {
-        drop_arguments(*this, base);
-        fail(pos, name() + "() got two values for '" + kw + "'");
-      }
-      base[i] = std::move(value);
-      given[i] = true;
-    }
-    for (size_t i = 0; i < params; ++i)
-      if (!given[i] && !d->defaults[i]) {
-        drop_arguments(*this, base);
-        fail(pos, name() + "() is missing argument '" + d->params[i]->name + "'");
-      }
-  }
-
-  frames.push_back(Frame{&f->name, pos});
-  sp = base + d->slots;
-  FrameGuard guard(*this, base);
-  fp = base;
-  closure = f;
-  module = f->module;
-  if (!given.empty())
-    for (size_t i = 0; i < params; ++i)
-      if (!given[i]) fp[i] = d->defaults[i]->eval(*this);
-  for (size_t i = 0; i < params; ++i)
-    if (d->params[i]->captured) fp[i] = Value(new CellObj(std::move(fp[i])));
-  poll(pos);
-  Value result = d->body->eval(*this);
-  if (control == Control::Return) {
-    result = std::move(returned);
-    returned = Value();
-    control = Control::None;
-  }
-  return result;
+  if (f->builtin) return call_builtin(*this, *f, base, keywords, pos);
+  check_room_for_frame(*this, *f, base, pos);
+  std::vector<bool> given = bind_arguments(*this, *f, base, n, keywords, pos);
+  return run_function(*this, *f, base, given, pos);
 }
 
 Value Machine::call(const Value& callee, std::vector<Value> args, SourcePos pos) {
