@@ -198,6 +198,91 @@ uint64_t seed_of(Interpreter& in, const CallArgs& a) {
   return static_cast<uint64_t>(seed);
 }
 
+namespace {
+
+// rollout's tuple argument, which must satisfy the space's constraints.
+design::Tuple rollout_tuple(const CallArgs& a, const TaskValue& t) {
+  design::Tuple tuple = to_tuple(*t.space, a.get(1, "tuple"), "rollout");
+  if (!t.space->valid(tuple))
+    throw lang::Error("rollout(): " + t.space->tuple_text(tuple) + " violates the constraints of space " + t.space->name);
+  return tuple;
+}
+
+// Who acts in a rollout: a trained policy when `trained` is set, else "oracle" or "planner".
+struct RolloutPolicy {
+  const PolicyValue* trained = nullptr;
+  std::string name = "oracle";
+};
+
+// policy: "oracle" (scripted waypoints), "planner" (Ipopt) or a trained policy.
+RolloutPolicy rollout_policy(Interpreter& in, const CallArgs& a, const TaskValue& t) {
+  const Value* pv = a.keyword("policy");
+  RolloutPolicy policy;
+  if (pv && pv->type() == Type::String) policy.name = pv->as<lang::StringObj>()->text;
+  else if (pv && !pv->is_nil()) policy.trained = &policy_arg(a, CallArgs::keyword_only, "policy");
+  if (!policy.trained && policy.name != "oracle" && policy.name != "planner")
+    throw lang::Error("rollout(): policy must be \"oracle\", \"planner\" or a trained policy, not \"" + policy.name +
+                      "\"" + lang::suggest(policy.name, {"oracle", "planner"}));
+  if (policy.trained && policy.trained->vocab != t.vocab(in).slots)
+    throw lang::Error("rollout(): the policy was trained with other instruction levels than task " + t.name + " gives");
+  return policy;
+}
+
+// perform: a deliberately wrong oracle does these stages while the task's are judged.
+sim::Task performed_stages(const CallArgs& a, const sim::Task& judged, const RolloutPolicy& policy) {
+  sim::Task performed = judged;
+  if (const Value* p = a.keyword("perform"); p && !p->is_nil()) {
+    if (policy.trained || policy.name != "oracle") throw lang::Error("rollout(): perform: works with policy: \"oracle\" only");
+    if (p->type() != Type::List) a.type_error("perform", "a list of stages", *p);
+    performed.clear();
+    for (const Value& v : p->as<lang::ListObj>()->items) {
+      auto* s = v.type() == Type::Native ? dynamic_cast<StageValue*>(v.as<lang::NativeObject>()) : nullptr;
+      if (!s) a.type_error("perform", "a list of stages", v);
+      performed.push_back(s->stage);
+    }
+  }
+  return performed;
+}
+
+// horizon: and video: of a rollout.
+sim::EpisodeOptions rollout_options(const CallArgs& a) {
+  sim::EpisodeOptions options;
+  options.horizon = static_cast<int>(a.get_int(CallArgs::keyword_only, "horizon", 500));
+  if (options.horizon < 1 || options.horizon > 100000) throw lang::Error("rollout(): horizon must be 1 to 100000");
+  options.video_path = a.get_string(CallArgs::keyword_only, "video", "");
+  return options;
+}
+
+// Runs the episode with the chosen policy; a renderer is made only when the video or the
+// policy needs images.
+sim::Outcome run_rollout(Interpreter& in, const TaskValue& t, const design::Tuple& tuple, const sim::Task& judged,
+                         const sim::Task& performed, const RolloutPolicy& policy, sim::EpisodeOptions& options,
+                         uint64_t seed) {
+  std::unique_ptr<sim::Renderer> renderer;
+  std::unique_ptr<experiment::Agent> agent;
+  if (policy.trained) {
+    agent = experiment::policy_agent(*policy.trained->policy);
+    agent->reset(0, t.instruction_levels(in, tuple, "rollout"), seed);
+    options.render = agent->needs_images();
+  }
+  if (!options.video_path.empty() || options.render)
+    renderer = std::make_unique<sim::Renderer>(std::max(t.scene.video.width, t.scene.camera.width),
+                                               std::max(t.scene.video.height, t.scene.camera.height));
+  sim::Outcome o;
+  if (agent) {
+    sim::World world(t.scene, seed);
+    sim::Controller act = [&](const sim::Observation& obs) { return agent->act({0}, {&obs}).at(0); };
+    o = sim::run_episode(world, judged, act, options, renderer.get());
+  } else if (policy.name == "planner") {
+    o = planner::run_planned_episode(t.scene, seed, judged, planner::PlannerSettings{}, options, renderer.get());
+  } else {
+    o = sim::run_oracle_episode(t.scene, seed, judged, performed, options, renderer.get());
+  }
+  return o;
+}
+
+}  // namespace
+
 void define_task_builtins(Interpreter& in) {
   def(in, "pick(object)", "The stage of grasping an object and lifting it.", [](Interpreter&, CallArgs& a) {
     a.expect_count(1, 1);
@@ -241,60 +326,14 @@ void define_task_builtins(Interpreter& in) {
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(2, 2);
         const TaskValue& t = task_arg(a, 0);
-        design::Tuple tuple = to_tuple(*t.space, a.get(1, "tuple"), "rollout");
-        if (!t.space->valid(tuple))
-          throw lang::Error("rollout(): " + t.space->tuple_text(tuple) + " violates the constraints of space " + t.space->name);
+        design::Tuple tuple = rollout_tuple(a, t);
         sim::Task judged = t.stages(in, tuple, "rollout");
-        // policy: "oracle" (scripted waypoints), "planner" (Ipopt) or a trained policy.
-        const Value* pv = a.keyword("policy");
-        const PolicyValue* trained = nullptr;
-        std::string policy = "oracle";
-        if (pv && pv->type() == Type::String) policy = pv->as<lang::StringObj>()->text;
-        else if (pv && !pv->is_nil()) trained = &policy_arg(a, CallArgs::keyword_only, "policy");
-        if (!trained && policy != "oracle" && policy != "planner")
-          throw lang::Error("rollout(): policy must be \"oracle\", \"planner\" or a trained policy, not \"" + policy + "\"" +
-                            lang::suggest(policy, {"oracle", "planner"}));
-        if (trained && trained->vocab != t.vocab(in).slots)
-          throw lang::Error("rollout(): the policy was trained with other instruction levels than task " + t.name + " gives");
-        sim::Task performed = judged;
-        // perform: a deliberately wrong oracle does these stages while the task's are judged.
-        if (const Value* p = a.keyword("perform"); p && !p->is_nil()) {
-          if (trained || policy != "oracle") throw lang::Error("rollout(): perform: works with policy: \"oracle\" only");
-          if (p->type() != Type::List) a.type_error("perform", "a list of stages", *p);
-          performed.clear();
-          for (const Value& v : p->as<lang::ListObj>()->items) {
-            auto* s = v.type() == Type::Native ? dynamic_cast<StageValue*>(v.as<lang::NativeObject>()) : nullptr;
-            if (!s) a.type_error("perform", "a list of stages", v);
-            performed.push_back(s->stage);
-          }
-        }
-        sim::EpisodeOptions options;
-        options.horizon = static_cast<int>(a.get_int(CallArgs::keyword_only, "horizon", 500));
-        if (options.horizon < 1 || options.horizon > 100000) throw lang::Error("rollout(): horizon must be 1 to 100000");
-        options.video_path = a.get_string(CallArgs::keyword_only, "video", "");
+        RolloutPolicy policy = rollout_policy(in, a, t);
+        sim::Task performed = performed_stages(a, judged, policy);
+        sim::EpisodeOptions options = rollout_options(a);
         uint64_t seed = seed_of(in, a);
         return guarded("rollout", [&] {
-          std::unique_ptr<sim::Renderer> renderer;
-          std::unique_ptr<experiment::Agent> agent;
-          if (trained) {
-            agent = experiment::policy_agent(*trained->policy);
-            agent->reset(0, t.instruction_levels(in, tuple, "rollout"), seed);
-            options.render = agent->needs_images();
-          }
-          if (!options.video_path.empty() || options.render)
-            renderer = std::make_unique<sim::Renderer>(std::max(t.scene.video.width, t.scene.camera.width),
-                                                       std::max(t.scene.video.height, t.scene.camera.height));
-          sim::Outcome o;
-          if (agent) {
-            sim::World world(t.scene, seed);
-            sim::Controller act = [&](const sim::Observation& obs) { return agent->act({0}, {&obs}).at(0); };
-            o = sim::run_episode(world, judged, act, options, renderer.get());
-          } else if (policy == "planner") {
-            o = planner::run_planned_episode(t.scene, seed, judged, planner::PlannerSettings{}, options, renderer.get());
-          } else {
-            o = sim::run_oracle_episode(t.scene, seed, judged, performed, options, renderer.get());
-          }
-          return outcome_value(judged, o);
+          return outcome_value(judged, run_rollout(in, t, tuple, judged, performed, policy, options, seed));
         });
       });
   def(in, "render(T, tuple, seed: nil, path: \"render.png\")",
