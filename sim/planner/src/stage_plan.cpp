@@ -22,6 +22,25 @@ constexpr double kYawPlay = 0.01;    // rad, yaw play in a descent or ascent
 constexpr double kSlack = 1.35;      // legs grow by this when a solve fails
 constexpr int kSolves = 3;
 
+// The stage problem's tolerances and margins.
+constexpr double kTimeMargin = 1.05;       // factor on a leg's profile time
+constexpr double kMinLegTime = 0.2;        // s, shortest leg
+constexpr double kTimingAccelShare = 0.7;  // of max_accel, the acceleration legs are timed with
+constexpr double kTimingYawShare = 0.7;    // of max_yaw_rate, the yaw rate legs are timed with
+constexpr double kYawSettle = 0.2;         // s, added to the time a yaw turn needs
+constexpr double kNearPath = 0.03;         // m, keep-outs this near the straight way count
+constexpr double kOverKeepout = 0.003;     // m, the approach point above a keep-out's safe height
+constexpr double kBelowTop = 0.01;         // m, the approach point at most this below kTop
+constexpr double kGuessMargin = 0.1;       // safe_height margin (log clearance) of the guess
+constexpr double kGuessLift = 0.005;       // m, the guess above that safe height
+constexpr double kViaBelow = 0.004;        // m, the descent may start this below the approach
+constexpr double kViaAbove = 0.01;         // m, or this above it
+constexpr double kBelowTarget = 0.002;     // m, the corridors reach this below the target
+constexpr double kAboveLow = 0.004;        // m, knots stay this above the assembly's low point
+constexpr double kYawBox = 0.5;            // rad, yaw bounds beyond the start's and the goal's
+constexpr double kAboveRetreat = 0.005;    // m, the ascent corridor reaches this above the retreat
+constexpr int kMinKnots = 10, kMinApproachKnots = 6, kMinRetreatKnots = 4;
+
 struct Waypoints {
   Knot approach{}, target{}, retreat{};
   Assembly assembly;
@@ -36,7 +55,7 @@ double nearest(double yaw, double period, double near) {
 // Time to cover d at cruise speed v with the smooth profile's gentler acceleration a.
 double duration(double d, double v, double a) {
   const double t = d < v * v / a ? 2 * std::sqrt(d / a) : d / v + v / a;
-  return std::max(1.05 * t, 0.2);
+  return std::max(kTimeMargin * t, kMinLegTime);
 }
 
 int resolve(int index, const std::string& name, const char* kind, const sim::Stage& s) {
@@ -163,7 +182,7 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
                     ? place_waypoints(spec, stage, obs, st, rng, pb)
                     : press_waypoints(spec, stage, obs, st, rng, pb);
   pb.assembly = w.assembly;
-  const double speed = st.max_speed * rng.uniform(0.85, 1.0), accel = 0.7 * st.max_accel;
+  const double speed = st.max_speed * rng.uniform(0.85, 1.0), accel = kTimingAccelShare * st.max_accel;
   const auto& e = obs.robot0_eef_pos;
   const Knot start{e[0], e[1], e[2],
                    nearest(yaw_of(obs.robot0_eef_quat.data()), 2 * kPi, w.target[3])};
@@ -178,16 +197,16 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
         len2 > 0 ? std::clamp(((k.cx - start[0]) * ax + (k.cy - start[1]) * ay) / len2, 0.0, 1.0)
                  : 0;
     const double reach = k.round ? o.a : std::hypot(o.a, o.b);
-    if (std::hypot(start[0] + s * ax - k.cx, start[1] + s * ay - k.cy) > reach + 0.03) continue;
+    if (std::hypot(start[0] + s * ax - k.cx, start[1] + s * ay - k.cy) > reach + kNearPath) continue;
     if (clearance(o, {start[0], start[1], start[2]}) < 0) {
       ++pb.dropped_obstacles;
       continue;
     }
-    w.approach[2] = std::max(w.approach[2], safe_height(o, w.approach[0], w.approach[1]) + 0.003);
+    w.approach[2] = std::max(w.approach[2], safe_height(o, w.approach[0], w.approach[1]) + kOverKeepout);
     pb.keepouts.push_back(k);
     obstacles.push_back(o);
   }
-  w.approach[2] = std::min(w.approach[2], kTop - 0.01);
+  w.approach[2] = std::min(w.approach[2], kTop - kBelowTop);
 
   // Timing: the way over the keep-outs, then the slower vertical descent; the retreat.
   std::vector<Knot> line(9);
@@ -195,18 +214,18 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   for (int i = 0; i < 9; ++i) {
     line[i] = lerp(start, w.approach, i / 8.0);
     for (const Obstacle& o : obstacles)
-      peak = std::max(peak, safe_height(o, line[i][0], line[i][1], 0.1) + 0.005);
+      peak = std::max(peak, safe_height(o, line[i][0], line[i][1], kGuessMargin) + kGuessLift);
   }
   const double d_sa = std::hypot(ax, ay) + (peak - start[2]) + (peak - w.approach[2]);
   const double t_sa = std::max(duration(d_sa, speed, accel),
-                               std::abs(w.target[3] - start[3]) / (0.7 * st.max_yaw_rate) + 0.2);
+                               std::abs(w.target[3] - start[3]) / (kTimingYawShare * st.max_yaw_rate) + kYawSettle);
   const double t_ag = duration(w.approach[2] - w.target[2], speed, accel);
   const double t_gr = duration(w.retreat[2] - w.target[2], speed, accel);
   const int m0 = steps_of(t_sa + t_ag), m1 = steps_of(t_gr);
-  const int total = std::max(st.knots, 10);
+  const int total = std::max(st.knots, kMinKnots);
   const int n0 =
-      std::clamp(static_cast<int>(std::lround(total * double(m0) / (m0 + m1))), 6, m0 + 1);
-  const int n1 = std::clamp(total - n0, 4, m1 + 1);
+      std::clamp(static_cast<int>(std::lround(total * double(m0) / (m0 + m1))), kMinApproachKnots, m0 + 1);
+  const int n1 = std::clamp(total - n0, kMinRetreatKnots, m1 + 1);
   const int via =
       std::clamp(static_cast<int>(std::lround((n0 - 1) * t_sa / (t_sa + t_ag))), 1, n0 - 2);
 
@@ -218,20 +237,20 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   a.end = w.target;
   a.corridor_from = via;
   const double g = w.target[3];
-  a.via_lo = {w.target[0] - kCorridor, w.target[1] - kCorridor, w.approach[2] - 0.004,
+  a.via_lo = {w.target[0] - kCorridor, w.target[1] - kCorridor, w.approach[2] - kViaBelow,
               g - kYawPlay};
-  a.via_hi = {w.target[0] + kCorridor, w.target[1] + kCorridor, w.approach[2] + 0.01, g + kYawPlay};
-  a.corridor_lo = {a.via_lo[0], a.via_lo[1], w.target[2] - 0.002, a.via_lo[3]};
+  a.via_hi = {w.target[0] + kCorridor, w.target[1] + kCorridor, w.approach[2] + kViaAbove, g + kYawPlay};
+  a.corridor_lo = {a.via_lo[0], a.via_lo[1], w.target[2] - kBelowTarget, a.via_lo[3]};
   a.corridor_hi = a.via_hi;
-  a.lo = {-th, -th, w.assembly.low + 0.004, std::min(start[3], g) - 0.5};
-  a.hi = {th, th, kTop, std::max(start[3], g) + 0.5};
+  a.lo = {-th, -th, w.assembly.low + kAboveLow, std::min(start[3], g) - kYawBox};
+  a.hi = {th, th, kTop, std::max(start[3], g) + kYawBox};
   a.obstacles = obstacles;
   for (int k = 0; k < n0; ++k) {
     Knot q = k <= via ? lerp(start, w.approach, smooth(double(k) / via))
                       : lerp(w.approach, w.target, smooth(double(k - via) / (n0 - 1 - via)));
     if (k > 0 && k < via) {
       for (const Obstacle& o : obstacles)
-        q[2] = std::max(q[2], safe_height(o, q[0], q[1], 0.1) + 0.005);
+        q[2] = std::max(q[2], safe_height(o, q[0], q[1], kGuessMargin) + kGuessLift);
       q[2] = std::min(q[2], kTop);
     }
     if (k >= via) q[3] = g;
@@ -243,9 +262,9 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   r.start = w.target;
   r.end = w.retreat;
   r.corridor_from = 1;
-  r.corridor_lo = {w.target[0] - kCorridor, w.target[1] - kCorridor, w.target[2] - 0.002,
+  r.corridor_lo = {w.target[0] - kCorridor, w.target[1] - kCorridor, w.target[2] - kBelowTarget,
                    g - kYawPlay};
-  r.corridor_hi = {w.target[0] + kCorridor, w.target[1] + kCorridor, w.retreat[2] + 0.005,
+  r.corridor_hi = {w.target[0] + kCorridor, w.target[1] + kCorridor, w.retreat[2] + kAboveRetreat,
                    g + kYawPlay};
   r.via_lo = r.lo = r.corridor_lo;
   r.via_hi = r.hi = r.corridor_hi;
