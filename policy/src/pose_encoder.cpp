@@ -46,7 +46,7 @@ void im2col_3x3_stride2(const uint8_t* image, int height, int width, Mat<S>& X, 
 KeypointTarget keypoint_target(const PoseEncoderConfig& cfg, double x, double y) {
   KeypointTarget t;
   if (!(x >= 0 && x < cfg.width && y >= 0 && y < cfg.height)) return t;
-  const int h2 = (cfg.out_height() + 1) / 2, w2 = (cfg.out_width() + 1) / 2;
+  const int h2 = cfg.middle_height(), w2 = cfg.middle_width();
   const double r = std::clamp((y - 0.5) / 4, 0.0, h2 - 1.0), c = std::clamp((x - 0.5) / 4, 0.0, w2 - 1.0);
   const int r0 = static_cast<int>(r), c0 = static_cast<int>(c);
   const int r1 = std::min(r0 + 1, h2 - 1), c1 = std::min(c0 + 1, w2 - 1);
@@ -60,7 +60,7 @@ template <class S>
 PoseNet<S>::PoseNet(Params<S>& p, const PoseEncoderConfig& cfg)
     : cfg_(cfg), fc1_(p, "pose.fc1", cfg.cameras * cfg.per_camera(), cfg.hidden), fc2_(p, "pose.fc2", cfg.hidden, cfg.targets) {
   cfg.validate();
-  const int h1 = cfg.out_height(), w1 = cfg.out_width(), h2 = (h1 + 1) / 2, w2 = (w1 + 1) / 2;
+  const int h1 = cfg.out_height(), w1 = cfg.out_width(), h2 = cfg.middle_height(), w2 = cfg.middle_width();
   for (int c = 0; c < cfg.cameras; ++c) {
     const std::string name = "pose.camera" + std::to_string(c);
     cams_.push_back({Linear<S>(p, name + ".conv1", 27, cfg.channels),
@@ -113,7 +113,7 @@ double PoseNet<S>::keypoint_loss(const KeypointTarget* t, int channels, S weight
   if (channels < 0 || channels > cfg_.features)
     throw std::invalid_argument("pose encoder: " + std::to_string(channels) + " supervised keypoints, the middle map has " +
                                 std::to_string(cfg_.features) + " channels");
-  const int N = ((cfg_.out_height() + 1) / 2) * ((cfg_.out_width() + 1) / 2);
+  const int N = cfg_.middle_height() * cfg_.middle_width();
   double loss = 0;
   long visible = 0;
   for (int c = 0; c < cfg_.cameras; ++c) {
@@ -164,7 +164,7 @@ void PoseNet<S>::backward(const Mat<S>& dout) {
 template <class S>
 void PoseNet<S>::add_keypoint_gradient(int c, Mat<S>& d2) const {
   const Mat<S>& P = cams_[static_cast<size_t>(c)].keypoints.weights();
-  const int N = ((cfg_.out_height() + 1) / 2) * ((cfg_.out_width() + 1) / 2);
+  const int N = cfg_.middle_height() * cfg_.middle_width();
   const Eigen::Index B = P.cols() / N;
   for (Eigen::Index b = 0; b < B; ++b)
     for (int e = 0; e < key_channels_; ++e) {

@@ -115,7 +115,7 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
   progress.finish();
 }
 
-Frames sample_frames(const data::Dataset& d, int entities, const nn::PoseEncoderConfig& cfg, int layouts) {
+Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int entities, const nn::PoseEncoderConfig& cfg, int layouts) {
   const long stride = std::max(1L, (d.total_steps() + kMaxFrames - 1) / kMaxFrames);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   Frames f;
@@ -141,7 +141,7 @@ Frames sample_frames(const data::Dataset& d, int entities, const nn::PoseEncoder
     progress.update(i + 1);
   }
   progress.finish();
-  if (layouts > 0) add_layout_frames(cfg, scene_of(d), layouts, entities, f, targets);
+  if (layouts > 0) add_layout_frames(cfg, scene, layouts, entities, f, targets);
   f.targets.resize(static_cast<Eigen::Index>(entities) * nn::kPoseDim, static_cast<Eigen::Index>(targets.size()));
   for (std::size_t j = 0; j < targets.size(); ++j) f.targets.col(static_cast<Eigen::Index>(j)) = targets[j];
   return f;
@@ -207,7 +207,8 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
     return cached;
   }
   for (const std::string& file : {path.string(), path.string() + ".json"}) lock->remove_temporaries(file);
-  const Frames f = sample_frames(d, entities, cfg, layouts);
+  const sim::SceneSpec scene = scene_of(d);
+  const Frames f = sample_frames(d, scene, entities, cfg, layouts);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   std::vector<nn::CameraFrame> frames;
   for (std::size_t j = 0; j < f.heldout.size(); ++j)
@@ -221,7 +222,7 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
   info["frames"] = frames.size();
   info["final_loss"] = fit.losses.back();
   info["final_keypoint_loss"] = fit.keypoint_losses.back();
-  info["object_errors_by_hand_distance"] = errors_by_hand_distance(*enc, frames, f, static_cast<int>(scene_of(d).objects.size()));
+  info["object_errors_by_hand_distance"] = errors_by_hand_distance(*enc, frames, f, static_cast<int>(scene.objects.size()));
   design::write_text_file(path.string() + ".json", info.dump(1) + "\n");
   nn::save_pose_encoder(*enc, path.string());  // last: its presence says the entry is finished
   timer.made(steps, "steps");

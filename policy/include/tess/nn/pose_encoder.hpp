@@ -40,6 +40,8 @@ struct PoseEncoderConfig {
   void validate() const;  // throws std::invalid_argument naming the bad field
   int out_height() const { return (height + 1) / 2; }  // of the first convolution
   int out_width() const { return (width + 1) / 2; }
+  int middle_height() const { return (out_height() + 1) / 2; }  // of the second, whose keypoints
+  int middle_width() const { return (out_width() + 1) / 2; }    // are read and supervised
   // Per camera: the flattened last map, then the middle map's keypoints (x then y).
   int flat() const { return features * ((out_height() + 3) / 4) * ((out_width() + 3) / 4); }
   int per_camera() const { return flat() + 2 * features; }
