@@ -5,7 +5,7 @@ add_executable(data_tests ${data_test_sources})
 target_link_libraries(data_tests PRIVATE tess_data Threads::Threads GTest::gtest GTest::gtest_main)
 # The tamper helpers use the library's private HDF5 layer to make precisely damaged files.
 target_include_directories(data_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                                              ${PROJECT_SOURCE_DIR}/runtime/src/data)
+                                              ${PROJECT_SOURCE_DIR}/runtime/data/src)
 set_property(DIRECTORY PROPERTY LABELS runtime data)
 gtest_discover_tests(data_tests DISCOVERY_TIMEOUT 60)
 

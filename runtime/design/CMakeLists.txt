@@ -1,5 +1,5 @@
 # tess_design: spaces with constraints, designs, coverage and shift diagnosis (no other module).
-file(GLOB sources CONFIGURE_DEPENDS *.cpp)
+file(GLOB sources CONFIGURE_DEPENDS src/*.cpp)
 add_library(tess_design STATIC ${sources})
-target_include_directories(tess_design PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include)
+target_include_directories(tess_design PUBLIC include)
 target_link_libraries(tess_design PUBLIC tess_base)
