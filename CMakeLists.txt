@@ -14,6 +14,11 @@ option(TESS_FUZZ "Build the libFuzzer harness (needs clang)" OFF)
 option(TESS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 add_compile_options(-Wall -Wextra)
+# The runtime's heavy half is a module the executable opens on first use (cli/lazy_runtime.hpp).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Position-independent code may still inline within a file (as non-PIC code does), so the
+# floating-point results stay those of the non-PIC build.
+add_compile_options(-fno-semantic-interposition)
 if(TESS_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -53,14 +58,7 @@ foreach(folder interpreter sim policy runtime)
   endif()
 endforeach()
 
-if(TARGET tess_interpreter)
-  file(GLOB cli_sources CONFIGURE_DEPENDS cli/*.cpp)
-  add_executable(tessera ${cli_sources})
-  target_link_libraries(tessera PRIVATE tess_runtime tess_interpreter)
-  target_compile_definitions(tessera PRIVATE
-    TESS_VERSION="${PROJECT_VERSION}"
-    TESS_STDLIB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/stdlib")
-endif()
+add_subdirectory(cli)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,6 +1,5 @@
 // The tessera command line: run, -e, repl, check, test, docs, --help, --version.
 // Exit codes: 0 success, 1 script error, 2 usage error.
-#include <dlfcn.h>
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
@@ -14,10 +13,10 @@
 #include <vector>
 
 #include "golden.hpp"
+#include "lazy_runtime.hpp"
 #include "reference.hpp"
 #include "tess/lang/interpreter.hpp"
 #include "tess/lang/repl.hpp"
-#include "tess/runtime/install.hpp"
 
 namespace {
 
@@ -75,9 +74,11 @@ tess::lang::Options base_options() {
   return o;
 }
 
+std::string runtime_module_path;  // tessera_runtime.so beside the executable
+
 std::unique_ptr<Interpreter> make_interpreter(tess::lang::Options o) {
   auto in = std::make_unique<Interpreter>(std::move(o));
-  tess::runtime::install(*in);
+  tess::cli::install_lazy_runtime(*in, runtime_module_path);
   return in;
 }
 
@@ -150,6 +151,7 @@ int check_command(const std::vector<std::string>& args) {
 
 int real_main(std::vector<std::string> args, const std::string& exe_dir) {
   install_interrupt_handler();
+  runtime_module_path = exe_dir + "/tessera_runtime.so";
   if (args.empty()) args.push_back(isatty(STDIN_FILENO) ? "repl" : "repl");
   const std::string& cmd = args[0];
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {
@@ -217,10 +219,6 @@ void* main_thread(void* p) {
 // Scripts recurse; evaluation runs on a thread with a large stack so that the interpreter's own
 // depth limit, not the C++ stack, decides when recursion is too deep.
 int main(int argc, char** argv) {
-  // Ipopt's MUMPS calls the system BLAS on tiny matrices, where OpenBLAS's threads (when it is
-  // the BLAS installed) only cost time; parallelism comes from worker processes instead.
-  using SetThreads = void (*)(int);
-  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
   MainArgs m;
   m.args.assign(argv + 1, argv + argc);
   m.exe_dir = executable_dir(argv[0]);

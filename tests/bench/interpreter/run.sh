@@ -32,7 +32,17 @@ best_ms() {  # best of 5 runs of a command: CPU ms
   done
   echo "$best"
 }
-echo "start-up of the full tessera executable (loads OpenCV, OSMesa, ODE...): $(best_ms "$build/tessera" -e 'nil') ms CPU"
+# Start-up: tessera opens its heavy module (OpenCV, OSMesa, ODE, Ipopt, HDF5...) only when a
+# script first calls one of its builtins; the second row pays for that once.
+empty=$(best_ms "$build/tessera" -e 'nil')
+heavy=$(best_ms "$build/tessera" -e 'pick("o1")')
+lua_empty=$(best_ms lua5.4 -e '')
+python_empty=$(best_ms $python -c pass)
+echo "start-up, CPU ms (best of 5):"
+printf "  %-44s %6s ms  (%s x python3)\n" "tessera -e 'nil'" "$empty" "$(awk "BEGIN{printf \"%.2f\", $empty/$python_empty}")"
+printf "  %-44s %6s ms\n" "tessera -e 'pick(\"o1\")' (opens the heavy module)" "$heavy"
+printf "  %-44s %6s ms\n" "lua5.4 -e ''" "$lua_empty"
+printf "  %-44s %6s ms\n" "python3 -c pass" "$python_empty"
 printf "%-8s %10s %10s %10s %12s %12s\n" program tessera lua5.4 python3 tess/python tess/lua
 for p in fib loop list string; do
   # the programs must agree before their times mean anything

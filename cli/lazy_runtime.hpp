@@ -1,0 +1,19 @@
+// The runtime, installed so that its heavy half loads on first use. The executable links only
+// the interpreter and the design library; the simulator, renderer, planner, network, dataset and
+// plotting libraries live in a module (tessera_runtime.so beside the executable) that the first
+// call of one of its builtins opens. Until then each of those builtins is a stub with its real
+// signature and doc, so `check`, `docs`, `:help` and completion see every builtin.
+#pragma once
+
+#include <string>
+
+#include "tess/lang/interpreter.hpp"
+
+namespace tess::cli {
+
+void install_lazy_runtime(lang::Interpreter& in, std::string module_path);
+
+// True once the heavy module is open in this process (tests and the start-up benchmark ask).
+bool runtime_module_loaded();
+
+}  // namespace tess::cli
