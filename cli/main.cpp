@@ -15,6 +15,7 @@
 
 #include "golden.hpp"
 #include "reference.hpp"
+#include "tess/experiment/stage.hpp"
 #include "tess/lang/interpreter.hpp"
 #include "tess/lang/repl.hpp"
 #include "tess/runtime/install.hpp"
@@ -148,6 +149,48 @@ int check_command(const std::vector<std::string>& args) {
   return status;
 }
 
+// tessera stage SPEC [--out DIR] [--jobs N]: runs one stage from its spec file and writes its
+// output file (the worker command of cluster executors; not listed in the usage). --out is where
+// its stages.csv would go; --jobs its worker processes (default 1).
+int stage_command(const std::vector<std::string>& args) {
+  tess::experiment::StageContext context;
+  context.out_dir = "out";
+  context.interrupt = &Interpreter::interrupt_requested;
+  std::string spec;
+  for (size_t i = 1; i < args.size(); ++i) {
+    if ((args[i] == "--out" || args[i] == "--jobs") && i + 1 < args.size()) {
+      const std::string& value = args[++i];
+      if (args[i - 1] == "--out") {
+        context.out_dir = value;
+        continue;
+      }
+      size_t used = 0;
+      try {
+        context.jobs = std::stoi(value, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != value.size() || context.jobs < 1) return usage_error("--jobs must be 1 or more, got " + value);
+    } else if (!args[i].empty() && args[i][0] == '-') {
+      return usage_error("unknown option '" + args[i] + "' for stage");
+    } else if (spec.empty()) {
+      spec = args[i];
+    } else {
+      return usage_error("stage takes one spec file, got '" + spec + "' and '" + args[i] + "'");
+    }
+  }
+  if (spec.empty()) return usage_error("stage needs a spec file");
+  try {
+    const tess::experiment::Stage stage = tess::experiment::read_spec(spec);
+    tess::experiment::run(stage, context);
+  } catch (const std::exception& e) {
+    std::cout.flush();
+    std::cerr << "tessera stage: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
 int real_main(std::vector<std::string> args, const std::string& exe_dir) {
   install_interrupt_handler();
   if (args.empty()) args.push_back(isatty(STDIN_FILENO) ? "repl" : "repl");
@@ -179,6 +222,7 @@ int real_main(std::vector<std::string> args, const std::string& exe_dir) {
     return tess::lang::run_repl(*in, ro);
   }
   if (cmd == "check") return check_command(args);
+  if (cmd == "stage") return stage_command(args);
   if (cmd == "test") {
     std::vector<std::string> paths;
     bool update = false;

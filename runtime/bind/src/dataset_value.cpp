@@ -1,16 +1,14 @@
-// Datasets in the language: `demos` plans and records demonstrations of a design's tuples in
-// worker processes and caches the HDF5 file; `show` writes a demo's video.
+// Datasets in the language: `demos` turns its arguments into the request the demos stages make
+// (experiment/demos.hpp); `show` writes a demo's video.
 #include "tess/runtime/dataset_value.hpp"
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "tess/experiment/progress.hpp"
-#include "tess/experiment/workers.hpp"
+#include "tess/base/fnv1a.hpp"
+#include "tess/experiment/demos.hpp"
 #include "tess/planner/planner.hpp"
-#include "tess/runtime/cache.hpp"
-#include "tess/runtime/cache_lock.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/task_value.hpp"
 #include "tess/sim/mp4_writer.hpp"
@@ -26,95 +24,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr int kShardDemos = 8;  // demos per worker shard: the unit of resuming an interrupted run
-
-// One demo to plan: tuple i of the design, its k-th demonstration.
-struct DemoJob {
-  std::vector<std::string> tuple;
-  std::vector<std::string> instruction;
-  sim::Task stages;
-  std::uint64_t seed = 0;
-};
-
-struct DemosRequest {
-  std::string task;
-  std::vector<std::string> factors;
-  sim::SceneSpec scene;
-  planner::PlannerSettings settings;
-  sim::EpisodeOptions episode;
-  std::vector<DemoJob> jobs;
-  json instruction_vocab;
-};
-
-json scene_json(const sim::SceneSpec& s) {
-  json objects = json::array(), receptacles = json::array(), buttons = json::array();
-  for (const auto& o : s.objects) objects.push_back(o.name);
-  for (const auto& r : s.receptacles) receptacles.push_back(r.name);
-  for (const auto& b : s.buttons) buttons.push_back(b.name);
-  return {{"objects", objects}, {"receptacles", receptacles}, {"buttons", buttons}, {"table_half", s.table_half},
-          {"max_yaw", s.max_yaw}, {"sleep", s.sleep}};
-}
-
-// robomimic's env_args: what environment, with which settings, the demos come from.
-json env_args(const DemosRequest& r) {
-  return {{"env_name", r.task},
-          {"type", "tessera"},
-          {"env_kwargs",
-           {{"scene", scene_json(r.scene)},
-            {"controller", "OSC_POSE"},
-            {"control_freq", 20},
-            {"horizon", r.episode.horizon},
-            {"camera_names", r.episode.render ? json{"agentview", "robot0_eye_in_hand"} : json::array()},
-            {"camera_height", r.scene.camera.height},
-            {"camera_width", r.scene.camera.width},
-            {"planner", planner::describe(r.settings)}}}};
-}
-
-data::DemoRecord record_of(const DemosRequest& r, const DemoJob& job, const planner::PlannedDemo& demo) {
-  const planner::Recording& rec = demo.recording;
-  data::DemoRecord d;
-  d.task = r.task;
-  d.factors = r.factors;
-  d.tuple = job.tuple;
-  d.seed = demo.seed;
-  d.attempts = demo.attempts;
-  d.steps = static_cast<int>(rec.actions.size());
-  for (int t = 0; t < d.steps; ++t) {
-    const sim::Observation& o = rec.observations[t];
-    for (double x : rec.actions[t]) d.actions.push_back(static_cast<float>(x));
-    d.rewards.push_back(t == d.steps - 1 && rec.outcome.success ? 1.0 : 0.0);
-    d.dones.push_back(t == d.steps - 1 ? 1 : 0);
-    d.states.insert(d.states.end(), rec.states[t].begin(), rec.states[t].end());
-    d.robot0_eef_pos.insert(d.robot0_eef_pos.end(), o.robot0_eef_pos.begin(), o.robot0_eef_pos.end());
-    d.robot0_eef_quat.insert(d.robot0_eef_quat.end(), o.robot0_eef_quat.begin(), o.robot0_eef_quat.end());
-    d.robot0_gripper_qpos.insert(d.robot0_gripper_qpos.end(), o.robot0_gripper_qpos.begin(),
-                                 o.robot0_gripper_qpos.end());
-    d.object.insert(d.object.end(), o.object.begin(), o.object.end());
-    if (!o.agentview_image.empty()) {
-      d.image_height = o.agentview_image.height;
-      d.image_width = o.agentview_image.width;
-      d.agentview_image.insert(d.agentview_image.end(), o.agentview_image.data.begin(), o.agentview_image.data.end());
-      d.robot0_eye_in_hand_image.insert(d.robot0_eye_in_hand_image.end(), o.robot0_eye_in_hand_image.data.begin(),
-                                        o.robot0_eye_in_hand_image.data.end());
-    }
-  }
-  return d;
-}
-
-// Plans the demos [first, last) into one shard file.
-void make_shard(const DemosRequest& r, const data::DatasetInfo& info, int first, int last,
-                       const fs::path& path) {
-  std::unique_ptr<sim::Renderer> renderer;
-  if (r.episode.render) renderer = std::make_unique<sim::Renderer>(r.scene.camera.width, r.scene.camera.height);
-  data::DatasetWriter writer(path.string(), info);
-  for (int j = first; j < last; ++j) {
-    const DemoJob& job = r.jobs[j];
-    planner::PlannedDemo demo = planner::plan_demo(r.scene, job.stages, job.seed, r.settings, r.episode, renderer.get());
-    writer.add(record_of(r, job, demo));
-  }
-  writer.finish();
-}
 
 planner::PlannerSettings planner_arg(const CallArgs& a) {
   planner::PlannerSettings s;
@@ -142,7 +51,7 @@ planner::PlannerSettings planner_arg(const CallArgs& a) {
   return s;
 }
 
-DemosRequest demos_request(Interpreter& in, const CallArgs& a) {
+experiment::DemosRequest demos_request(Interpreter& in, const CallArgs& a) {
   const TaskValue& t = task_arg(a, 0);
   const design::Design& d = design_arg(a, 1, "D");
   design::check_same_space(design::Design{t.space, {}, {}}, d, "demos(T, D)");
@@ -150,116 +59,31 @@ DemosRequest demos_request(Interpreter& in, const CallArgs& a) {
   if (per_tuple < 1 || per_tuple > 100000) throw lang::Error("demos(): per_tuple must be 1 to 100000");
   if (d.rows.empty()) throw lang::Error("demos(): the design has no tuples");
   uint64_t seed = seed_of(in, a);
-  DemosRequest r;
-  r.task = t.name;
-  for (const auto& f : t.space->factors) r.factors.push_back(f.name);
-  r.scene = t.scene;
-  r.settings = planner_arg(a);
-  r.episode.horizon = static_cast<int>(a.get_int(CallArgs::keyword_only, "horizon", 500));
-  if (r.episode.horizon < 1 || r.episode.horizon > 100000) throw lang::Error("demos(): horizon must be 1 to 100000");
-  r.episode.render = a.get_bool(CallArgs::keyword_only, "images", true);
-  r.instruction_vocab = t.vocab(in).slots;
+  experiment::DemosRequest r;
+  experiment::DemosFacts& f = r.facts;
+  f.task = t.name;
+  for (const auto& factor : t.space->factors) r.factors.push_back(factor.name);
+  f.scene = t.scene;
+  f.planner = planner_arg(a);
+  f.episode.horizon = horizon_arg(a);
+  f.episode.render = a.get_bool(CallArgs::keyword_only, "images", true);
+  f.vocab = t.vocab(in).slots;
   for (size_t i = 0; i < d.rows.size(); ++i) {
-    DemoJob job;
-    for (size_t f = 0; f < d.rows[i].size(); ++f) job.tuple.push_back(t.space->factors[f].levels[d.rows[i][f]].name);
+    experiment::DemoJob job;
+    for (size_t k = 0; k < d.rows[i].size(); ++k) job.tuple.push_back(t.space->factors[k].levels[d.rows[i][k]].name);
     job.instruction = t.instruction_names(in, d.rows[i], "demos");
     job.stages = t.stages(in, d.rows[i], "demos");
+    f.instructions[experiment::tuple_key(job.tuple)] = job.instruction;
     // Seeds follow the tuple, not its row in D: a tuple's demos are the same in every design.
     uint64_t tuple_code = 0;
-    for (size_t f = 0; f < d.rows[i].size(); ++f)
-      tuple_code = tuple_code * t.space->factors[f].levels.size() + static_cast<uint64_t>(d.rows[i][f]);
+    for (size_t k = 0; k < d.rows[i].size(); ++k)
+      tuple_code = tuple_code * t.space->factors[k].levels.size() + static_cast<uint64_t>(d.rows[i][k]);
     for (int64_t k = 0; k < per_tuple; ++k) {
-      job.seed = derive_seed(seed, {tuple_code, static_cast<uint64_t>(k)});
+      job.seed = experiment::derive_seed(seed, {tuple_code, static_cast<uint64_t>(k)});
       r.jobs.push_back(job);
     }
   }
   return r;
-}
-
-// Everything that determines the file: the key it is cached under.
-std::string describe(const DemosRequest& r) {
-  json j = env_args(r);
-  json jobs = json::array();
-  for (const DemoJob& job : r.jobs) {
-    json stages = json::array();
-    for (const sim::Stage& s : job.stages) stages.push_back(sim::describe(s));
-    jobs.push_back({job.tuple, job.instruction, job.seed, stages});
-  }
-  j["jobs"] = jobs;
-  j["factors"] = r.factors;
-  return j.dump();
-}
-
-std::shared_ptr<const data::Dataset> make_demos(Interpreter& in, const DemosRequest& r) {
-  const std::string key = cache_key(describe(r));
-  const fs::path path = cache_dir(in) / ("demos-" + r.task + "-" + key + ".hdf5");
-  const StageTimer timer(in, "demos", path);
-  // Another run making the same file is waited for; then its file is used.
-  const auto lock = lock_unless_made(path, "demos", [&] { return fs::exists(path); });
-  if (!lock) {
-    auto cached = std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
-    timer.cached();
-    return cached;
-  }
-  lock->remove_temporaries(path);  // left by a run killed while merging
-
-  data::DatasetInfo info;
-  info.env_args = env_args(r).dump();
-  info.key = key;
-  info.attributes["instruction_vocab"] = r.instruction_vocab.dump();
-  json instructions = json::object();
-  for (const DemoJob& job : r.jobs) {
-    std::string tuple_key;
-    for (const auto& n : job.tuple) tuple_key += (tuple_key.empty() ? "" : "|") + n;
-    instructions[tuple_key] = job.instruction;
-  }
-  info.attributes["instructions"] = instructions.dump();
-  info.attributes["planner"] = planner::describe(r.settings);
-
-  // Shards already on disk from an interrupted run are complete (written atomically): keep them.
-  const fs::path parts = cache_dir(in) / ("demos-" + r.task + "-" + key + ".parts");
-  fs::create_directories(parts);
-  lock->remove_temporaries_in(parts);  // of a killed worker
-  const int n = static_cast<int>(r.jobs.size());
-  const int shards = (n + kShardDemos - 1) / kShardDemos;
-  std::vector<std::string> shard_paths;
-  std::vector<int> missing;
-  for (int s = 0; s < shards; ++s) {
-    shard_paths.push_back((parts / ("shard-" + std::to_string(s) + ".hdf5")).string());
-    bool usable = false;
-    if (fs::exists(shard_paths.back())) {
-      try {
-        usable = data::Dataset::open(shard_paths.back()).size() == std::min(kShardDemos, n - s * kShardDemos);
-      } catch (const data::DataError&) {
-      }
-    }
-    if (!usable) missing.push_back(s);
-  }
-  experiment::Progress progress("demos " + r.task, n, "demos");
-  const int already = n - [&] {
-    int m = 0;
-    for (int s : missing) m += std::min(kShardDemos, n - s * kShardDemos);
-    return m;
-  }();
-  if (already > 0)
-    std::fprintf(stderr, "demos %s: %d of %d demos found from an interrupted run\n", r.task.c_str(), already, n);
-  progress.update(already);
-  experiment::parallel_map(
-      jobs_of(in), static_cast<int>(missing.size()),
-      [&](int item) {
-        const int s = missing[item];
-        make_shard(r, info, s * kShardDemos, std::min(n, (s + 1) * kShardDemos), shard_paths[s]);
-        return std::string();
-      },
-      [&](int done) { progress.update(std::min(n, already + done * kShardDemos)); });
-  progress.finish();
-
-  info.attempts = 0;  // merge sums the shards' own counts
-  data::merge(shard_paths, path.string(), info);
-  fs::remove_all(parts);
-  auto made = std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
-  timer.made(n - already, "demos");
-  return made;
 }
 
 // Demo i's frames as an MP4: agentview and eye-in-hand side by side, scaled up for viewing.
@@ -372,8 +196,11 @@ void define_dataset_builtins(Interpreter& in) {
             "(cached: the same call reuses the file).",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(2, 2);
-              DemosRequest r = demos_request(in, a);
-              return lang::make_native<DatasetValue>(guarded("demos", [&] { return make_demos(in, r); }));
+              experiment::DemosRequest r = demos_request(in, a);
+              return lang::make_native<DatasetValue>(guarded("demos", [&] {
+                const std::filesystem::path path = experiment::make_demos(stage_context(in), r);
+                return std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
+              }));
             });
   in.define("experiments", "show(data, i, path: nil)",
             "Writes demo i of a dataset as an MP4 (both cameras side by side); returns the path.",

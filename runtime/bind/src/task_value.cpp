@@ -5,7 +5,9 @@
 
 #include "tess/runtime/task_value.hpp"
 
+#include "tess/experiment/demos_facts.hpp"
 #include "tess/experiment/evaluate.hpp"
+#include "tess/experiment/workers.hpp"
 #include "tess/planner/planner.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/policy_value.hpp"
@@ -99,13 +101,11 @@ const InstructionVocab& TaskValue::vocab(Interpreter& in) const {
 
 std::vector<int> TaskValue::instruction_levels(Interpreter& in, const design::Tuple& t, const std::string& fn) const {
   const InstructionVocab& v = vocab(in);
-  std::vector<std::string> names = instruction_names(in, t, fn);
-  std::vector<int> levels;
-  for (size_t i = 0; i < names.size(); ++i) {
-    const auto& slot = v.slots[i];
-    levels.push_back(static_cast<int>(std::find(slot.begin(), slot.end(), names[i]) - slot.begin()));
+  try {
+    return experiment::vocabulary_levels(v.slots, instruction_names(in, t, fn));
+  } catch (const std::invalid_argument& e) {
+    throw lang::Error(fn + "(): tuple " + space->tuple_text(t) + ": " + e.what());
   }
-  return levels;
 }
 
 const TaskValue& task_arg(const CallArgs& a, size_t i) {
@@ -198,6 +198,21 @@ uint64_t seed_of(Interpreter& in, const CallArgs& a) {
   return static_cast<uint64_t>(seed);
 }
 
+int horizon_arg(const CallArgs& a) {
+  const int64_t horizon = a.get_int(CallArgs::keyword_only, "horizon", sim::EpisodeOptions{}.horizon);
+  if (horizon < 1 || horizon > kMaxHorizon)
+    throw lang::Error(a.function() + "(): horizon must be 1 to " + std::to_string(kMaxHorizon));
+  return static_cast<int>(horizon);
+}
+
+experiment::StageContext stage_context(const Interpreter& in) {
+  experiment::StageContext c;
+  c.out_dir = in.options().out_dir;
+  c.jobs = in.options().jobs > 0 ? in.options().jobs : experiment::default_jobs();
+  c.interrupt = &Interpreter::interrupt_requested;
+  return c;
+}
+
 namespace {
 
 // rollout's tuple argument, which must satisfy the space's constraints.
@@ -223,8 +238,7 @@ RolloutPolicy rollout_policy(Interpreter& in, const CallArgs& a, const TaskValue
   if (!policy.trained && policy.name != "oracle" && policy.name != "planner")
     throw lang::Error("rollout(): policy must be \"oracle\", \"planner\" or a trained policy, not \"" + policy.name +
                       "\"" + lang::suggest(policy.name, {"oracle", "planner"}));
-  if (policy.trained && policy.trained->vocab != t.vocab(in).slots)
-    throw lang::Error("rollout(): the policy was trained with other instruction levels than task " + t.name + " gives");
+  if (policy.trained) check_vocab(in, *policy.trained, t, "rollout");
   return policy;
 }
 
@@ -247,8 +261,7 @@ sim::Task performed_stages(const CallArgs& a, const sim::Task& judged, const Rol
 // horizon: and video: of a rollout.
 sim::EpisodeOptions rollout_options(const CallArgs& a) {
   sim::EpisodeOptions options;
-  options.horizon = static_cast<int>(a.get_int(CallArgs::keyword_only, "horizon", 500));
-  if (options.horizon < 1 || options.horizon > 100000) throw lang::Error("rollout(): horizon must be 1 to 100000");
+  options.horizon = horizon_arg(a);
   options.video_path = a.get_string(CallArgs::keyword_only, "video", "");
   return options;
 }

@@ -11,9 +11,9 @@
 #include <fstream>
 #include <thread>
 
-#include "tess/runtime/cache_lock.hpp"
+#include "tess/experiment/cache_lock.hpp"
 
-namespace tess::runtime {
+namespace tess::experiment {
 namespace {
 
 namespace fs = std::filesystem;
@@ -277,4 +277,4 @@ TEST_F(CacheLockTest, AWaiterFindsTheEntryMadeAndDoesNotMakeItAgain) {
 }
 
 }  // namespace
-}  // namespace tess::runtime
+}  // namespace tess::experiment

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tess/design/space.hpp"
+#include "tess/experiment/cache.hpp"
 #include "tess/lang/interpreter.hpp"
 #include "tess/sim/scene.hpp"
 #include "tess/sim/stages.hpp"
@@ -61,6 +62,15 @@ lang::Value outcome_value(const sim::Task& task, const sim::Outcome& o);
 
 // The `seed:` keyword, defaulting to the script's seed.
 uint64_t seed_of(lang::Interpreter& in, const lang::CallArgs& a);
+
+// The most control steps an episode may run, in rollout, demos and evaluate alike.
+inline constexpr int kMaxHorizon = 100000;
+// The `horizon:` keyword (default sim::EpisodeOptions's), checked against 1 to kMaxHorizon.
+int horizon_arg(const lang::CallArgs& a);
+
+// Where this run's stages run: --out (its cache folder), --jobs (or one worker per core) and
+// the interrupt flag Ctrl-C sets.
+experiment::StageContext stage_context(const lang::Interpreter& in);
 
 // Runs native code, turning its exceptions into script errors naming the builtin `fn`.
 template <class F>

@@ -5,26 +5,25 @@
 // does not locate objects in a layout it has not seen. Every frame is also labelled with where
 // each entity is in both cameras (the renderer's projection of its recorded position), which
 // trains one keypoint channel per entity directly.
-#include "tess/runtime/pose_pretraining.hpp"
+#include "tess/experiment/pose_pretraining.hpp"
 
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "tess/design/output.hpp"
+#include "tess/experiment/cache_lock.hpp"
 #include "tess/experiment/progress.hpp"
 #include "tess/experiment/tokens.hpp"
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/observation.hpp"
-#include "tess/runtime/cache.hpp"
-#include "tess/runtime/cache_lock.hpp"
 #include "tess/sim/camera.hpp"
 #include "tess/sim/observation.hpp"
 #include "tess/sim/renderer.hpp"
 #include "tess/sim/rng.hpp"
 #include "tess/sim/world.hpp"
 
-namespace tess::runtime {
+namespace tess::experiment {
 
 namespace {
 
@@ -54,21 +53,6 @@ void add_keypoints(const nn::PoseEncoderConfig& cfg, const Eigen::VectorXf& toke
   }
 }
 
-// The scene the demos were made in, from their env_args (names, table, yaw limit, camera).
-sim::SceneSpec scene_of(const data::Dataset& d) {
-  const json env = json::parse(d.info().env_args).at("env_kwargs");
-  const json& s = env.at("scene");
-  sim::SceneSpec spec = sim::select_scene(s.at("objects").get<std::vector<std::string>>(),
-                                          s.at("receptacles").get<std::vector<std::string>>(),
-                                          s.at("buttons").get<std::vector<std::string>>());
-  spec.table_half = s.at("table_half").get<double>();
-  spec.max_yaw = s.at("max_yaw").get<double>();
-  spec.sleep = s.at("sleep").get<bool>();
-  spec.camera.height = env.at("camera_height").get<int>();
-  spec.camera.width = env.at("camera_width").get<int>();
-  return spec;
-}
-
 // `layouts` new layouts, each seen at the start pose and after three moves of the hand (gripper
 // open or closed at random), each towards a random point over the table or, half the time, just
 // above a random object, receptacle or button, as a policy's hand comes to them: four frames a
@@ -76,7 +60,7 @@ sim::SceneSpec scene_of(const data::Dataset& d) {
 void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& spec, int layouts, int entities, Frames& f,
                        std::vector<Eigen::VectorXf>& targets) {
   sim::Renderer renderer(spec.camera.width, spec.camera.height);
-  experiment::Progress progress("encoder layouts", layouts, "layouts");
+  Progress progress("encoder layouts", layouts, "layouts");
   for (int i = 0; i < layouts; ++i) {
     const std::uint64_t s = derive_seed(cfg.seed, {static_cast<std::uint64_t>(i)});
     sim::World world(spec, s);
@@ -105,7 +89,7 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
       const sim::Observation o = sim::observe(world, &renderer);
       for (const sim::Image* img : {&o.agentview_image, &o.robot0_eye_in_hand_image})
         f.pixels.insert(f.pixels.end(), img->data.begin(), img->data.end());
-      targets.push_back(experiment::state_tokens(o.object.data(), 1, static_cast<int>(o.object.size()), entities).col(0));
+      targets.push_back(state_tokens(o.object.data(), 1, static_cast<int>(o.object.size()), entities).col(0));
       add_keypoints(cfg, targets.back(), {o.robot0_eef_pos, o.robot0_eef_quat}, f);
       f.hands.insert(f.hands.end(), o.robot0_eef_pos.begin(), o.robot0_eef_pos.end());
       f.heldout.push_back(0);
@@ -121,11 +105,11 @@ Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int en
   Frames f;
   f.keypoints.channels = std::min(entities, cfg.features);
   std::vector<Eigen::VectorXf> targets;
-  experiment::Progress progress("encoder frames", d.size(), "demos");
+  Progress progress("encoder frames", d.size(), "demos");
   for (int i = 0; i < d.size(); ++i) {
     const data::DemoRecord r = d.read(i, true);
     if (r.image_height == 0) throw data::DataError(d.path() + ": made with images: false, so obs: \"rgb\" cannot train on it");
-    const Eigen::MatrixXf tokens = experiment::state_tokens(r.object.data(), r.steps, r.object_dim(), entities);
+    const Eigen::MatrixXf tokens = state_tokens(r.object.data(), r.steps, r.object_dim(), entities);
     for (int t = static_cast<int>(i % stride); t < r.steps; t += static_cast<int>(stride)) {
       for (const auto* cam : {&r.agentview_image, &r.robot0_eye_in_hand_image})
         f.pixels.insert(f.pixels.end(), cam->begin() + static_cast<std::ptrdiff_t>(t * frame),
@@ -187,8 +171,9 @@ json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::C
 
 }  // namespace
 
-std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Interpreter& in, const data::Dataset& d,
-                                                               int entities, int height, int width, int steps, int layouts) {
+PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const data::Dataset& d, const DemosFacts& facts,
+                                          int height, int width, int steps, int layouts) {
+  const int entities = facts.entities();
   nn::PoseEncoderConfig cfg;
   cfg.height = height;
   cfg.width = width;
@@ -197,24 +182,25 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
   // "version": bumped when the network, its loss or the choice of pretraining frames change.
   const json describe{{"pose_encoder", d.info().key}, {"version", 4}, {"steps", steps}, {"layouts", layouts}, {"channels", cfg.channels}, {"features", cfg.features},
                       {"hidden", cfg.hidden}, {"batch", cfg.batch}, {"lr", cfg.lr}, {"seed", cfg.seed}};
-  const fs::path path = cache_dir(in) / ("encoder-" + cache_key(describe.dump()) + ".tenc");
-  const StageTimer timer(in, "pretrain", path);
-  const auto lock = lock_unless_made(path, "pretrain", [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); });
+  const fs::path path = context.cache_dir() / ("encoder-" + cache_key(describe.dump()) + ".tenc");
+  const StageTimer timer(context, "pretrain", path);
+  const auto lock = lock_unless_made(
+      path, "pretrain", [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); }, context.interrupt);
   if (!lock) {
     auto cached = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(path.string()));
     if (!(cached->config() == cfg)) throw nn::CheckpointError("checkpoint '" + path.string() + "': a different pose encoder");
     timer.cached();
-    return cached;
+    return {cached, path.string()};
   }
   for (const std::string& file : {path.string(), path.string() + ".json"}) lock->remove_temporaries(file);
-  const sim::SceneSpec scene = scene_of(d);
+  const sim::SceneSpec& scene = facts.scene;
   const Frames f = sample_frames(d, scene, entities, cfg, layouts);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   std::vector<nn::CameraFrame> frames;
   for (std::size_t j = 0; j < f.heldout.size(); ++j)
     frames.push_back({f.pixels.data() + 2 * j * frame, f.pixels.data() + (2 * j + 1) * frame});
   auto enc = std::make_shared<nn::PoseEncoder>(cfg);
-  experiment::Progress progress("pretrain encoder", steps, "steps");
+  Progress progress("pretrain encoder", steps, "steps");
   const nn::PoseFit fit = nn::train_pose_encoder(
       *enc, frames, f.targets, f.heldout, [&](int s) { if (s % 20 == 0 || s == steps) progress.update(s); }, &f.keypoints);
   progress.finish();
@@ -226,7 +212,7 @@ std::shared_ptr<const nn::PoseEncoder> pretrained_pose_encoder(const lang::Inter
   design::write_text_file(path.string() + ".json", info.dump(1) + "\n");
   nn::save_pose_encoder(*enc, path.string());  // last: its presence says the entry is finished
   timer.made(steps, "steps");
-  return enc;
+  return {enc, path.string()};
 }
 
-}  // namespace tess::runtime
+}  // namespace tess::experiment

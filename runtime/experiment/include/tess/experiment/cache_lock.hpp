@@ -20,7 +20,7 @@
 #include <string>
 #include <thread>
 
-namespace tess::runtime {
+namespace tess::experiment {
 
 struct CacheLockOptions {
   std::chrono::milliseconds heartbeat{3000};
@@ -71,9 +71,10 @@ class CacheLock {
 };
 
 // Locks the cache entry `file` unless `made()`, before or after waiting for another run that
-// makes it: null means it is made. Waiting is reported on stderr as stage `stage`, and Ctrl-C
-// (Interpreter::interrupt_requested) ends it.
+// makes it: null means it is made. Waiting is reported on stderr as stage `stage`, and
+// `interrupt` (set by Ctrl-C) ends it.
 std::unique_ptr<CacheLock> lock_unless_made(const std::filesystem::path& file, const std::string& stage,
-                                            const std::function<bool()>& made);
+                                            const std::function<bool()>& made,
+                                            const std::atomic<bool>* interrupt = nullptr);
 
-}  // namespace tess::runtime
+}  // namespace tess::experiment

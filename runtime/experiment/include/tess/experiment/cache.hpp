@@ -1,16 +1,14 @@
 // The on-disk cache every experiment stage writes into: a key made of everything that
-// determines a result, and derived seeds, so a rerun finds finished work under the same name.
+// determines a result, derived seeds, and where a stage's time went.
 #pragma once
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <string>
 
-#include "tess/base/fnv1a.hpp"
-#include "tess/lang/interpreter.hpp"
-
-namespace tess::runtime {
+namespace tess::experiment {
 
 // Bumped whenever a change to the code changes what a cached stage would contain.
 inline constexpr const char* kCacheVersion = "tessera-cache-2";
@@ -18,22 +16,25 @@ inline constexpr const char* kCacheVersion = "tessera-cache-2";
 // 16 hex digits of the content hash (base::Fnv1a) of kCacheVersion and `description`.
 std::string cache_key(const std::string& description);
 
-// <out>/cache, created on first use.
-std::filesystem::path cache_dir(const lang::Interpreter& in);
-
 // A well-mixed seed from a base seed and indices (SplitMix64 steps), so that episode (i, k)
 // gets the same seed whatever else the run does.
 std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_t> indices);
 
-// Worker processes for this run: --jobs, or one per core.
-int jobs_of(const lang::Interpreter& in);
+// Where stages run: the cache folder they read and write, the run's output folder (for its
+// stages.csv and videos), the worker processes they may use, and the flag Ctrl-C sets.
+struct StageContext {
+  std::filesystem::path out_dir;
+  int jobs = 1;
+  const std::atomic<bool>* interrupt = nullptr;
+  std::filesystem::path cache_dir() const;  // <out_dir>/cache, created on first use
+};
 
 // Where a run's time went: started when a stage (demos, train, finetune, evaluate) begins, and
 // finished with cached() or made(); each appends a line "stage,file,status,items,unit,seconds"
 // to <out>/stages.csv.
 class StageTimer {
  public:
-  StageTimer(const lang::Interpreter& in, std::string stage, std::filesystem::path file);
+  StageTimer(const StageContext& context, std::string stage, std::filesystem::path file);
   void cached() const { write("cached", 0, ""); }
   void made(long items, const std::string& unit) const { write("made", items, unit); }
 
@@ -44,4 +45,4 @@ class StageTimer {
   std::chrono::steady_clock::time_point start_;
 };
 
-}  // namespace tess::runtime
+}  // namespace tess::experiment

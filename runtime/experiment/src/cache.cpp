@@ -1,12 +1,12 @@
-// Cache keys, the cache folder and derived seeds.
-#include "tess/runtime/cache.hpp"
+// Cache keys, the cache folder, derived seeds and the stage log.
+#include "tess/experiment/cache.hpp"
 
 #include <cstdio>
 
+#include "tess/base/fnv1a.hpp"
 #include "tess/base/seed.hpp"
-#include "tess/experiment/workers.hpp"
 
-namespace tess::runtime {
+namespace tess::experiment {
 
 std::string cache_key(const std::string& description) {
   base::Fnv1a h;
@@ -15,8 +15,8 @@ std::string cache_key(const std::string& description) {
   return h.hex();
 }
 
-std::filesystem::path cache_dir(const lang::Interpreter& in) {
-  std::filesystem::path dir = std::filesystem::path(in.options().out_dir) / "cache";
+std::filesystem::path StageContext::cache_dir() const {
+  std::filesystem::path dir = out_dir / "cache";
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -28,8 +28,8 @@ std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_
   return h;
 }
 
-StageTimer::StageTimer(const lang::Interpreter& in, std::string stage, std::filesystem::path file)
-    : log_(std::filesystem::path(in.options().out_dir) / "stages.csv"),
+StageTimer::StageTimer(const StageContext& context, std::string stage, std::filesystem::path file)
+    : log_(context.out_dir / "stages.csv"),
       file_(std::move(file)),
       stage_(std::move(stage)),
       start_(std::chrono::steady_clock::now()) {}
@@ -45,8 +45,4 @@ void StageTimer::write(const char* status, long items, const std::string& unit) 
   std::fclose(f);
 }
 
-int jobs_of(const lang::Interpreter& in) {
-  return in.options().jobs > 0 ? in.options().jobs : experiment::default_jobs();
-}
-
-}  // namespace tess::runtime
+}  // namespace tess::experiment

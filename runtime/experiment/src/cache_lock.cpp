@@ -1,5 +1,5 @@
 // The cache-entry lock: link()-created lock file, heartbeat thread, takeover of dead owners.
-#include "tess/runtime/cache_lock.hpp"
+#include "tess/experiment/cache_lock.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -14,9 +14,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "tess/lang/interpreter.hpp"
 
-namespace tess::runtime {
+namespace tess::experiment {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -267,10 +266,11 @@ void CacheLock::remove_temporaries_in(const fs::path& dir) const {
 }
 
 std::unique_ptr<CacheLock> lock_unless_made(const fs::path& file, const std::string& stage,
-                                            const std::function<bool()>& made) {
+                                            const std::function<bool()>& made,
+                                            const std::atomic<bool>* interrupt) {
   if (made()) return nullptr;
   CacheLockOptions o;
-  o.interrupt = &lang::Interpreter::interrupt_requested;
+  o.interrupt = interrupt;
   const std::string name = stage + " " + file.filename().string();
   o.on_wait = [name](const std::string& owner) {
     std::fprintf(stderr, "%s: waiting for another run that is making it (%s)\n", name.c_str(), owner.c_str());
@@ -283,4 +283,4 @@ std::unique_ptr<CacheLock> lock_unless_made(const fs::path& file, const std::str
   return lock;
 }
 
-}  // namespace tess::runtime
+}  // namespace tess::experiment

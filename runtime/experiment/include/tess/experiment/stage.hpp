@@ -1,0 +1,47 @@
+// A stage: one costly step of an experiment (the demos of one shard of tuples, a training run,
+// a finetune, an evaluation)
+// as a plain value: its kind with its inputs and parameters, its content key and its output
+// file. A stage is written to a small spec file and read back, so that another process
+// (`tessera stage SPEC`, a cluster job) runs it and writes the same bytes as running it here.
+//
+// Spec file (JSON): {"format": "tessera-stage-1", "kind": "demos" | "train" | "finetune" | "evaluate", "key": "...",
+// "output": "path", "inputs": {... the kind's inputs ...}}. Paths are as the run that built the
+// stage gave them: relative ones are relative to its working directory.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <variant>
+
+#include "tess/experiment/cache.hpp"
+#include "tess/experiment/demos.hpp"
+#include "tess/experiment/evaluation.hpp"
+#include "tess/experiment/training.hpp"
+
+namespace tess::experiment {
+
+struct Stage {
+  std::variant<DemoShard, Training, Evaluation> inputs;  // the kind, with its inputs and parameters
+  std::string key;                                       // content key: the output is cached under it
+  std::filesystem::path output;                          // the file run() writes
+  const char* kind() const;                              // "demos", "train", "finetune", "evaluate"
+};
+
+// The stage of a demo shard, keyed by its inputs, writing `output`.
+Stage make_stage(DemoShard shard, std::filesystem::path output);
+// The stage of a training run, keyed by t.description, writing <cache>/policy-KEY.tpol
+// (finetune-KEY.tpol) and its sidecar.
+Stage make_stage(Training t, const StageContext& context);
+// The stage of an evaluation, keyed by describe(e), writing <cache>/result-KEY.json, its videos
+// going to <out>/videos/KEY.
+Stage make_stage(Evaluation e, const StageContext& context);
+
+// Runs the stage and writes its output file (atomically), whether or not it is there already.
+void run(const Stage& stage, const StageContext& context);
+
+std::string to_spec(const Stage& stage);  // JSON text
+// Throws std::runtime_error naming `path` when the text is not a stage spec.
+Stage stage_from_spec(const std::string& text, const std::string& path);
+void write_spec(const Stage& stage, const std::filesystem::path& path);  // atomically
+Stage read_spec(const std::filesystem::path& path);
+
+}  // namespace tess::experiment

@@ -1,0 +1,181 @@
+// Stages: their spec files and the function that runs each kind.
+#include "tess/experiment/stage.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "spec_json.hpp"
+#include "tess/base/atomic_file.hpp"
+
+namespace tess::experiment {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kSpecFormat = "tessera-stage-1";
+
+json job_json(const DemoJob& j) {
+  return {{"tuple", j.tuple}, {"instruction", j.instruction}, {"stages", spec::task(j.stages)}, {"seed", j.seed}};
+}
+
+DemoJob job_from(const json& j) {
+  DemoJob job;
+  job.tuple = j.at("tuple").get<std::vector<std::string>>();
+  job.instruction = j.at("instruction").get<std::vector<std::string>>();
+  job.stages = spec::task(j.at("stages"));
+  job.seed = j.at("seed").get<std::uint64_t>();
+  return job;
+}
+
+json inputs_json(const DemoShard& s) {
+  json jobs = json::array();
+  for (const DemoJob& j : s.jobs) jobs.push_back(job_json(j));
+  return {{"task", s.task},       {"factors", s.factors},           {"scene", spec::scene(s.scene)},
+          {"planner", spec::planner(s.settings)}, {"episode", spec::episode(s.episode)}, {"jobs", jobs},
+          {"info", spec::info(s.info)}};
+}
+
+DemoShard shard_from(const json& j) {
+  DemoShard s;
+  s.task = j.at("task");
+  s.factors = j.at("factors").get<std::vector<std::string>>();
+  s.scene = spec::scene(j.at("scene"));
+  s.settings = spec::planner(j.at("planner"));
+  s.episode = spec::episode(j.at("episode"));
+  for (const json& job : j.at("jobs")) s.jobs.push_back(job_from(job));
+  s.info = spec::info(j.at("info"));
+  return s;
+}
+
+json inputs_json(const Training& t) {
+  return {{"finetune", t.finetune},         {"description", t.description},  {"data", t.data},
+          {"obs", t.obs},                   {"pose_encoder", t.pose_encoder}, {"config", spec::config(t.config)},
+          {"options", spec::options(t.options)}, {"base", t.base}};
+}
+
+Training training_from(const json& j) {
+  Training t;
+  t.finetune = j.at("finetune");
+  t.description = j.at("description");
+  t.data = j.at("data");
+  t.obs = j.at("obs");
+  t.pose_encoder = j.at("pose_encoder");
+  if (!t.finetune) t.config = spec::config(j.at("config"));
+  t.options = spec::options(j.at("options"));
+  t.base = j.at("base");
+  return t;
+}
+
+json inputs_json(const Evaluation& e) {
+  // The base's summary numbers are recomputed when it is read back, so they are written so too.
+  ResultData base = e.base;
+  finish(base);
+  json tuples = json::array(), policies = json::array();
+  for (const EvalTuple& t : e.spec.tuples) tuples.push_back(spec::tuple(t));
+  for (const PolicyInput& p : e.policies) policies.push_back({{"path", p.path}, {"key", p.key}});
+  const EvalSpec& s = e.spec;
+  return {{"scene", spec::scene(s.scene)}, {"tuples", tuples},   {"trials", s.trials},       {"seed", s.seed},
+          {"horizon", s.horizon},          {"videos", s.videos}, {"video_dir", s.video_dir}, {"batch", s.batch},
+          {"progress", s.progress},        {"agent", spec::agent(e.agent)}, {"policies", policies},
+          {"base", json::parse(to_json(base))}};
+}
+
+Evaluation evaluation_from(const json& j, const std::string& path) {
+  Evaluation e;
+  EvalSpec& s = e.spec;
+  s.scene = spec::scene(j.at("scene"));
+  for (const json& t : j.at("tuples")) s.tuples.push_back(spec::tuple(t));
+  s.trials = j.at("trials");
+  s.seed = j.at("seed").get<std::uint64_t>();
+  s.horizon = j.at("horizon");
+  s.videos = j.at("videos");
+  s.video_dir = j.at("video_dir");
+  s.batch = j.at("batch");
+  s.progress = j.at("progress");
+  e.agent = spec::agent(j.at("agent"));
+  for (const json& p : j.at("policies")) e.policies.push_back({p.at("path"), p.at("key"), nullptr});
+  e.base = result_from_json(j.at("base").dump(), path);
+  return e;
+}
+
+}  // namespace
+
+const char* Stage::kind() const {
+  if (std::holds_alternative<DemoShard>(inputs)) return "demos";
+  if (const auto* t = std::get_if<Training>(&inputs)) return t->finetune ? "finetune" : "train";
+  return "evaluate";
+}
+
+Stage make_stage(DemoShard shard, fs::path output) {
+  Stage s;
+  s.key = cache_key(inputs_json(shard).dump());
+  s.inputs = std::move(shard);
+  s.output = std::move(output);
+  return s;
+}
+
+Stage make_stage(Training t, const StageContext& context) {
+  Stage s;
+  s.key = cache_key(t.description);
+  s.output = context.cache_dir() / ((t.finetune ? "finetune-" : "policy-") + s.key + ".tpol");
+  s.inputs = std::move(t);
+  return s;
+}
+
+Stage make_stage(Evaluation e, const StageContext& context) {
+  Stage s;
+  s.key = cache_key(describe(e));
+  s.output = context.cache_dir() / ("result-" + s.key + ".json");
+  e.spec.video_dir = (context.out_dir / "videos" / s.key).string();
+  s.inputs = std::move(e);
+  return s;
+}
+
+void run(const Stage& stage, const StageContext& context) {
+  if (stage.output.has_parent_path()) fs::create_directories(stage.output.parent_path());
+  if (const auto* shard = std::get_if<DemoShard>(&stage.inputs)) run_demo_shard(*shard, stage.output);
+  else if (const auto* t = std::get_if<Training>(&stage.inputs)) run_training(*t, stage.key, stage.output, nullptr);
+  else run_evaluation(std::get<Evaluation>(stage.inputs), stage.output, context.jobs);
+}
+
+std::string to_spec(const Stage& stage) {
+  const json inputs = std::visit([](const auto& x) { return inputs_json(x); }, stage.inputs);
+  return json{{"format", kSpecFormat}, {"kind", stage.kind()}, {"key", stage.key}, {"output", stage.output.string()},
+              {"inputs", inputs}}
+             .dump(1) +
+         "\n";
+}
+
+Stage stage_from_spec(const std::string& text, const std::string& path) {
+  try {
+    const json j = json::parse(text);
+    if (j.at("format") != kSpecFormat) throw std::runtime_error("not a tessera stage spec");
+    Stage s;
+    const std::string kind = j.at("kind");
+    if (kind == "demos") s.inputs = shard_from(j.at("inputs"));
+    else if (kind == "train" || kind == "finetune") s.inputs = training_from(j.at("inputs"));
+    else if (kind == "evaluate") s.inputs = evaluation_from(j.at("inputs"), path);
+    else throw std::runtime_error("unknown stage kind '" + kind + "'");
+    s.key = j.at("key");
+    s.output = j.at("output").get<std::string>();
+    return s;
+  } catch (const std::exception& e) {
+    throw std::runtime_error("stage spec '" + path + "': " + e.what());
+  }
+}
+
+void write_spec(const Stage& stage, const fs::path& path) { base::write_file_atomic(path.string(), to_spec(stage)); }
+
+Stage read_spec(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("stage spec '" + path.string() + "': cannot read it");
+  std::stringstream text;
+  text << in.rdbuf();
+  return stage_from_spec(text.str(), path.string());
+}
+
+}  // namespace tess::experiment

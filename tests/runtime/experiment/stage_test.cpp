@@ -1,0 +1,183 @@
+// Stages written to a spec file and read back are the same stage, and a stage run from its
+// spec file by `tessera stage` in a fresh process writes the same output as run in place.
+#include "tess/experiment/stage.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "agents.hpp"
+#include "policies.hpp"
+#include "tess/base/fnv1a.hpp"
+#include "tess/nn/checkpoint.hpp"
+
+namespace tess::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+
+const test::Space kPickPlace{{"cube", "cylinder"}, {"bin", "mug"}, {}};
+
+class StageTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("tess_stage_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    context_.out_dir = dir_ / "out";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Evaluation oracle_evaluation() const {
+    Evaluation e;
+    e.spec.scene = kPickPlace.scene();
+    e.spec.tuples = kPickPlace.tuples();
+    e.spec.tuples[1].in_train = true;
+    e.spec.trials = 2;
+    e.spec.seed = 3;
+    e.spec.horizon = 150;  // the oracle needs 55 to 75 steps
+    e.spec.progress = false;
+    e.base.task = "pp";
+    e.base.factors = {"o", "c"};
+    e.base.stage_names = {"stage 1: pick", "stage 2: place"};
+    e.base.trials = 2;
+    for (const EvalTuple& t : e.spec.tuples) e.base.tuples.push_back({t.levels, t.in_train, 1, 0, 0});
+    return e;
+  }
+
+  DemoShard demo_shard() const {
+    DemoShard s;
+    s.task = "pp";
+    s.factors = {"o", "c"};
+    s.scene = kPickPlace.scene();
+    s.episode.horizon = 200;
+    for (const EvalTuple& t : kPickPlace.tuples())
+      if (s.jobs.size() < 2) s.jobs.push_back({t.levels, t.levels, t.task, 17 + s.jobs.size()});
+    s.info.env_args = "{\"env_name\": \"pp\"}";
+    s.info.key = "0123456789abcdef";
+    s.info.attributes["planner"] = planner::describe(s.settings);
+    return s;
+  }
+
+  // Runs `tessera stage SPEC` in a new process and returns its exit status.
+  static int run_in_fresh_process(const fs::path& spec) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      execl(TESSERA_EXE, TESSERA_EXE, "stage", spec.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  // Runs `stage` here, and from its spec file (its output moved to another file) in a fresh
+  // process; returns both outputs.
+  std::pair<fs::path, fs::path> run_both_ways(Stage stage) {
+    run(stage, context_);
+    const fs::path here = stage.output;
+    stage.output = dir_ / ("fresh-" + here.filename().string());
+    write_spec(stage, dir_ / "stage.json");
+    EXPECT_EQ(run_in_fresh_process(dir_ / "stage.json"), 0);
+    return {here, stage.output};
+  }
+
+  static std::string bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  fs::path dir_;
+  StageContext context_;
+};
+
+TEST_F(StageTest, AnEvaluationReadBackFromItsSpecIsTheSameStage) {
+  const Stage stage = make_stage(oracle_evaluation(), context_);
+  const Stage back = stage_from_spec(to_spec(stage), "stage.json");
+  EXPECT_EQ(to_spec(back), to_spec(stage));
+  EXPECT_EQ(back.key, stage.key);
+  EXPECT_EQ(back.output, stage.output);
+  EXPECT_STREQ(back.kind(), "evaluate");
+  EXPECT_EQ(describe(std::get<Evaluation>(back.inputs)), describe(std::get<Evaluation>(stage.inputs)));
+}
+
+TEST_F(StageTest, ADemoShardReadBackFromItsSpecIsTheSameStage) {
+  const Stage stage = make_stage(demo_shard(), dir_ / "shard-0.hdf5");
+  const Stage back = stage_from_spec(to_spec(stage), "stage.json");
+  EXPECT_EQ(to_spec(back), to_spec(stage));
+  EXPECT_STREQ(back.kind(), "demos");
+  const DemoShard& s = std::get<DemoShard>(back.inputs);
+  ASSERT_EQ(s.jobs.size(), 2u);
+  EXPECT_EQ(sim::describe(s.jobs[1].stages.at(1)), sim::describe(demo_shard().jobs[1].stages.at(1)));
+  EXPECT_EQ(s.settings, demo_shard().settings);
+}
+
+TEST_F(StageTest, ABadSpecIsNamed) {
+  EXPECT_THROW(stage_from_spec("{\"format\": \"tessera-stage-1\", \"kind\": \"bake\"}", "x.json"), std::runtime_error);
+  try {
+    stage_from_spec("[]", "x.json");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("stage spec 'x.json'"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(StageTest, TheKeyFollowsTheInputs) {
+  Evaluation a = oracle_evaluation(), b = oracle_evaluation();
+  b.spec.seed = 4;
+  EXPECT_NE(make_stage(a, context_).key, make_stage(b, context_).key);
+  b = oracle_evaluation();
+  b.spec.batch = 3;  // how episodes are grouped changes no bit of the result
+  EXPECT_EQ(make_stage(a, context_).key, make_stage(b, context_).key);
+}
+
+TEST_F(StageTest, AnOracleEvaluationFromItsSpecInAFreshProcessWritesTheSameBytes) {
+  const auto [here, fresh] = run_both_ways(make_stage(oracle_evaluation(), context_));
+  ASSERT_TRUE(fs::exists(fresh));
+  EXPECT_EQ(bytes(fresh), bytes(here));
+  EXPECT_NE(bytes(here).find("\"successes\""), std::string::npos);
+}
+
+TEST_F(StageTest, APolicyEvaluationFromItsSpecInAFreshProcessWritesTheSameBytes) {
+  // In place the policy in memory is evaluated; the fresh process loads its checkpoint.
+  auto policy = std::make_shared<const nn::Policy>(test::random_state_policy(4, {2, 2}, true, 9));
+  const fs::path checkpoint = dir_ / "policy.tpol";
+  nn::save_policy(*policy, checkpoint.string());
+  Evaluation e = oracle_evaluation();
+  e.spec.trials = 1;
+  e.spec.horizon = 30;
+  e.policies.push_back({checkpoint.string(), "k", policy});
+  const auto [here, fresh] = run_both_ways(make_stage(e, context_));
+  ASSERT_TRUE(fs::exists(fresh));
+  EXPECT_EQ(bytes(fresh), bytes(here));
+}
+
+TEST_F(StageTest, ADemoShardFromItsSpecInAFreshProcessWritesTheSameDemos) {
+  const auto [here, fresh] = run_both_ways(make_stage(demo_shard(), dir_ / "shard-0.hdf5"));
+  ASSERT_TRUE(fs::exists(fresh));
+  // HDF5 stamps objects with their creation time, so the files are compared by content.
+  const data::Dataset a = data::Dataset::open(here.string()), b = data::Dataset::open(fresh.string());
+  ASSERT_EQ(a.size(), 2);
+  ASSERT_EQ(b.size(), a.size());
+  EXPECT_EQ(b.info().key, a.info().key);
+  EXPECT_EQ(b.info().attributes, a.info().attributes);
+  for (int i = 0; i < a.size(); ++i) {
+    const data::DemoRecord x = a.read(i), y = b.read(i);
+    EXPECT_EQ(y.tuple, x.tuple);
+    EXPECT_EQ(y.seed, x.seed);
+    EXPECT_EQ(y.actions, x.actions);
+    EXPECT_EQ(y.states, x.states);
+    EXPECT_EQ(y.object, x.object);
+    EXPECT_EQ(y.robot0_eef_pos, x.robot0_eef_pos);
+  }
+}
+
+}  // namespace
+}  // namespace tess::experiment
