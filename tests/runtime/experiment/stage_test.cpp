@@ -64,6 +64,40 @@ class StageTest : public ::testing::Test {
     return s;
   }
 
+  // A dataset of two planned demos with the attributes demos() gives its files.
+  fs::path demos_file() {
+    DemosFacts facts;
+    facts.task = "pp";
+    facts.scene = kPickPlace.scene();
+    facts.episode.horizon = 200;
+    facts.vocab = {kPickPlace.objects, kPickPlace.receptacles};
+    DemoShard shard = demo_shard();
+    for (const DemoJob& j : shard.jobs) facts.instructions[tuple_key(j.tuple)] = j.instruction;
+    shard.info = dataset_info(facts, "fedcba9876543210");
+    const fs::path path = dir_ / "demos.hdf5";
+    run(make_stage(shard, path), context_);
+    return path;
+  }
+
+  Training state_training(const fs::path& data) const {
+    Training t;
+    t.description = "{\"test\": \"state training\"}";
+    t.data = data.string();
+    t.config = nn::state_config(4, {2, 2});
+    t.config.width = 32;
+    t.config.heads = 2;
+    t.config.qformer_layers = 1;
+    t.config.head_layers = 1;
+    t.config.relative_positions = true;
+    t.options.steps = 4;
+    t.options.batch = 4;
+    t.options.warmup = 1;
+    t.options.seed = 5;
+    t.options.start_steps = 16;
+    t.options.start_repeat = 2;
+    return t;
+  }
+
   // Runs `tessera stage SPEC` in a new process and returns its exit status.
   static int run_in_fresh_process(const fs::path& spec) {
     const pid_t pid = fork();
@@ -76,10 +110,10 @@ class StageTest : public ::testing::Test {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
-  // Runs `stage` here, and from its spec file (its output moved to another file) in a fresh
-  // process; returns both outputs.
-  std::pair<fs::path, fs::path> run_both_ways(Stage stage) {
-    run(stage, context_);
+  // Runs `stage` here (unless it ran already), and from its spec file (its output moved to
+  // another file) in a fresh process; returns both outputs.
+  std::pair<fs::path, fs::path> run_both_ways(Stage stage, bool ran = false) {
+    if (!ran) run(stage, context_);
     const fs::path here = stage.output;
     stage.output = dir_ / ("fresh-" + here.filename().string());
     write_spec(stage, dir_ / "stage.json");
@@ -177,6 +211,48 @@ TEST_F(StageTest, ADemoShardFromItsSpecInAFreshProcessWritesTheSameDemos) {
     EXPECT_EQ(y.object, x.object);
     EXPECT_EQ(y.robot0_eef_pos, x.robot0_eef_pos);
   }
+}
+
+TEST_F(StageTest, ATrainingReadBackFromItsSpecIsTheSameStage) {
+  Training t = state_training(dir_ / "demos.hdf5");
+  t.options.freeze = {"obs."};
+  t.options.time = nn::TimeSampling::Beta;
+  const Stage stage = make_stage(t, context_);
+  const Stage back = stage_from_spec(to_spec(stage), "stage.json");
+  EXPECT_EQ(to_spec(back), to_spec(stage));
+  EXPECT_STREQ(back.kind(), "train");
+  EXPECT_EQ(std::get<Training>(back.inputs).config, t.config);
+  EXPECT_EQ(stage.output.filename().string(), "policy-" + stage.key + ".tpol");
+  t.finetune = true;
+  t.base = "base.tpol";
+  const Stage finetune = make_stage(t, context_);
+  EXPECT_STREQ(stage_from_spec(to_spec(finetune), "stage.json").kind(), "finetune");
+  EXPECT_EQ(finetune.output.filename().string(), "finetune-" + stage.key + ".tpol");
+}
+
+TEST_F(StageTest, TrainingAndFinetuningFromTheirSpecsInAFreshProcessWriteTheSameBytes) {
+  // In place the dataset is open already and converted through this session's cache.
+  const fs::path data = demos_file();
+  TrainingDataCache converted;
+  Training t = state_training(data);
+  t.loaded_data = std::make_shared<const data::Dataset>(data::Dataset::open(data.string()));
+  Stage stage = make_stage(t, context_);
+  const TrainedPolicy trained = run_training(t, stage.key, stage.output, &converted);
+  const auto [here, fresh] = run_both_ways(stage, true);
+  EXPECT_EQ(bytes(fresh), bytes(here));
+  EXPECT_EQ(bytes(fresh.string() + ".json"), bytes(here.string() + ".json"));
+  EXPECT_FALSE(fs::exists(fresh.string() + ".partial"));
+  EXPECT_EQ(load_trained_policy(fresh.string()).vocab, trained.vocab);
+
+  Training f = state_training(data);
+  f.finetune = true;
+  f.description = "{\"test\": \"finetune\"}";
+  f.base = here.string();
+  f.options.steps = 2;
+  f.loaded_base = std::make_shared<const TrainedPolicy>(trained);
+  const auto [tuned_here, tuned_fresh] = run_both_ways(make_stage(f, context_));
+  EXPECT_EQ(bytes(tuned_fresh), bytes(tuned_here));
+  EXPECT_NE(bytes(tuned_here), bytes(here));
 }
 
 }  // namespace
