@@ -3,7 +3,6 @@
 #include "tess/runtime/dataset_value.hpp"
 
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "tess/base/fnv1a.hpp"
@@ -20,7 +19,6 @@ using lang::CallArgs;
 using lang::Interpreter;
 using lang::Type;
 using lang::Value;
-using nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {

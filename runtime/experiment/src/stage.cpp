@@ -163,6 +163,8 @@ Stage stage_from_spec(const std::string& text, const std::string& path) {
     s.key = j.at("key");
     s.output = j.at("output").get<std::string>();
     return s;
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error("stage spec '" + path + "': not JSON (syntax error at byte " + std::to_string(e.byte) + ")");
   } catch (const std::exception& e) {
     throw std::runtime_error("stage spec '" + path + "': " + e.what());
   }
