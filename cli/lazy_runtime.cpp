@@ -20,26 +20,26 @@ const StubEntry kHeavyBuiltins[] = {
 #include "heavy_builtins.inc"
 };
 
-using InstallFn = void (*)(lang::Interpreter&);
-
 std::mutex module_mutex;
-InstallFn module_install = nullptr;
+void* module_handle = nullptr;
 
-InstallFn open_module(const std::string& path) {
+// The module's entry point `name`, opening the module on first use.
+void* module_entry(const std::string& path, const char* name) {
   std::lock_guard<std::mutex> lock(module_mutex);
-  if (module_install) return module_install;
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (!handle)
-    throw lang::Error(std::string("cannot load tessera's runtime module: ") + dlerror() +
-                      " (it is built beside the executable by `cmake --build build --target tessera`)");
-  // Ipopt's MUMPS calls the system BLAS on tiny matrices, where OpenBLAS's threads (when it is
-  // the BLAS installed) only cost time; parallelism comes from worker processes instead.
-  using SetThreads = void (*)(int);
-  if (auto set = reinterpret_cast<SetThreads>(dlsym(handle, "openblas_set_num_threads"))) set(1);
-  auto fn = reinterpret_cast<InstallFn>(dlsym(handle, "tessera_install_heavy"));
-  if (!fn) throw lang::Error(path + " is not tessera's runtime module (no tessera_install_heavy)");
-  module_install = fn;
-  return fn;
+  if (!module_handle) {
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle)
+      throw lang::Error(std::string("cannot load tessera's runtime module: ") + dlerror() +
+                        " (it is built beside the executable by `cmake --build build --target tessera`)");
+    // Ipopt's MUMPS calls the system BLAS on tiny matrices, where OpenBLAS's threads (when it is
+    // the BLAS installed) only cost time; parallelism comes from worker processes instead.
+    using SetThreads = void (*)(int);
+    if (auto set = reinterpret_cast<SetThreads>(dlsym(handle, "openblas_set_num_threads"))) set(1);
+    module_handle = handle;
+  }
+  void* entry = dlsym(module_handle, name);
+  if (!entry) throw lang::Error(path + " is not tessera's runtime module (no " + name + ")");
+  return entry;
 }
 
 // A heavy builtin before its module is installed in this interpreter. Globals bound before the
@@ -51,7 +51,8 @@ struct LazyBuiltin {
   lang::Value operator()(lang::Interpreter& in, lang::CallArgs& args) const {
     auto current = in.find_builtin(name);
     if (current->fn.target<LazyBuiltin>()) {
-      open_module(module_path)(in);
+      using Install = void (*)(lang::Interpreter&);
+      reinterpret_cast<Install>(module_entry(module_path, "tessera_install_heavy"))(in);
       current = in.find_builtin(name);
     }
     return current->fn(in, args);
@@ -69,9 +70,10 @@ void install_lazy_runtime(lang::Interpreter& in, std::string module_path) {
   }
 }
 
-bool runtime_module_loaded() {
-  std::lock_guard<std::mutex> lock(module_mutex);
-  return module_install != nullptr;
+void run_stage(const std::string& module_path, const std::string& spec,
+               const std::string& out_dir, int jobs) {
+  using RunStage = void (*)(const std::string&, const std::string&, int);
+  reinterpret_cast<RunStage>(module_entry(module_path, "tessera_run_stage"))(spec, out_dir, jobs);
 }
 
 }  // namespace tess::cli

@@ -13,7 +13,8 @@ namespace tess::cli {
 
 void install_lazy_runtime(lang::Interpreter& in, std::string module_path);
 
-// True once the heavy module is open in this process (tests and the start-up benchmark ask).
-bool runtime_module_loaded();
+// `tessera stage SPEC`: runs one stage from its spec file in the module. Throws what it throws.
+void run_stage(const std::string& module_path, const std::string& spec, const std::string& out_dir,
+               int jobs);
 
 }  // namespace tess::cli

@@ -149,6 +149,45 @@ int check_command(const std::vector<std::string>& args) {
   return status;
 }
 
+// tessera stage SPEC [--out DIR] [--jobs N]: runs one stage from its spec file and writes its
+// output file (the worker command of cluster executors; not listed in the usage). --out is where
+// its stages.csv would go; --jobs its worker processes (default 1).
+int stage_command(const std::vector<std::string>& args) {
+  std::string spec, out_dir = "out";
+  int jobs = 1;
+  for (size_t i = 1; i < args.size(); ++i) {
+    if ((args[i] == "--out" || args[i] == "--jobs") && i + 1 < args.size()) {
+      const std::string& value = args[++i];
+      if (args[i - 1] == "--out") {
+        out_dir = value;
+        continue;
+      }
+      size_t used = 0;
+      try {
+        jobs = std::stoi(value, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != value.size() || jobs < 1) return usage_error("--jobs must be 1 or more, got " + value);
+    } else if (!args[i].empty() && args[i][0] == '-') {
+      return usage_error("unknown option '" + args[i] + "' for stage");
+    } else if (spec.empty()) {
+      spec = args[i];
+    } else {
+      return usage_error("stage takes one spec file, got '" + spec + "' and '" + args[i] + "'");
+    }
+  }
+  if (spec.empty()) return usage_error("stage needs a spec file");
+  try {
+    tess::cli::run_stage(runtime_module_path, spec, out_dir, jobs);
+  } catch (const std::exception& e) {
+    std::cout.flush();
+    std::cerr << "tessera stage: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
 int real_main(std::vector<std::string> args, const std::string& exe_dir) {
   install_interrupt_handler();
   runtime_module_path = exe_dir + "/tessera_runtime.so";
@@ -181,6 +220,7 @@ int real_main(std::vector<std::string> args, const std::string& exe_dir) {
     return tess::lang::run_repl(*in, ro);
   }
   if (cmd == "check") return check_command(args);
+  if (cmd == "stage") return stage_command(args);
   if (cmd == "test") {
     std::vector<std::string> paths;
     bool update = false;
