@@ -3,6 +3,29 @@
 
 #include <stdexcept>
 
+// Field-by-field JSON of the plain structs; from_json reads every field with at(), so a
+// missing one is an error. (The video path is not a stage's input: demos write no videos.)
+namespace tess::planner {
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PlannerSettings, knots, max_speed, max_accel, clearance, jitter,
+                                   approach_height, max_yaw_rate, max_attempts, derivative_test,
+                                   noise, noise_corr)
+}
+namespace tess::sim {
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EpisodeOptions, horizon, render, stop_on_success)
+}
+namespace tess::data {
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DatasetInfo, env_args, key, attributes, attempts)
+}
+namespace tess::nn {
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SampleOptions, steps, heun, use_ema, threads)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PolicyConfig, obs_tokens, obs_dim, levels, proprio_dim,
+                                   action_dim, chunk, width, heads, qformer_layers, head_layers,
+                                   mlp_ratio, relative_positions)
+}
+namespace tess::experiment {
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AgentOptions, execute, sample, ensemble)
+}
+
 namespace tess::experiment::spec {
 
 namespace {
@@ -68,94 +91,22 @@ sim::Task task(const json& j) {
   return out;
 }
 
-json planner(const planner::PlannerSettings& s) {
-  return {{"knots", s.knots},         {"max_speed", s.max_speed},     {"max_accel", s.max_accel},
-          {"clearance", s.clearance}, {"jitter", s.jitter},           {"approach_height", s.approach_height},
-          {"max_yaw_rate", s.max_yaw_rate}, {"max_attempts", s.max_attempts}, {"derivative_test", s.derivative_test},
-          {"noise", s.noise},         {"noise_corr", s.noise_corr}};
-}
+json planner(const planner::PlannerSettings& s) { return s; }
+planner::PlannerSettings planner(const json& j) { return j.get<planner::PlannerSettings>(); }
 
-planner::PlannerSettings planner(const json& j) {
-  planner::PlannerSettings s;
-  s.knots = j.at("knots");
-  s.max_speed = j.at("max_speed");
-  s.max_accel = j.at("max_accel");
-  s.clearance = j.at("clearance");
-  s.jitter = j.at("jitter");
-  s.approach_height = j.at("approach_height");
-  s.max_yaw_rate = j.at("max_yaw_rate");
-  s.max_attempts = j.at("max_attempts");
-  s.derivative_test = j.at("derivative_test");
-  s.noise = j.at("noise");
-  s.noise_corr = j.at("noise_corr");
-  return s;
-}
+json episode(const sim::EpisodeOptions& o) { return o; }
+sim::EpisodeOptions episode(const json& j) { return j.get<sim::EpisodeOptions>(); }
 
-json episode(const sim::EpisodeOptions& o) {
-  return {{"horizon", o.horizon}, {"render", o.render}, {"stop_on_success", o.stop_on_success}};
-}
+json info(const data::DatasetInfo& i) { return i; }
+data::DatasetInfo info(const json& j) { return j.get<data::DatasetInfo>(); }
 
-sim::EpisodeOptions episode(const json& j) {
-  sim::EpisodeOptions o;
-  o.horizon = j.at("horizon");
-  o.render = j.at("render");
-  o.stop_on_success = j.at("stop_on_success");
-  return o;
-}
+json agent(const AgentOptions& a) { return a; }
+AgentOptions agent(const json& j) { return j.get<AgentOptions>(); }
 
-json info(const data::DatasetInfo& i) {
-  return {{"env_args", i.env_args}, {"key", i.key}, {"attributes", i.attributes}, {"attempts", i.attempts}};
-}
-
-data::DatasetInfo info(const json& j) {
-  data::DatasetInfo i;
-  i.env_args = j.at("env_args");
-  i.key = j.at("key");
-  i.attributes = j.at("attributes").get<std::map<std::string, std::string>>();
-  i.attempts = j.at("attempts");
-  return i;
-}
-
-json agent(const AgentOptions& a) {
-  return {{"execute", a.execute},
-          {"sample", {{"steps", a.sample.steps}, {"heun", a.sample.heun}, {"use_ema", a.sample.use_ema},
-                      {"threads", a.sample.threads}}},
-          {"ensemble", a.ensemble}};
-}
-
-AgentOptions agent(const json& j) {
-  AgentOptions a;
-  a.execute = j.at("execute");
-  const json& s = j.at("sample");
-  a.sample.steps = s.at("steps");
-  a.sample.heun = s.at("heun");
-  a.sample.use_ema = s.at("use_ema");
-  a.sample.threads = s.at("threads");
-  a.ensemble = j.at("ensemble");
-  return a;
-}
-
-json config(const nn::PolicyConfig& c) {
-  return {{"obs_tokens", c.obs_tokens}, {"obs_dim", c.obs_dim},   {"levels", c.levels},
-          {"proprio_dim", c.proprio_dim}, {"action_dim", c.action_dim}, {"chunk", c.chunk},
-          {"width", c.width},           {"heads", c.heads},       {"qformer_layers", c.qformer_layers},
-          {"head_layers", c.head_layers}, {"mlp_ratio", c.mlp_ratio}, {"relative_positions", c.relative_positions}};
-}
+json config(const nn::PolicyConfig& c) { return c; }
 
 nn::PolicyConfig config(const json& j) {
-  nn::PolicyConfig c;
-  c.obs_tokens = j.at("obs_tokens");
-  c.obs_dim = j.at("obs_dim");
-  c.levels = j.at("levels").get<std::vector<int>>();
-  c.proprio_dim = j.at("proprio_dim");
-  c.action_dim = j.at("action_dim");
-  c.chunk = j.at("chunk");
-  c.width = j.at("width");
-  c.heads = j.at("heads");
-  c.qformer_layers = j.at("qformer_layers");
-  c.head_layers = j.at("head_layers");
-  c.mlp_ratio = j.at("mlp_ratio");
-  c.relative_positions = j.at("relative_positions");
+  auto c = j.get<nn::PolicyConfig>();
   c.validate();
   return c;
 }
