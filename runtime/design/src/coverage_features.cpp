@@ -32,10 +32,18 @@ CoverageCounts::CoverageCounts(const Space& s, const std::vector<Tuple>& train) 
 }
 
 TupleFeatures make_features(const std::vector<int>& pair_counts, const std::vector<int>& level_counts, bool in_train) {
-  const size_t k = level_counts.size(), P = pair_counts.size();
   TupleFeatures out;
+  make_features(pair_counts, level_counts, in_train, out);
+  return out;
+}
+
+void make_features(const std::vector<int>& pair_counts, const std::vector<int>& level_counts, bool in_train,
+                   TupleFeatures& out) {
+  const size_t k = level_counts.size(), P = pair_counts.size();
   out.x.assign(feature_count(k), 0.0);
   out.in_train = in_train;
+  out.seen = 0;
+  out.unseen_levels = 0;
   out.x[0] = 1;
   out.x[1] = in_train ? 1 : 0;
   double repeats = 0;
@@ -52,7 +60,6 @@ TupleFeatures make_features(const std::vector<int>& pair_counts, const std::vect
     out.unseen_levels += level_counts[f] == 0;
   }
   out.x[3 + P] = levels / k;
-  return out;
 }
 
 TupleFeatures CoverageCounts::features(const Tuple& t) const {

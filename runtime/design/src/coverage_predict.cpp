@@ -44,6 +44,21 @@ PriorValue prior_curve(const TupleFeatures& f, size_t pairs) {
   return {a.p + frac * (b.p - a.p), a.lo + frac * (b.lo - a.lo), a.hi + frac * (b.hi - a.hi)};
 }
 
+// prior_curve(f, pairs).p without the intervals, for searches.
+double prior_p(const TupleFeatures& f, size_t pairs) {
+  const std::vector<PriorPoint>& curve = seen_pair_prior();
+  if (f.in_train) {
+    const PriorPoint q = seen_pair_prior_id();
+    return static_cast<double>(q.successes) / q.episodes;
+  }
+  double at = pairs && !f.unseen_levels ? 3.0 * f.seen / static_cast<double>(pairs) : 0.0;
+  size_t i = std::min<size_t>(static_cast<size_t>(at), curve.size() - 2);
+  double frac = at - static_cast<double>(i);
+  double a = static_cast<double>(curve[i].successes) / curve[i].episodes;
+  double b = static_cast<double>(curve[i + 1].successes) / curve[i + 1].episodes;
+  return a + frac * (b - a);
+}
+
 }  // namespace
 
 // Pooled from docs/results/q1_small/per_tuple.csv: the held-out tuples of the six random sets
@@ -93,7 +108,7 @@ TuplePrediction predict_tuple(const CoverageModel* model, size_t pair_count, con
 }
 
 double predict_p(const CoverageModel* model, size_t pair_count, const TupleFeatures& f) {
-  if (!model) return prior_curve(f, pair_count).p;
+  if (!model) return prior_p(f, pair_count);
   double z = 0;
   for (size_t i = 0; i < model->weights.size(); ++i) z += model->weights[i] * f.x[i];
   return sigmoid(z);

@@ -24,11 +24,16 @@ constexpr double kGain = 1e-12;  // an improvement smaller than this is rounding
 class Search {
  public:
   Search(const Space& s, const CoverageModel* model, std::vector<Tuple> pool)
-      : model_(model), pool_(std::move(pool)), pairs_(s, 2), levels_(s, 1),
-        in_train_(pool_.size(), 0), pair_counts_(pairs_.subset_count()), level_counts_(levels_.subset_count()) {}
+      : model_(model), pool_(std::move(pool)), pairs_(s, 2), levels_(s, 1), in_train_(pool_.size(), 0),
+        pair_counts_(pairs_.subset_count()), level_counts_(levels_.subset_count()) {
+    // Each pool tuple's flat pair and level indices, found once.
+    for (const Tuple& t : pool_) {
+      for (size_t p = 0; p < pairs_.subset_count(); ++p) pair_ids_.push_back(pairs_.index(p, t));
+      for (size_t f = 0; f < levels_.subset_count(); ++f) level_ids_.push_back(levels_.index(f, t));
+    }
+  }
 
   size_t size() const { return pool_.size(); }
-  const Tuple& tuple(size_t i) const { return pool_[i]; }
 
   void add(size_t i, int delta) {
     pairs_.add_row(pool_[i], delta);
@@ -38,13 +43,15 @@ class Search {
 
   // Mean predicted success over the pool tuples outside training (NaN when none is).
   double objective() {
+    const size_t P = pair_counts_.size(), k = level_counts_.size();
     double sum = 0;
     size_t n = 0;
     for (size_t i = 0; i < pool_.size(); ++i) {
       if (in_train_[i]) continue;
-      for (size_t p = 0; p < pair_counts_.size(); ++p) pair_counts_[p] = pairs_.count(pairs_.index(p, pool_[i]));
-      for (size_t f = 0; f < level_counts_.size(); ++f) level_counts_[f] = levels_.count(levels_.index(f, pool_[i]));
-      sum += predict_p(model_, pair_counts_.size(), make_features(pair_counts_, level_counts_, false));
+      for (size_t p = 0; p < P; ++p) pair_counts_[p] = pairs_.count(pair_ids_[i * P + p]);
+      for (size_t f = 0; f < k; ++f) level_counts_[f] = levels_.count(level_ids_[i * k + f]);
+      make_features(pair_counts_, level_counts_, false, features_);
+      sum += predict_p(model_, P, features_);
       ++n;
     }
     return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
@@ -55,7 +62,9 @@ class Search {
   std::vector<Tuple> pool_;
   CoverageTable pairs_, levels_;
   std::vector<int> in_train_;
+  std::vector<long> pair_ids_, level_ids_;  // [tuple * P + pair], [tuple * k + factor]
   std::vector<int> pair_counts_, level_counts_;
+  TupleFeatures features_;
 };
 
 // Swaps chosen[r] for an unchosen candidate whenever that raises the objective, until a

@@ -30,6 +30,9 @@ std::vector<std::string> feature_names(const std::vector<std::string>& factors);
 // The features from a tuple's counts: how many training tuples hold each of its pairs
 // (lexicographic pairs) and each of its levels.
 TupleFeatures make_features(const std::vector<int>& pair_counts, const std::vector<int>& level_counts, bool in_train);
+// The same into `out`, reusing its storage (for searches that evaluate many tuples).
+void make_features(const std::vector<int>& pair_counts, const std::vector<int>& level_counts, bool in_train,
+                   TupleFeatures& out);
 
 // Pair and level counts of a training set, from which each tuple's features follow.
 class CoverageCounts {
