@@ -1,6 +1,7 @@
 // Everything the runtime adds to an interpreter.
 #include "tess/runtime/install.hpp"
 
+#include "tess/runtime/advisor_value.hpp"
 #include "tess/runtime/dataset_value.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/policy_value.hpp"
@@ -20,6 +21,8 @@ void install(lang::Interpreter& in) {
   define_result_builtins(in);
   define_save_load_builtins(in);
   define_report_builtins(in);
+  define_advisor_builtins(in);
+  define_model_save_load(in);
 }
 
 }  // namespace tess::runtime

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "tess/report/report.hpp"
+#include "tess/runtime/advisor_value.hpp"
 #include "tess/runtime/result_value.hpp"
 #include "tess/runtime/task_value.hpp"
 
@@ -246,9 +247,10 @@ void per_tuple_csv(const std::vector<const ResultData*>& rs, const fs::path& dir
 }  // namespace
 
 void define_report_builtins(Interpreter& in) {
-  in.define("experiments", "report(results, path, title: \"tessera report\", reference: nil)",
+  in.define("experiments", "report(results, path, title: \"tessera report\", reference: nil, predictions: nil)",
             "Writes an HTML page with PNG plots and CSV tables of a list of results into folder path "
-            "(relative paths are under --out); returns the page's path.",
+            "(relative paths are under --out); returns the page's path. predictions (from predict, one per result) add "
+            "predicted against measured success.",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(2, 2);
               const Value& list = a.get(0, "results");
@@ -265,6 +267,7 @@ void define_report_builtins(Interpreter& in) {
               }
               if (rs.empty()) throw lang::Error("report(): no results to report");
               std::vector<Reference> refs = reference_arg(a, rs.size());
+              std::vector<const PredictionValue*> predictions = predictions_arg(a, rs.size());
               fs::path dir = a.get_string(1, "path");
               if (dir.is_relative()) dir = fs::path(in.options().out_dir) / dir;
               const std::string title = a.get_string(CallArgs::keyword_only, "title", "tessera report");
@@ -274,6 +277,7 @@ void define_report_builtins(Interpreter& in) {
                 summary_section(page, rs, dir);
                 budget_plot(page, rs, refs, dir);
                 seen_pairs_plot(page, rs, dir);
+                prediction_section(page, rs, predictions, dir);
                 violations_plot(page, rs, dir);
                 page.heading("Per-tuple success");
                 for (size_t i = 0; i < rs.size(); ++i) tuple_grid(page, *rs[i], i, dir);
