@@ -33,8 +33,6 @@ class Search {
     }
   }
 
-  size_t size() const { return pool_.size(); }
-
   void add(size_t i, int delta) {
     pairs_.add_row(pool_[i], delta);
     levels_.add_row(pool_[i], delta);
@@ -154,9 +152,8 @@ Recommendation recommend(const Space& s, const RecommendOptions& o) {
     chosen.push_back(best);
     in.insert(best);
   }
-  std::vector<size_t> best_set = chosen;
   double best_value = open > o.budget ? improve(search, chosen, candidates, rng) : 0.0;
-  best_set = chosen;
+  std::vector<size_t> best_set = chosen;
   for (size_t c : chosen) search.add(c, -1);
 
   // Random starts: the greedy set can sit in a local optimum that swaps do not leave.
