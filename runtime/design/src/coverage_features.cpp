@@ -6,6 +6,32 @@
 
 namespace tess::design {
 
+namespace {
+
+// log(n) and log(1 + n) of the small counts a training set gives, computed once: searches
+// evaluate millions of features.
+constexpr int kTabled = 256;
+
+double log_count(int n) {
+  static const std::vector<double> table = [] {
+    std::vector<double> t(kTabled);
+    for (int i = 1; i < kTabled; ++i) t[i] = std::log(static_cast<double>(i));
+    return t;
+  }();
+  return n < kTabled ? table[n] : std::log(static_cast<double>(n));
+}
+
+double log1p_count(int n) {
+  static const std::vector<double> table = [] {
+    std::vector<double> t(kTabled);
+    for (int i = 0; i < kTabled; ++i) t[i] = std::log1p(static_cast<double>(i));
+    return t;
+  }();
+  return n < kTabled ? table[n] : std::log1p(static_cast<double>(n));
+}
+
+}  // namespace
+
 size_t feature_count(size_t factors) { return 4 + factors * (factors - 1) / 2; }
 
 std::vector<std::string> feature_names(const std::vector<std::string>& factors) {
@@ -51,12 +77,12 @@ void make_features(const std::vector<int>& pair_counts, const std::vector<int>& 
     if (pair_counts[p] > 0) {
       out.x[2 + p] = 1;
       ++out.seen;
-      repeats += std::log(static_cast<double>(pair_counts[p]));
+      repeats += log_count(pair_counts[p]);
     }
   out.x[2 + P] = P ? repeats / P : 0.0;
   double levels = 0;
   for (size_t f = 0; f < k; ++f) {
-    levels += std::log1p(static_cast<double>(level_counts[f]));
+    levels += log1p_count(level_counts[f]);
     out.unseen_levels += level_counts[f] == 0;
   }
   out.x[3 + P] = levels / k;

@@ -46,9 +46,16 @@ class Search {
     size_t n = 0;
     for (size_t i = 0; i < pool_.size(); ++i) {
       if (in_train_[i]) continue;
-      for (size_t p = 0; p < P; ++p) pair_counts_[p] = pairs_.count(pair_ids_[i * P + p]);
-      for (size_t f = 0; f < k; ++f) level_counts_[f] = levels_.count(level_ids_[i * k + f]);
-      make_features(pair_counts_, level_counts_, false, features_);
+      if (model_) {
+        for (size_t p = 0; p < P; ++p) pair_counts_[p] = pairs_.count(pair_ids_[i * P + p]);
+        for (size_t f = 0; f < k; ++f) level_counts_[f] = levels_.count(level_ids_[i * k + f]);
+        make_features(pair_counts_, level_counts_, false, features_);
+      } else {
+        // The prior reads only the seen pairs and unseen levels: skip the feature vector.
+        features_.seen = features_.unseen_levels = 0;
+        for (size_t p = 0; p < P; ++p) features_.seen += pairs_.count(pair_ids_[i * P + p]) > 0;
+        for (size_t f = 0; f < k; ++f) features_.unseen_levels += levels_.count(level_ids_[i * k + f]) == 0;
+      }
       sum += predict_p(model_, P, features_);
       ++n;
     }
