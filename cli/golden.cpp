@@ -66,7 +66,8 @@ Outcome spawn(const std::vector<std::string>& argv, const fs::path& dir, const f
   int open_fds = 2;
   while (open_fds > 0) {
     int left = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                    deadline - std::chrono::steady_clock::now()).count());
+                                    deadline - std::chrono::steady_clock::now())
+                                    .count());
     if (left <= 0) {
       kill(pid, SIGKILL);
       o.timed_out = true;
@@ -168,12 +169,16 @@ int run_golden(const std::string& tessera, const std::vector<std::string>& paths
     directives(abs, extra, command);
     std::vector<std::string> argv = {tessera, command};
     fs::path input;
-    if (command == "repl") input = abs;
-    else if (command != "-e") argv.push_back(abs.filename().string());
-    // Experiments write under --out: each run case gets a fresh folder, so no case sees another's cache.
+    if (command == "repl")
+      input = abs;
+    else if (command != "-e")
+      argv.push_back(abs.filename().string());
+    // Experiments write under --out: each run case gets a fresh folder, so no case sees another's
+    // cache.
     fs::path out_dir;
     if (command == "run") {
-      out_dir = fs::temp_directory_path() / ("tessera-golden-" + std::to_string(::getpid()) + "-" + std::to_string(passed + failed));
+      out_dir = fs::temp_directory_path() / ("tessera-golden-" + std::to_string(::getpid()) + "-" +
+                                             std::to_string(passed + failed));
       argv.insert(argv.end(), {"--out", out_dir.string()});
     }
     argv.insert(argv.end(), extra.begin(), extra.end());

@@ -29,8 +29,9 @@ void* module_entry(const std::string& path, const char* name) {
   if (!module_handle) {
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle)
-      throw lang::Error(std::string("cannot load tessera's runtime module: ") + dlerror() +
-                        " (it is built beside the executable by `cmake --build build --target tessera`)");
+      throw lang::Error(
+          std::string("cannot load tessera's runtime module: ") + dlerror() +
+          " (it is built beside the executable by `cmake --build build --target tessera`)");
     // Ipopt's MUMPS calls the system BLAS on tiny matrices, where OpenBLAS's threads (when it is
     // the BLAS installed) only cost time; parallelism comes from worker processes instead.
     using SetThreads = void (*)(int);
@@ -70,8 +71,8 @@ void install_lazy_runtime(lang::Interpreter& in, std::string module_path) {
   }
 }
 
-void run_stage(const std::string& module_path, const std::string& spec,
-               const std::string& out_dir, int jobs) {
+void run_stage(const std::string& module_path, const std::string& spec, const std::string& out_dir,
+               int jobs) {
   using RunStage = void (*)(const std::string&, const std::string&, int);
   reinterpret_cast<RunStage>(module_entry(module_path, "tessera_run_stage"))(spec, out_dir, jobs);
 }

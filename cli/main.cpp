@@ -27,11 +27,14 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  run FILE [--seed N] [--out DIR] [--jobs N] [--set NAME=VALUE]...\n"
-    "                                               run a script (param(NAME, default) reads --set)\n"
+    "                                               run a script (param(NAME, default) reads "
+    "--set)\n"
     "  -e CODE                                      run CODE as a script\n"
-    "  repl                                         interactive session (the default on a terminal)\n"
+    "  repl                                         interactive session (the default on a "
+    "terminal)\n"
     "  check FILE...                                parse and check names without running\n"
-    "  test [DIR|FILE...] [--update]                run golden script tests (default tests/golden)\n"
+    "  test [DIR|FILE...] [--update]                run golden script tests (default "
+    "tests/golden)\n"
     "  docs                                         print the builtin reference (Markdown)\n"
     "  --help, --version\n";
 
@@ -104,21 +107,25 @@ int run_command(const std::vector<std::string>& args) {
         o.seed = std::stoll(text, &used);
         if (used != text.size()) throw std::invalid_argument(a);
         if (o.seed < 0) return usage_error("--seed must be 0 or more, got " + text);
-      } else if (a == "--out") o.out_dir = value("--out");
+      } else if (a == "--out")
+        o.out_dir = value("--out");
       else if (a == "--jobs") {
         const std::string& text = value("--jobs");
         o.jobs = std::stoi(text, &used);
         if (used != text.size()) throw std::invalid_argument(a);
         if (o.jobs < 1) return usage_error("--jobs must be 1 or more, got " + text);
-      }
-      else if (a == "--set") {
+      } else if (a == "--set") {
         const std::string& kv = value("--set");
         size_t eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) return usage_error("--set needs NAME=VALUE, got '" + kv + "'");
+        if (eq == std::string::npos || eq == 0)
+          return usage_error("--set needs NAME=VALUE, got '" + kv + "'");
         o.params[kv.substr(0, eq)] = kv.substr(eq + 1);
-      } else if (!a.empty() && a[0] == '-') return usage_error("unknown option '" + a + "' for run");
-      else if (file.empty()) file = a;
-      else return usage_error("run takes one script, got '" + file + "' and '" + a + "'");
+      } else if (!a.empty() && a[0] == '-')
+        return usage_error("unknown option '" + a + "' for run");
+      else if (file.empty())
+        file = a;
+      else
+        return usage_error("run takes one script, got '" + file + "' and '" + a + "'");
     } catch (const std::invalid_argument& e) {
       return usage_error(std::string(e.what()).find("needs") != std::string::npos
                              ? e.what()
@@ -168,7 +175,8 @@ int stage_command(const std::vector<std::string>& args) {
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used != value.size() || jobs < 1) return usage_error("--jobs must be 1 or more, got " + value);
+      if (used != value.size() || jobs < 1)
+        return usage_error("--jobs must be 1 or more, got " + value);
     } else if (!args[i].empty() && args[i][0] == '-') {
       return usage_error("unknown option '" + args[i] + "' for stage");
     } else if (spec.empty()) {
@@ -216,7 +224,8 @@ int real_main(std::vector<std::string> args, const std::string& exe_dir) {
     if (args.size() != 1) return usage_error("repl takes no arguments");
     auto in = make_interpreter(base_options());
     tess::lang::ReplOptions ro;
-    if (const char* home = std::getenv("HOME")) ro.history_file = std::string(home) + "/.tessera_history";
+    if (const char* home = std::getenv("HOME"))
+      ro.history_file = std::string(home) + "/.tessera_history";
     return tess::lang::run_repl(*in, ro);
   }
   if (cmd == "check") return check_command(args);
@@ -225,9 +234,12 @@ int real_main(std::vector<std::string> args, const std::string& exe_dir) {
     std::vector<std::string> paths;
     bool update = false;
     for (size_t i = 1; i < args.size(); ++i) {
-      if (args[i] == "--update") update = true;
-      else if (args[i][0] == '-') return usage_error("unknown option '" + args[i] + "' for test");
-      else paths.push_back(args[i]);
+      if (args[i] == "--update")
+        update = true;
+      else if (args[i][0] == '-')
+        return usage_error("unknown option '" + args[i] + "' for test");
+      else
+        paths.push_back(args[i]);
     }
     if (paths.empty()) paths.push_back("tests/golden");
     return tess::cli::run_golden(exe_dir + "/tessera", paths, update);
@@ -237,8 +249,7 @@ int real_main(std::vector<std::string> args, const std::string& exe_dir) {
     std::cout << tess::cli::builtin_reference(*in);
     return 0;
   }
-  if (std::filesystem::path(cmd).extension() == ".tess")
-    return run_command({"run", cmd});
+  if (std::filesystem::path(cmd).extension() == ".tess") return run_command({"run", cmd});
   return usage_error("unknown command '" + cmd + "'");
 }
 

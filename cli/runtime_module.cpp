@@ -12,8 +12,8 @@ extern "C" __attribute__((visibility("default"))) void tessera_install_heavy(
 
 // One stage from its spec file (`tessera stage SPEC`, the worker command of cluster executors).
 extern "C" __attribute__((visibility("default"))) void tessera_run_stage(const std::string& spec,
-                                                                        const std::string& out_dir,
-                                                                        int jobs) {
+                                                                         const std::string& out_dir,
+                                                                         int jobs) {
   tess::experiment::StageContext context;
   context.out_dir = out_dir;
   context.jobs = jobs;

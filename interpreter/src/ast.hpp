@@ -31,13 +31,13 @@ struct Decl {
   SourcePos pos;
   bool is_mutable = false;
   bool global = false;
-  int slot = -1;            // local slot, or global slot when global
-  bool captured = false;    // some inner function captures it: its slot holds a CellObj
+  int slot = -1;          // local slot, or global slot when global
+  bool captured = false;  // some inner function captures it: its slot holds a CellObj
   FunctionDecl* owner = nullptr;
 };
 
 struct Capture {
-  bool from_parent_local;   // parent's local slot (holding a cell) or parent's own capture
+  bool from_parent_local;  // parent's local slot (holding a cell) or parent's own capture
   int index;
   Decl* decl;
 };
@@ -46,12 +46,12 @@ struct FunctionDecl {
   std::string name;
   SourcePos pos;
   std::vector<Decl*> params;
-  std::vector<NodePtr> defaults;   // parallel to params; null when required
+  std::vector<NodePtr> defaults;  // parallel to params; null when required
   NodePtr body;
   int slots = 0;
   std::vector<Capture> captures;
   FunctionDecl* parent = nullptr;
-  bool is_script = false;          // a file's or REPL input's main chunk
+  bool is_script = false;  // a file's or REPL input's main chunk
 };
 
 struct Literal : Node {
@@ -110,8 +110,27 @@ struct SetField : Node {
   std::string name;
 };
 
-enum class Op { Add, Sub, Mul, Div, FloorDiv, Mod, Eq, Ne, Lt, Le, Gt, Ge, In, NotIn, Range,
-                Union, Intersect, Neg, Not };
+enum class Op {
+  Add,
+  Sub,
+  Mul,
+  Div,
+  FloorDiv,
+  Mod,
+  Eq,
+  Ne,
+  Lt,
+  Le,
+  Gt,
+  Ge,
+  In,
+  NotIn,
+  Range,
+  Union,
+  Intersect,
+  Neg,
+  Not
+};
 const char* op_text(Op op);
 
 struct Unary : Node {
@@ -246,7 +265,7 @@ struct Jump : Node {  // break / continue
 struct Import : Node {
   using Node::Node;
   Value eval(Machine& m) const override;
-  std::string name;   // `import tasks` or `import "lib/x.tess"`
+  std::string name;  // `import tasks` or `import "lib/x.tess"`
   bool is_path = false;
 };
 
@@ -257,8 +276,8 @@ struct SpaceDeclaration : Node {
   struct FactorNode {
     std::string name;
     SourcePos pos;
-    NodePtr levels;               // an expression, or null when written as [bare, words]
-    std::vector<Value> literal;   // bare words / literals written in [...]
+    NodePtr levels;              // an expression, or null when written as [bare, words]
+    std::vector<Value> literal;  // bare words / literals written in [...]
     std::vector<SourcePos> literal_pos;
   };
   std::vector<FactorNode> factors;

@@ -20,10 +20,12 @@ void def(Interpreter& in, const char* group, const char* signature, const char* 
   in.define(group, signature, doc, std::move(fn));
 }
 
-std::vector<Value> as_sequence(Interpreter& in, const CallArgs& a, size_t i, std::string_view name) {
+std::vector<Value> as_sequence(Interpreter& in, const CallArgs& a, size_t i,
+                               std::string_view name) {
   const Value& v = a.get(i, name);
   switch (v.type()) {
-    case Type::List: return v.as<ListObj>()->items;
+    case Type::List:
+      return v.as<ListObj>()->items;
     case Type::Range: {
       auto* r = v.as<RangeObj>();
       if (r->size() > (int64_t{1} << 26)) throw Error(a.function() + "(): range too large");
@@ -33,7 +35,8 @@ std::vector<Value> as_sequence(Interpreter& in, const CallArgs& a, size_t i, std
     }
     case Type::String: {
       std::vector<Value> out;
-      for (std::string& c : utf8_chars(v.as<StringObj>()->text)) out.push_back(make_string(std::move(c)));
+      for (std::string& c : utf8_chars(v.as<StringObj>()->text))
+        out.push_back(make_string(std::move(c)));
       return out;
     }
     case Type::Native: {
@@ -48,7 +51,8 @@ std::vector<Value> as_sequence(Interpreter& in, const CallArgs& a, size_t i, std
       }
       return out;
     }
-    default: break;
+    default:
+      break;
   }
   a.type_error(name, "a list, range, string or design", v);
 }
@@ -93,7 +97,8 @@ int64_t to_int(const CallArgs& a, double d) {
 
 std::string atomic_write(const std::string& path, const std::string& text) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error("write(): '" + path + "' is a directory");
+  if (std::filesystem::is_directory(path, ec))
+    throw Error("write(): '" + path + "' is a directory");
   try {
     base::write_file_atomic(path, text);
   } catch (const base::AtomicWriteError& e) {
@@ -116,10 +121,11 @@ void define_values(Interpreter& in) {
         in.out() << line << '\n';
         return Value();
       });
-  def(in, "core", "str(x)", "The text of a value, as print shows it.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    return make_string(str(a[0]));
-  });
+  def(in, "core", "str(x)", "The text of a value, as print shows it.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        return make_string(str(a[0]));
+      });
   def(in, "core", "repr(x)", "The text of a value with strings quoted, as the REPL shows it.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 1);
@@ -142,39 +148,46 @@ void define_values(Interpreter& in) {
           char* end = nullptr;
           errno = 0;
           long long n = std::strtoll(s.c_str(), &end, 10);
-          if (s.empty() || *end != '\0' || errno) throw Error("int(): not an integer: \"" + s + "\"");
+          if (s.empty() || *end != '\0' || errno)
+            throw Error("int(): not an integer: \"" + s + "\"");
           return Value::integer(n);
         }
         a.type_error("x", "a number, bool or string", v);
       });
-  def(in, "core", "float(x)", "A float from a number or numeric string.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    const Value& v = a[0];
-    if (v.is_number()) return Value::number(v.as_number());
-    if (v.type() == Type::String) {
-      const std::string& s = v.as<StringObj>()->text;
-      char* end = nullptr;
-      double d = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end != '\0') throw Error("float(): not a number: \"" + s + "\"");
-      return Value::number(d);
-    }
-    a.type_error("x", "a number or string", v);
-  });
+  def(in, "core", "float(x)", "A float from a number or numeric string.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        const Value& v = a[0];
+        if (v.is_number()) return Value::number(v.as_number());
+        if (v.type() == Type::String) {
+          const std::string& s = v.as<StringObj>()->text;
+          char* end = nullptr;
+          double d = std::strtod(s.c_str(), &end);
+          if (s.empty() || *end != '\0') throw Error("float(): not a number: \"" + s + "\"");
+          return Value::number(d);
+        }
+        a.type_error("x", "a number or string", v);
+      });
   def(in, "core", "len(x)", "The number of items of a list, string, record, range or design.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 1);
         const Value& v = a[0];
         switch (v.type()) {
-          case Type::List: return Value::integer(static_cast<int64_t>(v.as<ListObj>()->items.size()));
-          case Type::String: return Value::integer(static_cast<int64_t>(utf8_length(v.as<StringObj>()->text)));
-          case Type::Record: return Value::integer(static_cast<int64_t>(v.as<RecordObj>()->fields.size()));
-          case Type::Range: return Value::integer(v.as<RangeObj>()->size());
+          case Type::List:
+            return Value::integer(static_cast<int64_t>(v.as<ListObj>()->items.size()));
+          case Type::String:
+            return Value::integer(static_cast<int64_t>(utf8_length(v.as<StringObj>()->text)));
+          case Type::Record:
+            return Value::integer(static_cast<int64_t>(v.as<RecordObj>()->fields.size()));
+          case Type::Range:
+            return Value::integer(v.as<RangeObj>()->size());
           case Type::Native: {
             int64_t n;
             if (v.as<NativeObject>()->length(n)) return Value::integer(n);
             break;
           }
-          default: break;
+          default:
+            break;
         }
         a.type_error("x", "a list, string, record, range or design", v);
       });
@@ -216,14 +229,15 @@ void define_lists(Interpreter& in) {
         a.get_list(0, "list")->items.push_back(a[1]);
         return a[0];
       });
-  def(in, "lists", "pop(list)", "Removes and returns the list's last item.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    auto& items = a.get_list(0, "list")->items;
-    if (items.empty()) throw Error("pop(): the list is empty");
-    Value v = items.back();
-    items.pop_back();
-    return v;
-  });
+  def(in, "lists", "pop(list)", "Removes and returns the list's last item.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        auto& items = a.get_list(0, "list")->items;
+        if (items.empty()) throw Error("pop(): the list is empty");
+        Value v = items.back();
+        items.pop_back();
+        return v;
+      });
   def(in, "lists", "insert(list, i, x)", "Inserts x before index i (changing the list).",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(3, 3);
@@ -231,21 +245,24 @@ void define_lists(Interpreter& in) {
         int64_t i = a.get_int(1, "i");
         int64_t n = static_cast<int64_t>(items.size());
         if (i < 0) i += n;
-        if (i < 0 || i > n) throw Error("insert(): index " + std::to_string(a[1].as_int()) + " out of range");
+        if (i < 0 || i > n)
+          throw Error("insert(): index " + std::to_string(a[1].as_int()) + " out of range");
         items.insert(items.begin() + i, a[2]);
         return a[0];
       });
-  def(in, "lists", "remove(list, i)", "Removes and returns the item at index i.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(2, 2);
-    auto& items = a.get_list(0, "list")->items;
-    int64_t i = a.get_int(1, "i");
-    int64_t n = static_cast<int64_t>(items.size());
-    if (i < 0) i += n;
-    if (i < 0 || i >= n) throw Error("remove(): index " + std::to_string(a[1].as_int()) + " out of range");
-    Value v = items[i];
-    items.erase(items.begin() + i);
-    return v;
-  });
+  def(in, "lists", "remove(list, i)", "Removes and returns the item at index i.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(2, 2);
+        auto& items = a.get_list(0, "list")->items;
+        int64_t i = a.get_int(1, "i");
+        int64_t n = static_cast<int64_t>(items.size());
+        if (i < 0) i += n;
+        if (i < 0 || i >= n)
+          throw Error("remove(): index " + std::to_string(a[1].as_int()) + " out of range");
+        Value v = items[i];
+        items.erase(items.begin() + i);
+        return v;
+      });
   def(in, "lists", "slice(xs, start, end: nil)",
       "Items start..end-1 of a list or string (negative counts from the end).",
       [](Interpreter& in, CallArgs& a) {
@@ -274,8 +291,9 @@ void define_lists(Interpreter& in) {
         for (size_t i = 0; i < items.size(); ++i)
           keyed.emplace_back(key && !key->is_nil() ? in.call(*key, {items[i]}) : items[i], i);
         std::string fn = a.function();
-        std::stable_sort(keyed.begin(), keyed.end(),
-                         [&](const auto& x, const auto& y) { return order(x.first, y.first, fn) < 0; });
+        std::stable_sort(keyed.begin(), keyed.end(), [&](const auto& x, const auto& y) {
+          return order(x.first, y.first, fn) < 0;
+        });
         std::vector<Value> out;
         for (auto& k : keyed) out.push_back(items[k.second]);
         return make_list(std::move(out));
@@ -289,7 +307,8 @@ void define_lists(Interpreter& in) {
   def(in, "lists", "map(xs, f)", "A list of f(x) for every x.", [](Interpreter& in, CallArgs& a) {
     a.expect_count(2, 2);
     std::vector<Value> out;
-    for (Value& x : as_sequence(in, a, 0, "xs")) out.push_back(in.call(a.get_function(1, "f"), {x}));
+    for (Value& x : as_sequence(in, a, 0, "xs"))
+      out.push_back(in.call(a.get_function(1, "f"), {x}));
     return make_list(std::move(out));
   });
   def(in, "lists", "filter(xs, f)", "The items x for which f(x) is true, in order.",
@@ -298,31 +317,38 @@ void define_lists(Interpreter& in) {
         std::vector<Value> out;
         for (Value& x : as_sequence(in, a, 0, "xs")) {
           Value keep = in.call(a.get_function(1, "f"), {x});
-          if (!keep.is_bool()) throw Error("filter(): the function must return a bool, got " + type_name(keep));
+          if (!keep.is_bool())
+            throw Error("filter(): the function must return a bool, got " + type_name(keep));
           if (keep.as_bool()) out.push_back(x);
         }
         return make_list(std::move(out));
       });
-  def(in, "lists", "reduce(xs, f, init)", "f(...f(f(init, x0), x1)..., xn).", [](Interpreter& in, CallArgs& a) {
-    a.expect_count(3, 3);
-    Value acc = a[2];
-    for (Value& x : as_sequence(in, a, 0, "xs")) acc = in.call(a.get_function(1, "f"), {acc, x});
-    return acc;
-  });
-  def(in, "lists", "enumerate(xs)", "A list of [i, x] pairs, i from 0.", [](Interpreter& in, CallArgs& a) {
-    a.expect_count(1, 1);
-    std::vector<Value> out;
-    int64_t i = 0;
-    for (Value& x : as_sequence(in, a, 0, "xs")) out.push_back(make_list({Value::integer(i++), x}));
-    return make_list(std::move(out));
-  });
-  def(in, "lists", "zip(xs, ys)", "A list of [x, y] pairs, as long as the shorter.", [](Interpreter& in, CallArgs& a) {
-    a.expect_count(2, 2);
-    std::vector<Value> xs = as_sequence(in, a, 0, "xs"), ys = as_sequence(in, a, 1, "ys");
-    std::vector<Value> out;
-    for (size_t i = 0; i < xs.size() && i < ys.size(); ++i) out.push_back(make_list({xs[i], ys[i]}));
-    return make_list(std::move(out));
-  });
+  def(in, "lists", "reduce(xs, f, init)", "f(...f(f(init, x0), x1)..., xn).",
+      [](Interpreter& in, CallArgs& a) {
+        a.expect_count(3, 3);
+        Value acc = a[2];
+        for (Value& x : as_sequence(in, a, 0, "xs"))
+          acc = in.call(a.get_function(1, "f"), {acc, x});
+        return acc;
+      });
+  def(in, "lists", "enumerate(xs)", "A list of [i, x] pairs, i from 0.",
+      [](Interpreter& in, CallArgs& a) {
+        a.expect_count(1, 1);
+        std::vector<Value> out;
+        int64_t i = 0;
+        for (Value& x : as_sequence(in, a, 0, "xs"))
+          out.push_back(make_list({Value::integer(i++), x}));
+        return make_list(std::move(out));
+      });
+  def(in, "lists", "zip(xs, ys)", "A list of [x, y] pairs, as long as the shorter.",
+      [](Interpreter& in, CallArgs& a) {
+        a.expect_count(2, 2);
+        std::vector<Value> xs = as_sequence(in, a, 0, "xs"), ys = as_sequence(in, a, 1, "ys");
+        std::vector<Value> out;
+        for (size_t i = 0; i < xs.size() && i < ys.size(); ++i)
+          out.push_back(make_list({xs[i], ys[i]}));
+        return make_list(std::move(out));
+      });
   def(in, "lists", "sum(xs)", "The sum of numbers (0 for none).", [](Interpreter& in, CallArgs& a) {
     a.expect_count(1, 1);
     int64_t isum = 0;
@@ -332,7 +358,10 @@ void define_lists(Interpreter& in) {
       if (x.is_int() && !is_float) {
         if (__builtin_add_overflow(isum, x.as_int(), &isum)) throw Error("sum(): integer overflow");
       } else if (x.is_number()) {
-        if (!is_float) { fsum = static_cast<double>(isum); is_float = true; }
+        if (!is_float) {
+          fsum = static_cast<double>(isum);
+          is_float = true;
+        }
         fsum += x.as_number();
       } else {
         throw Error("sum(): cannot add " + type_name(x));
@@ -342,7 +371,8 @@ void define_lists(Interpreter& in) {
   });
   for (bool is_min : {true, false}) {
     def(in, "lists", is_min ? "min(xs...)" : "max(xs...)",
-        is_min ? "The smallest of the arguments, or of one list." : "The largest of the arguments, or of one list.",
+        is_min ? "The smallest of the arguments, or of one list."
+               : "The largest of the arguments, or of one list.",
         [is_min](Interpreter& in, CallArgs& a) {
           a.expect_count(1, SIZE_MAX);
           std::vector<Value> items = a.size() == 1 ? as_sequence(in, a, 0, "xs") : a.positional();
@@ -379,20 +409,22 @@ void define_records(Interpreter& in) {
     if (v.type() != Type::Record) a.type_error("r", "a record", v);
     return v.as<RecordObj>();
   };
-  def(in, "records", "keys(r)", "The record's field names, in order.", [record](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    std::vector<Value> out;
-    for (auto& f : record(a)->fields) out.push_back(make_string(f.first));
-    return make_list(std::move(out));
-  });
-  def(in, "records", "values(r)", "The record's field values, in order.", [record](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    std::vector<Value> out;
-    for (auto& f : record(a)->fields) out.push_back(f.second);
-    return make_list(std::move(out));
-  });
-  def(in, "records", "get(r, key, default: nil)", "The field named key, or default when it is absent.",
+  def(in, "records", "keys(r)", "The record's field names, in order.",
       [record](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        std::vector<Value> out;
+        for (auto& f : record(a)->fields) out.push_back(make_string(f.first));
+        return make_list(std::move(out));
+      });
+  def(in, "records", "values(r)", "The record's field values, in order.",
+      [record](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        std::vector<Value> out;
+        for (auto& f : record(a)->fields) out.push_back(f.second);
+        return make_list(std::move(out));
+      });
+  def(in, "records", "get(r, key, default: nil)",
+      "The field named key, or default when it is absent.", [record](Interpreter&, CallArgs& a) {
         a.expect_count(2, 3);
         const Value* v = record(a)->find(a.get_string(1, "key"));
         if (v) return *v;
@@ -409,12 +441,16 @@ void define_strings(Interpreter& in) {
         auto append = [&](const std::vector<Value>& items) {
           for (size_t i = 0; i < items.size(); ++i) {
             if (i) out += sep;
-            if (items[i].type() == Type::String) out += items[i].as<StringObj>()->text;
-            else out += str(items[i]);
+            if (items[i].type() == Type::String)
+              out += items[i].as<StringObj>()->text;
+            else
+              out += str(items[i]);
           }
         };
-        if (a[0].type() == Type::List) append(a[0].as<ListObj>()->items);  // no copy
-        else append(as_sequence(in, a, 0, "xs"));
+        if (a[0].type() == Type::List)
+          append(a[0].as<ListObj>()->items);  // no copy
+        else
+          append(as_sequence(in, a, 0, "xs"));
         return make_string(std::move(out));
       });
   def(in, "strings", "split(s, sep: \" \")", "The pieces of s between occurrences of sep.",
@@ -444,12 +480,13 @@ void define_strings(Interpreter& in) {
     for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return make_string(s);
   });
-  def(in, "strings", "trim(s)", "s without leading and trailing blanks.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    const std::string& s = a.get_string(0, "s");
-    size_t b = s.find_first_not_of(" \t\r\n"), e = s.find_last_not_of(" \t\r\n");
-    return make_string(b == std::string::npos ? "" : s.substr(b, e - b + 1));
-  });
+  def(in, "strings", "trim(s)", "s without leading and trailing blanks.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        const std::string& s = a.get_string(0, "s");
+        size_t b = s.find_first_not_of(" \t\r\n"), e = s.find_last_not_of(" \t\r\n");
+        return make_string(b == std::string::npos ? "" : s.substr(b, e - b + 1));
+      });
   def(in, "strings", "replace(s, old, new)", "s with every occurrence of old replaced by new.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(3, 3);
@@ -465,16 +502,19 @@ void define_strings(Interpreter& in) {
         }
         return make_string(out + s.substr(start));
       });
-  def(in, "strings", "starts_with(s, prefix)", "Whether s begins with prefix.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(2, 2);
-    return Value::boolean(a.get_string(0, "s").rfind(a.get_string(1, "prefix"), 0) == 0);
-  });
-  def(in, "strings", "ends_with(s, suffix)", "Whether s ends with suffix.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(2, 2);
-    const std::string& s = a.get_string(0, "s");
-    const std::string& t = a.get_string(1, "suffix");
-    return Value::boolean(s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0);
-  });
+  def(in, "strings", "starts_with(s, prefix)", "Whether s begins with prefix.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(2, 2);
+        return Value::boolean(a.get_string(0, "s").rfind(a.get_string(1, "prefix"), 0) == 0);
+      });
+  def(in, "strings", "ends_with(s, suffix)", "Whether s ends with suffix.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(2, 2);
+        const std::string& s = a.get_string(0, "s");
+        const std::string& t = a.get_string(1, "suffix");
+        return Value::boolean(s.size() >= t.size() &&
+                              s.compare(s.size() - t.size(), t.size(), t) == 0);
+      });
   def(in, "strings", "fmt(x, digits: 2)", "A number as text with a fixed number of decimals.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 2);
@@ -494,7 +534,8 @@ void define_strings(Interpreter& in) {
         if (width > 10000) throw Error("pad(): width too large");
         std::string align = a.get_string(2, "align", "left");
         if (align != "left" && align != "right" && align != "center")
-          throw Error("pad(): align must be \"left\", \"right\" or \"center\", got \"" + align + "\"");
+          throw Error("pad(): align must be \"left\", \"right\" or \"center\", got \"" + align +
+                      "\"");
         int64_t fill = std::max<int64_t>(0, width - static_cast<int64_t>(utf8_length(s)));
         if (align == "left") return make_string(s + std::string(fill, ' '));
         if (align == "right") return make_string(std::string(fill, ' ') + s);
@@ -533,14 +574,15 @@ void define_math(Interpreter& in) {
   def(in, "math", "sqrt(x)", "The square root.", [](Interpreter&, CallArgs& a) {
     return math1(a, std::sqrt, "square root of a negative number");
   });
-  def(in, "math", "exp(x)", "e to the power x.", [](Interpreter&, CallArgs& a) {
-    return math1(a, std::exp, "domain error");
-  });
+  def(in, "math", "exp(x)", "e to the power x.",
+      [](Interpreter&, CallArgs& a) { return math1(a, std::exp, "domain error"); });
   def(in, "math", "log(x)", "The natural logarithm.", [](Interpreter&, CallArgs& a) {
     return math1(a, std::log, "logarithm of a negative number");
   });
-  def(in, "math", "sin(x)", "The sine (radians).", [](Interpreter&, CallArgs& a) { return math1(a, std::sin, "domain error"); });
-  def(in, "math", "cos(x)", "The cosine (radians).", [](Interpreter&, CallArgs& a) { return math1(a, std::cos, "domain error"); });
+  def(in, "math", "sin(x)", "The sine (radians).",
+      [](Interpreter&, CallArgs& a) { return math1(a, std::sin, "domain error"); });
+  def(in, "math", "cos(x)", "The cosine (radians).",
+      [](Interpreter&, CallArgs& a) { return math1(a, std::cos, "domain error"); });
   def(in, "math", "pow(x, y)", "x to the power y (an int for int x and non-negative int y).",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(2, 2);
@@ -559,7 +601,8 @@ void define_files(Interpreter& in) {
     a.expect_count(1, 1);
     const std::string& path = a.get_string(0, "path");
     std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw Error("read(): '" + path + "' is a directory");
+    if (std::filesystem::is_directory(path, ec))
+      throw Error("read(): '" + path + "' is a directory");
     std::ifstream f(path, std::ios::binary);
     if (!f) throw Error("read(): cannot open '" + path + "'");
     std::ostringstream ss;
@@ -572,13 +615,15 @@ void define_files(Interpreter& in) {
         a.expect_count(2, 2);
         return make_string(atomic_write(a.get_string(0, "path"), str(a[1])));
       });
-  def(in, "files", "exists(path)", "Whether a file or folder exists.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    std::error_code ec;
-    return Value::boolean(std::filesystem::exists(a.get_string(0, "path"), ec));
-  });
+  def(in, "files", "exists(path)", "Whether a file or folder exists.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        std::error_code ec;
+        return Value::boolean(std::filesystem::exists(a.get_string(0, "path"), ec));
+      });
   def(in, "files", "out(name)",
-      "The path of name inside the run's --out folder (default out/), created if needed; a name that "
+      "The path of name inside the run's --out folder (default out/), created if needed; a name "
+      "that "
       "leaves the folder is an error.",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(1, 1);
@@ -593,7 +638,8 @@ void define_files(Interpreter& in) {
         return make_string((dir / name).string());
       });
   def(in, "files", "param(name, default)",
-      "The value given by `tessera run --set name=value`, read as the type of default; else default.",
+      "The value given by `tessera run --set name=value`, read as the type of default; else "
+      "default.",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(2, 2);
         const std::string& name = a.get_string(0, "name");
@@ -602,7 +648,8 @@ void define_files(Interpreter& in) {
         if (it == in.options().params.end()) return fallback;
         const std::string& text = it->second;
         auto bad = [&](const char* what) -> Value {
-          throw Error("param(): --set " + name + "=" + text + " is not " + what + " (the default is " + repr(fallback) + ")");
+          throw Error("param(): --set " + name + "=" + text + " is not " + what +
+                      " (the default is " + repr(fallback) + ")");
         };
         try {
           size_t used = 0;
@@ -617,7 +664,9 @@ void define_files(Interpreter& in) {
         } catch (const std::logic_error&) {
           return bad(fallback.is_int() ? "an int" : "a number");
         }
-        if (fallback.type() == Type::Bool) return text == "true" || text == "false" ? Value::boolean(text == "true") : bad("true or false");
+        if (fallback.type() == Type::Bool)
+          return text == "true" || text == "false" ? Value::boolean(text == "true")
+                                                   : bad("true or false");
         return make_string(text);
       });
 }

@@ -45,7 +45,8 @@ std::string format(const Diagnostic& d) {
     if (text.size() > kLongLine) {
       // A long line shows only a window around the column, marked with "..." where cut.
       auto boundary = [&](size_t i) {  // never inside a UTF-8 character
-        while (i > 0 && i < text.size() && (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80) --i;
+        while (i > 0 && i < text.size() && (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80)
+          --i;
         return i;
       };
       size_t at = std::min(static_cast<size_t>(std::max(col, 1) - 1), text.size());
@@ -72,7 +73,8 @@ std::string format(const Diagnostic& d) {
         continue;
       }
       out += "  " + (e.where.source ? where(e.where) : std::string("[builtin]")) + ": in " +
-             (e.function.empty() ? std::string("main chunk") : "function '" + e.function + "'") + "\n";
+             (e.function.empty() ? std::string("main chunk") : "function '" + e.function + "'") +
+             "\n";
     }
   }
   return out;
@@ -99,7 +101,8 @@ int edit_distance(const std::string& a, const std::string& b) {
   for (size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
   for (size_t i = 1; i <= n; ++i)
     for (size_t j = 1; j <= m; ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      d[i][j] =
+          std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
         d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
@@ -115,7 +118,10 @@ std::string suggest(const std::string& name, const std::vector<std::string>& can
   for (const std::string& c : candidates) {
     if (c == name || c.empty()) continue;
     int d = edit_distance(name, c);
-    if (d < best_distance && d < size) { best = c; best_distance = d; }
+    if (d < best_distance && d < size) {
+      best = c;
+      best_distance = d;
+    }
   }
   return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }

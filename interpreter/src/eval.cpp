@@ -8,25 +8,44 @@ namespace tess::lang {
 
 const char* op_text(Op op) {
   switch (op) {
-    case Op::Add: return "+";
-    case Op::Sub: return "-";
-    case Op::Mul: return "*";
-    case Op::Div: return "/";
-    case Op::FloorDiv: return "//";
-    case Op::Mod: return "%";
-    case Op::Eq: return "==";
-    case Op::Ne: return "!=";
-    case Op::Lt: return "<";
-    case Op::Le: return "<=";
-    case Op::Gt: return ">";
-    case Op::Ge: return ">=";
-    case Op::In: return "in";
-    case Op::NotIn: return "not in";
-    case Op::Range: return "..";
-    case Op::Union: return "|";
-    case Op::Intersect: return "&";
-    case Op::Neg: return "-";
-    case Op::Not: return "not";
+    case Op::Add:
+      return "+";
+    case Op::Sub:
+      return "-";
+    case Op::Mul:
+      return "*";
+    case Op::Div:
+      return "/";
+    case Op::FloorDiv:
+      return "//";
+    case Op::Mod:
+      return "%";
+    case Op::Eq:
+      return "==";
+    case Op::Ne:
+      return "!=";
+    case Op::Lt:
+      return "<";
+    case Op::Le:
+      return "<=";
+    case Op::Gt:
+      return ">";
+    case Op::Ge:
+      return ">=";
+    case Op::In:
+      return "in";
+    case Op::NotIn:
+      return "not in";
+    case Op::Range:
+      return "..";
+    case Op::Union:
+      return "|";
+    case Op::Intersect:
+      return "&";
+    case Op::Neg:
+      return "-";
+    case Op::Not:
+      return "not";
   }
   return "?";
 }
@@ -74,17 +93,20 @@ bool contains(Machine& m, SourcePos pos, const Value& item, const Value& contain
       }
       return false;
     case Type::Record:
-      if (item.type() != Type::String) m.fail(pos, "a record's keys are strings, got " + type_name(item));
+      if (item.type() != Type::String)
+        m.fail(pos, "a record's keys are strings, got " + type_name(item));
       return container.as<RecordObj>()->find(item.as<StringObj>()->text) != nullptr;
     case Type::String:
-      if (item.type() != Type::String) m.fail(pos, "'in' a string needs a string, got " + type_name(item));
+      if (item.type() != Type::String)
+        m.fail(pos, "'in' a string needs a string, got " + type_name(item));
       return container.as<StringObj>()->text.find(item.as<StringObj>()->text) != std::string::npos;
     case Type::Range: {
       auto* r = container.as<RangeObj>();
       if (item.is_int()) return item.as_int() >= r->lo && item.as_int() <= r->hi;
       if (item.is_float()) {
         double f = item.as_float();
-        return f == std::floor(f) && f >= static_cast<double>(r->lo) && f <= static_cast<double>(r->hi);
+        return f == std::floor(f) && f >= static_cast<double>(r->lo) &&
+               f <= static_cast<double>(r->hi);
       }
       return false;
     }
@@ -97,7 +119,8 @@ bool contains(Machine& m, SourcePos pos, const Value& item, const Value& contain
       }
       break;
     }
-    default: break;
+    default:
+      break;
   }
   m.fail(pos, "cannot use 'in' with " + type_name(container));
 }
@@ -116,9 +139,12 @@ Value arithmetic(Machine& m, SourcePos pos, Op op, const Value& a, const Value& 
     auto sub = [](int64_t p, int64_t q, int64_t* r) { return __builtin_sub_overflow(p, q, r); };
     auto mul = [](int64_t p, int64_t q, int64_t* r) { return __builtin_mul_overflow(p, q, r); };
     switch (op) {
-      case Op::Add: return checked(m, pos, add, x, y);
-      case Op::Sub: return checked(m, pos, sub, x, y);
-      case Op::Mul: return checked(m, pos, mul, x, y);
+      case Op::Add:
+        return checked(m, pos, add, x, y);
+      case Op::Sub:
+        return checked(m, pos, sub, x, y);
+      case Op::Mul:
+        return checked(m, pos, mul, x, y);
       case Op::Div:
         if (y == 0) m.fail(pos, "division by zero");
         return Value::number(static_cast<double>(x) / static_cast<double>(y));
@@ -130,18 +156,25 @@ Value arithmetic(Machine& m, SourcePos pos, Op op, const Value& a, const Value& 
           m.fail(pos, "integer overflow");
         }
         int64_t q = x / y, rem = x % y;
-        if (rem != 0 && ((rem < 0) != (y < 0))) { --q; rem += y; }  // floor, like Python
+        if (rem != 0 && ((rem < 0) != (y < 0))) {
+          --q;
+          rem += y;
+        }  // floor, like Python
         return Value::integer(op == Op::Mod ? rem : q);
       }
-      default: break;
+      default:
+        break;
     }
   }
   if (a.is_number() && b.is_number()) {
     double x = a.as_number(), y = b.as_number();
     switch (op) {
-      case Op::Add: return Value::number(x + y);
-      case Op::Sub: return Value::number(x - y);
-      case Op::Mul: return Value::number(x * y);
+      case Op::Add:
+        return Value::number(x + y);
+      case Op::Sub:
+        return Value::number(x - y);
+      case Op::Mul:
+        return Value::number(x * y);
       case Op::Div:
         if (y == 0) m.fail(pos, "division by zero");
         return Value::number(x / y);
@@ -154,7 +187,8 @@ Value arithmetic(Machine& m, SourcePos pos, Op op, const Value& a, const Value& 
         if (r != 0 && ((r < 0) != (y < 0))) r += y;
         return Value::number(r);
       }
-      default: break;
+      default:
+        break;
     }
   }
   Type ta = a.type(), tb = b.type();
@@ -175,7 +209,8 @@ Value arithmetic(Machine& m, SourcePos pos, Op op, const Value& a, const Value& 
   if (op == Op::Mul && (ta == Type::String || ta == Type::List) && tb == Type::Int) {
     int64_t n = b.as_int();
     if (n < 0) m.fail(pos, "cannot repeat a negative number of times");
-    size_t unit = ta == Type::String ? a.as<StringObj>()->text.size() : a.as<ListObj>()->items.size();
+    size_t unit =
+        ta == Type::String ? a.as<StringObj>()->text.size() : a.as<ListObj>()->items.size();
     if (unit > 0 && static_cast<uint64_t>(n) > (uint64_t{1} << 28) / unit)
       m.fail(pos, "repetition too large");
     if (ta == Type::String) {
@@ -218,13 +253,14 @@ Value set_operation(Machine& m, SourcePos pos, Op op, const Value& a, const Valu
 
 // The index of `key` into a sequence of `size`, negative counting from the end.
 size_t sequence_index(Machine& m, SourcePos pos, const Value& key, size_t size, const char* what) {
-  if (!key.is_int()) m.fail(pos, std::string(what) + " index must be an int, got " + type_name(key));
+  if (!key.is_int())
+    m.fail(pos, std::string(what) + " index must be an int, got " + type_name(key));
   int64_t i = key.as_int();
   int64_t n = static_cast<int64_t>(size);
   if (i < 0) i += n;
   if (i < 0 || i >= n)
-    m.fail(pos, std::string(what) + " index " + std::to_string(key.as_int()) + " out of range (size " +
-                    std::to_string(size) + ")");
+    m.fail(pos, std::string(what) + " index " + std::to_string(key.as_int()) +
+                    " out of range (size " + std::to_string(size) + ")");
   return static_cast<size_t>(i);
 }
 
@@ -238,7 +274,8 @@ std::vector<std::string> field_names(const Value& object) {
   return names;
 }
 
-Value field_of(Machine& m, SourcePos pos, const Value& object, const std::string& name, bool* found) {
+Value field_of(Machine& m, SourcePos pos, const Value& object, const std::string& name,
+               bool* found) {
   if (object.type() == Type::Record) {
     if (const Value* v = object.as<RecordObj>()->find(name)) {
       if (found) *found = true;
@@ -251,8 +288,12 @@ Value field_of(Machine& m, SourcePos pos, const Value& object, const std::string
       return out;
     }
   }
-  if (found) { *found = false; return Value(); }
-  m.fail(pos, type_name(object) + " has no field '" + name + "'" + suggest(name, field_names(object)));
+  if (found) {
+    *found = false;
+    return Value();
+  }
+  m.fail(pos,
+         type_name(object) + " has no field '" + name + "'" + suggest(name, field_names(object)));
 }
 
 // Evaluates arguments: positional ones pushed onto the stack (so that calls made while
@@ -290,9 +331,12 @@ Value Interpolation::eval(Machine& m) const {
   for (const NodePtr& part : parts) {
     Value v = part->eval(m);
     if (pending(m)) return Value();
-    if (v.type() == Type::String) out += v.as<StringObj>()->text;  // the common cases, fast
-    else if (v.is_int()) out += std::to_string(v.as_int());
-    else out += str(v);
+    if (v.type() == Type::String)
+      out += v.as<StringObj>()->text;  // the common cases, fast
+    else if (v.is_int())
+      out += std::to_string(v.as_int());
+    else
+      out += str(v);
     if (out.size() > (size_t{1} << 27)) m.fail(pos, "string too large");
   }
   return make_string(std::move(out));
@@ -304,9 +348,7 @@ Value LocalRef::eval(Machine& m) const {
   return v;
 }
 
-Value UpvalueRef::eval(Machine& m) const {
-  return m.closure->captures[index].as<CellObj>()->value;
-}
+Value UpvalueRef::eval(Machine& m) const { return m.closure->captures[index].as<CellObj>()->value; }
 
 Value GlobalRef::eval(Machine& m) const {
   const Global& g = m.module->globals[slot];
@@ -319,8 +361,10 @@ Value Assign::eval(Machine& m) const {
   if (pending(m)) return Value();
   if (auto* l = dynamic_cast<const LocalRef*>(target.get())) {
     Value& slot = m.fp[l->decl->slot];
-    if (l->decl->captured) slot.as<CellObj>()->value = std::move(v);
-    else slot = std::move(v);
+    if (l->decl->captured)
+      slot.as<CellObj>()->value = std::move(v);
+    else
+      slot = std::move(v);
   } else if (auto* u = dynamic_cast<const UpvalueRef*>(target.get())) {
     m.closure->captures[u->index].as<CellObj>()->value = std::move(v);
   } else {
@@ -328,8 +372,9 @@ Value Assign::eval(Machine& m) const {
     Global& global = m.module->globals[g->slot];
     if (!global.defined) m.fail(pos, "cannot assign to '" + g->name + "': it is not defined");
     if (!global.is_mutable)
-      m.fail(target->pos, "cannot assign to '" + g->name + "': it was declared with " +
-                              (global.builtin ? "the builtins" : "'let' (use 'var' to make it mutable)"));
+      m.fail(target->pos,
+             "cannot assign to '" + g->name + "': it was declared with " +
+                 (global.builtin ? "the builtins" : "'let' (use 'var' to make it mutable)"));
     global.value = std::move(v);
   }
   return Value();
@@ -344,7 +389,8 @@ Value SetIndex::eval(Machine& m) const {
     auto& items = obj.as<ListObj>()->items;
     items[sequence_index(m, key->pos, k, items.size(), "list")] = std::move(v);
   } else if (obj.type() == Type::Record) {
-    if (k.type() != Type::String) m.fail(key->pos, "a record's keys are strings, got " + type_name(k));
+    if (k.type() != Type::String)
+      m.fail(key->pos, "a record's keys are strings, got " + type_name(k));
     obj.as<RecordObj>()->set(k.as<StringObj>()->text, std::move(v));
   } else {
     m.fail(pos, "cannot assign into " + type_name(obj) + " by index");
@@ -356,7 +402,8 @@ Value SetField::eval(Machine& m) const {
   Value obj = object->eval(m);
   Value v = value->eval(m);
   if (pending(m)) return Value();
-  if (obj.type() != Type::Record) m.fail(pos, "cannot set field '" + name + "' of " + type_name(obj));
+  if (obj.type() != Type::Record)
+    m.fail(pos, "cannot set field '" + name + "' of " + type_name(obj));
   obj.as<RecordObj>()->set(name, std::move(v));
   return Value();
 }
@@ -382,19 +429,35 @@ Value Binary::eval(Machine& m) const {
   if (a.is_int() && b.is_int()) {
     int64_t x = a.as_int(), y = b.as_int(), r;
     switch (op) {
-      case Op::Add: if (!__builtin_add_overflow(x, y, &r)) return Value::integer(r); break;
-      case Op::Sub: if (!__builtin_sub_overflow(x, y, &r)) return Value::integer(r); break;
-      case Op::Lt: return Value::boolean(x < y);
-      case Op::Le: return Value::boolean(x <= y);
-      case Op::Gt: return Value::boolean(x > y);
-      case Op::Ge: return Value::boolean(x >= y);
-      case Op::Eq: return Value::boolean(x == y);
-      case Op::Ne: return Value::boolean(x != y);
-      default: break;
+      case Op::Add:
+        if (!__builtin_add_overflow(x, y, &r)) return Value::integer(r);
+        break;
+      case Op::Sub:
+        if (!__builtin_sub_overflow(x, y, &r)) return Value::integer(r);
+        break;
+      case Op::Lt:
+        return Value::boolean(x < y);
+      case Op::Le:
+        return Value::boolean(x <= y);
+      case Op::Gt:
+        return Value::boolean(x > y);
+      case Op::Ge:
+        return Value::boolean(x >= y);
+      case Op::Eq:
+        return Value::boolean(x == y);
+      case Op::Ne:
+        return Value::boolean(x != y);
+      default:
+        break;
     }
   }
   switch (op) {
-    case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::FloorDiv: case Op::Mod:
+    case Op::Add:
+    case Op::Sub:
+    case Op::Mul:
+    case Op::Div:
+    case Op::FloorDiv:
+    case Op::Mod:
       return arithmetic(m, pos, op, a, b);
     case Op::Eq:
     case Op::Ne: {
@@ -406,19 +469,27 @@ Value Binary::eval(Machine& m) const {
       }
       return Value::boolean(op == Op::Eq ? eq : !eq);
     }
-    case Op::Lt: return Value::boolean(compare_values(m, pos, op, a, b) < 0);
-    case Op::Le: return Value::boolean(compare_values(m, pos, op, a, b) <= 0);
-    case Op::Gt: return Value::boolean(compare_values(m, pos, op, a, b) > 0);
-    case Op::Ge: return Value::boolean(compare_values(m, pos, op, a, b) >= 0);
-    case Op::In: return Value::boolean(contains(m, pos, a, b));
-    case Op::NotIn: return Value::boolean(!contains(m, pos, a, b));
+    case Op::Lt:
+      return Value::boolean(compare_values(m, pos, op, a, b) < 0);
+    case Op::Le:
+      return Value::boolean(compare_values(m, pos, op, a, b) <= 0);
+    case Op::Gt:
+      return Value::boolean(compare_values(m, pos, op, a, b) > 0);
+    case Op::Ge:
+      return Value::boolean(compare_values(m, pos, op, a, b) >= 0);
+    case Op::In:
+      return Value::boolean(contains(m, pos, a, b));
+    case Op::NotIn:
+      return Value::boolean(!contains(m, pos, a, b));
     case Op::Range:
       if (!a.is_int() || !b.is_int())
         m.fail(pos, "a range needs int bounds, got " + type_name(a) + " and " + type_name(b));
       return make_range(a.as_int(), b.as_int());
     case Op::Union:
-    case Op::Intersect: return set_operation(m, pos, op, a, b);
-    default: break;
+    case Op::Intersect:
+      return set_operation(m, pos, op, a, b);
+    default:
+      break;
   }
   operand_error(m, pos, op, a, b);
 }
@@ -430,7 +501,8 @@ Value Logical::eval(Machine& m) const {
   if (is_and ? !x : x) return Value::boolean(x);
   Value b = right->eval(m);
   if (pending(m)) return Value();
-  return Value::boolean(truth(m, b, right->pos, is_and ? "the right side of 'and'" : "the right side of 'or'"));
+  return Value::boolean(
+      truth(m, b, right->pos, is_and ? "the right side of 'and'" : "the right side of 'or'"));
 }
 
 Value Call::eval(Machine& m) const {
@@ -489,11 +561,12 @@ Value Index::eval(Machine& m) const {
     }
     case Type::Range: {
       auto* r = obj.as<RangeObj>();
-      return Value::integer(r->lo + static_cast<int64_t>(
-                                        sequence_index(m, key->pos, k, static_cast<size_t>(r->size()), "range")));
+      return Value::integer(r->lo + static_cast<int64_t>(sequence_index(
+                                        m, key->pos, k, static_cast<size_t>(r->size()), "range")));
     }
     case Type::Record: {
-      if (k.type() != Type::String) m.fail(key->pos, "a record's keys are strings, got " + type_name(k));
+      if (k.type() != Type::String)
+        m.fail(key->pos, "a record's keys are strings, got " + type_name(k));
       return field_of(m, key->pos, obj, k.as<StringObj>()->text, nullptr);
     }
     case Type::Native: {
@@ -505,7 +578,8 @@ Value Index::eval(Machine& m) const {
       }
       break;
     }
-    default: break;
+    default:
+      break;
   }
   m.fail(pos, "cannot index " + type_name(obj));
 }
@@ -578,7 +652,10 @@ Value While::eval(Machine& m) const {
     if (pending(m)) return Value();
     if (!truth(m, c, condition->pos, "a 'while' condition")) return Value();
     body->eval(m);
-    if (m.control == Machine::Control::Break) { m.control = Machine::Control::None; break; }
+    if (m.control == Machine::Control::Break) {
+      m.control = Machine::Control::None;
+      break;
+    }
     if (m.control == Machine::Control::Continue) m.control = Machine::Control::None;
     if (m.control == Machine::Control::Return) break;
   }
@@ -588,8 +665,10 @@ Value While::eval(Machine& m) const {
 namespace {
 
 void bind_local(Machine& m, const Decl* d, Value v) {
-  if (d->captured) m.fp[d->slot] = Value(new CellObj(std::move(v)));  // fresh per binding
-  else m.fp[d->slot] = std::move(v);
+  if (d->captured)
+    m.fp[d->slot] = Value(new CellObj(std::move(v)));  // fresh per binding
+  else
+    m.fp[d->slot] = std::move(v);
 }
 
 // Runs one loop iteration; returns false when the loop must stop.
@@ -597,7 +676,10 @@ bool iteration(Machine& m, const For& loop, Value item) {
   m.poll(loop.pos);
   bind_local(m, loop.variable, std::move(item));
   loop.body->eval(m);
-  if (m.control == Machine::Control::Break) { m.control = Machine::Control::None; return false; }
+  if (m.control == Machine::Control::Break) {
+    m.control = Machine::Control::None;
+    return false;
+  }
   if (m.control == Machine::Control::Continue) m.control = Machine::Control::None;
   return m.control != Machine::Control::Return;
 }
@@ -651,7 +733,8 @@ Value For::eval(Machine& m) const {
       }
       return Value();
     }
-    default: break;
+    default:
+      break;
   }
   m.fail(iterable->pos, "cannot iterate over " + type_name(seq));
 }

@@ -31,7 +31,8 @@ std::string read_file(const std::string& path) {
   if (fs::is_directory(path, ec)) throw Error("cannot open '" + path + "': it is a directory");
   errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot open '" + path + "': " + (errno ? std::strerror(errno) : "cannot read it"));
+  if (!in)
+    throw Error("cannot open '" + path + "': " + (errno ? std::strerror(errno) : "cannot read it"));
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -191,7 +192,8 @@ Value run_function(Machine& m, FunctionObj& f, Value* base, const std::vector<bo
 }  // namespace
 
 Machine::Machine(Interpreter& interpreter)
-    : in(interpreter), stack(new Value[interpreter.options().stack_slots]),
+    : in(interpreter),
+      stack(new Value[interpreter.options().stack_slots]),
       capacity(interpreter.options().stack_slots) {
   sp = fp = stack.get();
   step_limit = in.options().max_steps;
@@ -282,7 +284,8 @@ Program& Machine::parse(std::shared_ptr<Source> source, Module& m) {
   programs.push_back(std::make_unique<Program>());
   Program& program = *programs.back();
   program.source = std::move(source);
-  parse_program(program, m, [this](const std::string& name) { return in.builtins_.count(name) > 0; });
+  parse_program(program, m,
+                [this](const std::string& name) { return in.builtins_.count(name) > 0; });
   return program;
 }
 
@@ -294,8 +297,12 @@ Value Machine::run(std::shared_ptr<Source> source, Module& m) {
     int room = static_cast<int>(stack.get() + capacity - sp) - 1;
     SourcePos where = program.main->pos;
     for (const auto& d : program.decls)
-      if (d->owner == program.main && !d->global && d->slot >= room) { where = d->pos; break; }
-    fail(where, "stack overflow: more than " + std::to_string(room) + " local variables in one chunk");
+      if (d->owner == program.main && !d->global && d->slot >= room) {
+        where = d->pos;
+        break;
+      }
+    fail(where,
+         "stack overflow: more than " + std::to_string(room) + " local variables in one chunk");
   }
   frames.push_back(Frame{nullptr, SourcePos{}});
   sp = base + program.main->slots;
@@ -317,26 +324,32 @@ Value Machine::import(const Import& node) {
     if (fs::path(node.name).extension() != ".tess")
       fail(node.pos, "cannot import '" + node.name + "': only .tess modules can be imported");
     if (fs::path(node.name).is_absolute())
-      fail(node.pos, "cannot import '" + node.name + "': a module path is relative to the importing "
-                     "script's folder (or to a TESS_PATH folder), not absolute");
+      fail(node.pos, "cannot import '" + node.name +
+                         "': a module path is relative to the importing "
+                         "script's folder (or to a TESS_PATH folder), not absolute");
     candidates.push_back((fs::path(module->dir) / node.name).string());
     for (const std::string& dir : extra) candidates.push_back((fs::path(dir) / node.name).string());
   } else {
     candidates.push_back((fs::path(module->dir) / (node.name + ".tess")).string());
-    for (const std::string& dir : extra) candidates.push_back((fs::path(dir) / (node.name + ".tess")).string());
+    for (const std::string& dir : extra)
+      candidates.push_back((fs::path(dir) / (node.name + ".tess")).string());
     for (const std::string& dir : in.options().stdlib_dirs)
       candidates.push_back((fs::path(dir) / (node.name + ".tess")).string());
   }
   std::string path;
   for (const std::string& c : candidates)
-    if (fs::is_regular_file(c)) { path = fs::canonical(c).string(); break; }
+    if (fs::is_regular_file(c)) {
+      path = fs::canonical(c).string();
+      break;
+    }
   if (path.empty()) {
     bool tess_path = !extra.empty();
-    fail(node.pos, node.is_path ? "cannot find '" + node.name + "' next to the importing script" +
-                                      (tess_path ? " or in TESS_PATH" : "")
-                                : "cannot find module '" + node.name + "' (looked for " + node.name +
-                                      ".tess next to the script" + (tess_path ? ", in TESS_PATH" : "") +
-                                      " and in the standard library)");
+    fail(node.pos, node.is_path
+                       ? "cannot find '" + node.name + "' next to the importing script" +
+                             (tess_path ? " or in TESS_PATH" : "")
+                       : "cannot find module '" + node.name + "' (looked for " + node.name +
+                             ".tess next to the script" + (tess_path ? ", in TESS_PATH" : "") +
+                             " and in the standard library)");
   }
   auto cached = modules.find(path);
   if (cached != modules.end()) {
@@ -406,8 +419,8 @@ Value SpaceDeclaration::eval(Machine& m) const {
           factor.levels.push_back(level);
         }
       } else {
-        m.fail(f.levels->pos, "levels of factor '" + f.name + "' must be a list, got " +
-                                  type_name(v));
+        m.fail(f.levels->pos,
+               "levels of factor '" + f.name + "' must be a list, got " + type_name(v));
       }
       factor.level_pos.assign(factor.levels.size(), f.levels->pos);
     }
@@ -430,7 +443,8 @@ Value Machine::make_space(const SpaceSpec& spec, SourcePos pos) {
 
 CallArgs::CallArgs(std::string function, std::vector<Value> positional,
                    std::vector<std::pair<std::string, Value>> keywords)
-    : function_(std::move(function)), positional_(std::move(positional)),
+    : function_(std::move(function)),
+      positional_(std::move(positional)),
       keywords_(std::move(keywords)) {}
 
 const Value* CallArgs::keyword(std::string_view name) const {
@@ -447,9 +461,9 @@ const Value* CallArgs::find(size_t i, std::string_view name) const {
 void CallArgs::expect_count(size_t min, size_t max) const {
   size_t n = positional_.size();
   if (n >= min && n <= max) return;
-  std::string want = min == max ? std::to_string(min)
-                                : max == SIZE_MAX ? "at least " + std::to_string(min)
-                                                  : std::to_string(min) + " to " + std::to_string(max);
+  std::string want = min == max        ? std::to_string(min)
+                     : max == SIZE_MAX ? "at least " + std::to_string(min)
+                                       : std::to_string(min) + " to " + std::to_string(max);
   throw Error(function_ + "() takes " + want + " positional argument" +
               (max == 1 && min == 1 ? "" : "s") + " but " + std::to_string(n) +
               (n == 1 ? " was" : " were") + " given");
@@ -457,7 +471,8 @@ void CallArgs::expect_count(size_t min, size_t max) const {
 
 void CallArgs::type_error(std::string_view name, const char* expected, const Value& got) const {
   // Domain values print as whole tables: their type says enough.
-  std::string shown = got.type() == Type::Native ? type_name(got) : type_name(got) + " " + repr(got);
+  std::string shown =
+      got.type() == Type::Native ? type_name(got) : type_name(got) + " " + repr(got);
   throw Error(function_ + "(): '" + std::string(name) + "' must be " + expected + ", got " + shown);
 }
 
@@ -504,7 +519,8 @@ const std::string& CallArgs::get_string(size_t i, std::string_view name) const {
   return v.as<StringObj>()->text;
 }
 
-std::string CallArgs::get_string(size_t i, std::string_view name, const std::string& fallback) const {
+std::string CallArgs::get_string(size_t i, std::string_view name,
+                                 const std::string& fallback) const {
   const Value* v = find(i, name);
   return v && !v->is_nil() ? get_string(i, name) : fallback;
 }
@@ -532,8 +548,10 @@ std::vector<std::string> Builtin::keywords() const {
 // ---- Interpreter ----------------------------------------------------------------------------
 
 Interpreter::Interpreter(Options options)
-    : options_(std::move(options)), heap_(std::make_unique<Heap>()),
-      machine_(std::make_unique<Machine>(*this)), out_(&std::cout) {
+    : options_(std::move(options)),
+      heap_(std::make_unique<Heap>()),
+      machine_(std::make_unique<Machine>(*this)),
+      out_(&std::cout) {
   define_core_builtins(*this);
 }
 
@@ -551,7 +569,8 @@ void Interpreter::define(Builtin b) {
 
 void Interpreter::define(const std::string& group, const std::string& signature, std::string doc,
                          NativeFn fn) {
-  define(Builtin{signature.substr(0, signature.find('(')), signature, std::move(doc), std::move(fn), group});
+  define(Builtin{signature.substr(0, signature.find('(')), signature, std::move(doc), std::move(fn),
+                 group});
 }
 
 std::shared_ptr<const Builtin> Interpreter::find_builtin(const std::string& name) const {

@@ -10,60 +10,114 @@ namespace tess::lang {
 
 const char* tok_name(Tok t) {
   switch (t) {
-    case Tok::End: return "end of file";
-    case Tok::Error: return "error";
-    case Tok::Ident: return "a name";
-    case Tok::Int: return "an integer";
-    case Tok::Float: return "a number";
-    case Tok::String: return "a string";
-    case Tok::Let: return "'let'";
-    case Tok::Var: return "'var'";
-    case Tok::Fn: return "'fn'";
-    case Tok::If: return "'if'";
-    case Tok::Else: return "'else'";
-    case Tok::For: return "'for'";
-    case Tok::In: return "'in'";
-    case Tok::While: return "'while'";
-    case Tok::Break: return "'break'";
-    case Tok::Continue: return "'continue'";
-    case Tok::Return: return "'return'";
-    case Tok::And: return "'and'";
-    case Tok::Or: return "'or'";
-    case Tok::Not: return "'not'";
-    case Tok::True: return "'true'";
-    case Tok::False: return "'false'";
-    case Tok::Nil: return "'nil'";
-    case Tok::Import: return "'import'";
-    case Tok::As: return "'as'";
-    case Tok::Space: return "'space'";
-    case Tok::Require: return "'require'";
-    case Tok::LParen: return "'('";
-    case Tok::RParen: return "')'";
-    case Tok::LBracket: return "'['";
-    case Tok::RBracket: return "']'";
-    case Tok::LBrace: return "'{'";
-    case Tok::RBrace: return "'}'";
-    case Tok::Comma: return "','";
-    case Tok::Colon: return "':'";
-    case Tok::Semicolon: return "';'";
-    case Tok::Dot: return "'.'";
-    case Tok::DotDot: return "'..'";
-    case Tok::Plus: return "'+'";
-    case Tok::Minus: return "'-'";
-    case Tok::Star: return "'*'";
-    case Tok::Slash: return "'/'";
-    case Tok::SlashSlash: return "'//'";
-    case Tok::Percent: return "'%'";
-    case Tok::Eq: return "'='";
-    case Tok::EqEq: return "'=='";
-    case Tok::NotEq: return "'!='";
-    case Tok::Less: return "'<'";
-    case Tok::LessEq: return "'<='";
-    case Tok::Greater: return "'>'";
-    case Tok::GreaterEq: return "'>='";
-    case Tok::Arrow: return "'=>'";
-    case Tok::Pipe: return "'|'";
-    case Tok::Amp: return "'&'";
+    case Tok::End:
+      return "end of file";
+    case Tok::Error:
+      return "error";
+    case Tok::Ident:
+      return "a name";
+    case Tok::Int:
+      return "an integer";
+    case Tok::Float:
+      return "a number";
+    case Tok::String:
+      return "a string";
+    case Tok::Let:
+      return "'let'";
+    case Tok::Var:
+      return "'var'";
+    case Tok::Fn:
+      return "'fn'";
+    case Tok::If:
+      return "'if'";
+    case Tok::Else:
+      return "'else'";
+    case Tok::For:
+      return "'for'";
+    case Tok::In:
+      return "'in'";
+    case Tok::While:
+      return "'while'";
+    case Tok::Break:
+      return "'break'";
+    case Tok::Continue:
+      return "'continue'";
+    case Tok::Return:
+      return "'return'";
+    case Tok::And:
+      return "'and'";
+    case Tok::Or:
+      return "'or'";
+    case Tok::Not:
+      return "'not'";
+    case Tok::True:
+      return "'true'";
+    case Tok::False:
+      return "'false'";
+    case Tok::Nil:
+      return "'nil'";
+    case Tok::Import:
+      return "'import'";
+    case Tok::As:
+      return "'as'";
+    case Tok::Space:
+      return "'space'";
+    case Tok::Require:
+      return "'require'";
+    case Tok::LParen:
+      return "'('";
+    case Tok::RParen:
+      return "')'";
+    case Tok::LBracket:
+      return "'['";
+    case Tok::RBracket:
+      return "']'";
+    case Tok::LBrace:
+      return "'{'";
+    case Tok::RBrace:
+      return "'}'";
+    case Tok::Comma:
+      return "','";
+    case Tok::Colon:
+      return "':'";
+    case Tok::Semicolon:
+      return "';'";
+    case Tok::Dot:
+      return "'.'";
+    case Tok::DotDot:
+      return "'..'";
+    case Tok::Plus:
+      return "'+'";
+    case Tok::Minus:
+      return "'-'";
+    case Tok::Star:
+      return "'*'";
+    case Tok::Slash:
+      return "'/'";
+    case Tok::SlashSlash:
+      return "'//'";
+    case Tok::Percent:
+      return "'%'";
+    case Tok::Eq:
+      return "'='";
+    case Tok::EqEq:
+      return "'=='";
+    case Tok::NotEq:
+      return "'!='";
+    case Tok::Less:
+      return "'<'";
+    case Tok::LessEq:
+      return "'<='";
+    case Tok::Greater:
+      return "'>'";
+    case Tok::GreaterEq:
+      return "'>='";
+    case Tok::Arrow:
+      return "'=>'";
+    case Tok::Pipe:
+      return "'|'";
+    case Tok::Amp:
+      return "'&'";
   }
   return "?";
 }
@@ -72,12 +126,17 @@ namespace {
 
 const std::unordered_map<std::string_view, Tok>& keywords() {
   static const std::unordered_map<std::string_view, Tok> k = {
-      {"let", Tok::Let}, {"var", Tok::Var}, {"fn", Tok::Fn}, {"if", Tok::If},
-      {"else", Tok::Else}, {"for", Tok::For}, {"in", Tok::In}, {"while", Tok::While},
-      {"break", Tok::Break}, {"continue", Tok::Continue}, {"return", Tok::Return},
-      {"and", Tok::And}, {"or", Tok::Or}, {"not", Tok::Not}, {"true", Tok::True},
-      {"false", Tok::False}, {"nil", Tok::Nil}, {"import", Tok::Import}, {"as", Tok::As},
-      {"space", Tok::Space}, {"require", Tok::Require}};
+      {"let", Tok::Let},        {"var", Tok::Var},
+      {"fn", Tok::Fn},          {"if", Tok::If},
+      {"else", Tok::Else},      {"for", Tok::For},
+      {"in", Tok::In},          {"while", Tok::While},
+      {"break", Tok::Break},    {"continue", Tok::Continue},
+      {"return", Tok::Return},  {"and", Tok::And},
+      {"or", Tok::Or},          {"not", Tok::Not},
+      {"true", Tok::True},      {"false", Tok::False},
+      {"nil", Tok::Nil},        {"import", Tok::Import},
+      {"as", Tok::As},          {"space", Tok::Space},
+      {"require", Tok::Require}};
   return k;
 }
 
@@ -113,8 +172,12 @@ class Lexer {
  private:
   char peek(size_t k = 0) const { return i_ + k < end_ ? s_[i_ + k] : '\0'; }
   void advance() {
-    if (s_[i_] == '\n') { ++line_; col_ = 1; }
-    else { ++col_; }
+    if (s_[i_] == '\n') {
+      ++line_;
+      col_ = 1;
+    } else {
+      ++col_;
+    }
     ++i_;
   }
 
@@ -123,10 +186,15 @@ class Lexer {
     bool newline = false;
     while (i_ < end_) {
       char c = s_[i_];
-      if (c == '\n') { newline = true; advance(); }
-      else if (c == ' ' || c == '\t' || c == '\r') advance();
-      else if (c == '#') { while (i_ < end_ && s_[i_] != '\n') advance(); }
-      else break;
+      if (c == '\n') {
+        newline = true;
+        advance();
+      } else if (c == ' ' || c == '\t' || c == '\r')
+        advance();
+      else if (c == '#') {
+        while (i_ < end_ && s_[i_] != '\n') advance();
+      } else
+        break;
     }
     return newline;
   }
@@ -150,37 +218,86 @@ class Lexer {
     if (c == '"') return string(t);
     advance();
     auto two = [&](char next, Tok yes, Tok no) {
-      if (peek() == next) { advance(); t.kind = yes; }
-      else t.kind = no;
+      if (peek() == next) {
+        advance();
+        t.kind = yes;
+      } else
+        t.kind = no;
     };
     switch (c) {
-      case '(': t.kind = Tok::LParen; break;
-      case ')': t.kind = Tok::RParen; break;
-      case '[': t.kind = Tok::LBracket; break;
-      case ']': t.kind = Tok::RBracket; break;
-      case '{': t.kind = Tok::LBrace; break;
-      case '}': t.kind = Tok::RBrace; break;
-      case ',': t.kind = Tok::Comma; break;
-      case ':': t.kind = Tok::Colon; break;
-      case ';': t.kind = Tok::Semicolon; break;
-      case '+': t.kind = Tok::Plus; break;
-      case '-': t.kind = Tok::Minus; break;
-      case '*': t.kind = Tok::Star; break;
-      case '%': t.kind = Tok::Percent; break;
-      case '|': t.kind = Tok::Pipe; break;
-      case '&': t.kind = Tok::Amp; break;
-      case '.': two('.', Tok::DotDot, Tok::Dot); break;
-      case '/': two('/', Tok::SlashSlash, Tok::Slash); break;
-      case '<': two('=', Tok::LessEq, Tok::Less); break;
-      case '>': two('=', Tok::GreaterEq, Tok::Greater); break;
+      case '(':
+        t.kind = Tok::LParen;
+        break;
+      case ')':
+        t.kind = Tok::RParen;
+        break;
+      case '[':
+        t.kind = Tok::LBracket;
+        break;
+      case ']':
+        t.kind = Tok::RBracket;
+        break;
+      case '{':
+        t.kind = Tok::LBrace;
+        break;
+      case '}':
+        t.kind = Tok::RBrace;
+        break;
+      case ',':
+        t.kind = Tok::Comma;
+        break;
+      case ':':
+        t.kind = Tok::Colon;
+        break;
+      case ';':
+        t.kind = Tok::Semicolon;
+        break;
+      case '+':
+        t.kind = Tok::Plus;
+        break;
+      case '-':
+        t.kind = Tok::Minus;
+        break;
+      case '*':
+        t.kind = Tok::Star;
+        break;
+      case '%':
+        t.kind = Tok::Percent;
+        break;
+      case '|':
+        t.kind = Tok::Pipe;
+        break;
+      case '&':
+        t.kind = Tok::Amp;
+        break;
+      case '.':
+        two('.', Tok::DotDot, Tok::Dot);
+        break;
+      case '/':
+        two('/', Tok::SlashSlash, Tok::Slash);
+        break;
+      case '<':
+        two('=', Tok::LessEq, Tok::Less);
+        break;
+      case '>':
+        two('=', Tok::GreaterEq, Tok::Greater);
+        break;
       case '=':
-        if (peek() == '=') { advance(); t.kind = Tok::EqEq; }
-        else if (peek() == '>') { advance(); t.kind = Tok::Arrow; }
-        else t.kind = Tok::Eq;
+        if (peek() == '=') {
+          advance();
+          t.kind = Tok::EqEq;
+        } else if (peek() == '>') {
+          advance();
+          t.kind = Tok::Arrow;
+        } else
+          t.kind = Tok::Eq;
         break;
       case '!':
-        if (peek() == '=') { advance(); t.kind = Tok::NotEq; }
-        else error(t, "unexpected character '!' (use 'not' for negation)");
+        if (peek() == '=') {
+          advance();
+          t.kind = Tok::NotEq;
+        } else
+          error(t, "unexpected character '!' (use 'not' for negation)");
         break;
       default:
         error(t, "unexpected character");
@@ -224,11 +341,31 @@ class Lexer {
     int depth = 0;  // inside ${ ... } a quote does not end the string
     while (i_ < end_) {
       char c = peek();
-      if (c == '\\') { advance(); if (i_ < end_) advance(); continue; }
-      if (c == '$' && peek(1) == '{') { advance(); advance(); ++depth; continue; }
-      if (depth > 0 && c == '{') { ++depth; advance(); continue; }
-      if (depth > 0 && c == '}') { --depth; advance(); continue; }
-      if (depth > 0 && c == '"') { skip_nested_string(); continue; }
+      if (c == '\\') {
+        advance();
+        if (i_ < end_) advance();
+        continue;
+      }
+      if (c == '$' && peek(1) == '{') {
+        advance();
+        advance();
+        ++depth;
+        continue;
+      }
+      if (depth > 0 && c == '{') {
+        ++depth;
+        advance();
+        continue;
+      }
+      if (depth > 0 && c == '}') {
+        --depth;
+        advance();
+        continue;
+      }
+      if (depth > 0 && c == '"') {
+        skip_nested_string();
+        continue;
+      }
       if (c == '"') break;
       if (c == '\n' && depth == 0) break;
       advance();
@@ -264,14 +401,22 @@ namespace {
 // What the character after a backslash stands for, or nothing for an unknown escape.
 std::optional<char> escaped_char(char e) {
   switch (e) {
-    case 'n': return '\n';
-    case 't': return '\t';
-    case 'r': return '\r';
-    case '0': return '\0';
-    case '\\': return '\\';
-    case '"': return '"';
-    case '$': return '$';
-    default: return std::nullopt;
+    case 'n':
+      return '\n';
+    case 't':
+      return '\t';
+    case 'r':
+      return '\r';
+    case '0':
+      return '\0';
+    case '\\':
+      return '\\';
+    case '"':
+      return '"';
+    case '$':
+      return '$';
+    default:
+      return std::nullopt;
   }
 }
 

@@ -12,15 +12,15 @@ namespace tess::lang {
 struct Global {
   std::string name;
   Value value;
-  bool declared = false;   // some chunk declares it at top level (let / var / fn / import / space)
-  bool defined = false;    // its declaration has run (or it is a builtin)
+  bool declared = false;  // some chunk declares it at top level (let / var / fn / import / space)
+  bool defined = false;   // its declaration has run (or it is a builtin)
   bool is_mutable = false;
   bool builtin = false;
 };
 
 struct Module {
-  std::string path;        // absolute path of the file, empty for the main REPL/-e module
-  std::string dir;         // where relative imports start
+  std::string path;  // absolute path of the file, empty for the main REPL/-e module
+  std::string dir;   // where relative imports start
   std::vector<Global> globals;
   std::unordered_map<std::string, int> index;
 

@@ -70,7 +70,9 @@ constexpr BinaryOperator kBinaryOperators[] = {
 
 // Nodes that only a `require` constraint's tree holds: it is analysed into a SpaceSpec::Cond as
 // soon as it is parsed, and never evaluated.
-[[noreturn]] Value never_evaluated() { throw std::logic_error("a constraint's tree is not evaluated"); }
+[[noreturn]] Value never_evaluated() {
+  throw std::logic_error("a constraint's tree is not evaluated");
+}
 
 // A bare word: a factor or a level of the space (the runtime tells which), not a variable.
 struct ConstraintWord : Node {
@@ -156,7 +158,9 @@ class Parser {
     error_here(std::string("expected ") + tok_name(t) + " " + context);
     throw Abort{};
   }
-  SourcePos position(const Token& t) const { return SourcePos{program_.source.get(), t.line, t.col}; }
+  SourcePos position(const Token& t) const {
+    return SourcePos{program_.source.get(), t.line, t.col};
+  }
   SourcePos here() const { return position(peek()); }
 
   static size_t token_end(const Token& t) {
@@ -165,10 +169,14 @@ class Parser {
 
   static std::string describe(const Token& t) {
     switch (t.kind) {
-      case Tok::End: return "end of file";
-      case Tok::String: return "string \"" + std::string(t.text) + "\"";
-      case Tok::Error: return "'?'";
-      default: return "'" + std::string(t.text) + "'";
+      case Tok::End:
+        return "end of file";
+      case Tok::String:
+        return "string \"" + std::string(t.text) + "\"";
+      case Tok::Error:
+        return "'?'";
+      default:
+        return "'" + std::string(t.text) + "'";
     }
   }
 
@@ -182,8 +190,10 @@ class Parser {
   }
   // "expected ..." messages name what was found instead.
   void error_here(const std::string& message) {
-    if (message.rfind("expected", 0) == 0) error_at(peek(), message);
-    else error_pos(here(), message);
+    if (message.rfind("expected", 0) == 0)
+      error_at(peek(), message);
+    else
+      error_pos(here(), message);
   }
   void error_pos(SourcePos p, const std::string& message) {
     errors_.push_back(Diagnostic{p, message, {}});
@@ -224,9 +234,18 @@ class Parser {
 
   static bool starts_statement(Tok k) {
     switch (k) {
-      case Tok::Let: case Tok::Var: case Tok::Fn: case Tok::For: case Tok::While:
-      case Tok::Return: case Tok::Import: case Tok::Space: case Tok::Require: return true;
-      default: return false;
+      case Tok::Let:
+      case Tok::Var:
+      case Tok::Fn:
+      case Tok::For:
+      case Tok::While:
+      case Tok::Return:
+      case Tok::Import:
+      case Tok::Space:
+      case Tok::Require:
+        return true;
+      default:
+        return false;
     }
   }
 
@@ -291,7 +310,10 @@ class Parser {
   int resolve_upvalue(FunctionState* f, const std::string& name, Decl** found) {
     if (!f->enclosing) return -1;
     if (Decl* d = find_in(f->enclosing, name)) {
-      if (d->global) { *found = d; return -1; }
+      if (d->global) {
+        *found = d;
+        return -1;
+      }
       d->captured = true;
       *found = d;
       return add_capture(f, true, d->slot, d);
@@ -362,21 +384,29 @@ class Parser {
   NodePtr statement() {
     switch (peek().kind) {
       case Tok::Let:
-      case Tok::Var: return let_statement();
+      case Tok::Var:
+        return let_statement();
       case Tok::Fn:
         if (peek(1).kind == Tok::Ident) return fn_statement();
         break;
-      case Tok::For: return for_statement();
-      case Tok::While: return while_statement();
+      case Tok::For:
+        return for_statement();
+      case Tok::While:
+        return while_statement();
       case Tok::Break:
-      case Tok::Continue: return jump_statement();
-      case Tok::Return: return return_statement();
-      case Tok::Import: return import_statement();
-      case Tok::Space: return space_statement();
+      case Tok::Continue:
+        return jump_statement();
+      case Tok::Return:
+        return return_statement();
+      case Tok::Import:
+        return import_statement();
+      case Tok::Space:
+        return space_statement();
       case Tok::Require:
         error_here("'require' belongs inside a space block");
         throw Abort{};
-      default: break;
+      default:
+        break;
     }
     NodePtr e = expression();
     if (check(Tok::Eq)) return assignment(std::move(e));
@@ -437,8 +467,8 @@ class Parser {
     const Token& t = advance();
     bool is_break = t.kind == Tok::Break;
     if (fn_->loop_depth == 0) {
-      error_pos(position(t), std::string("'") + (is_break ? "break" : "continue") +
-                                 "' outside a loop");
+      error_pos(position(t),
+                std::string("'") + (is_break ? "break" : "continue") + "' outside a loop");
       throw Abort{};
     }
     return std::make_unique<Jump>(position(t), is_break);
@@ -452,8 +482,7 @@ class Parser {
       throw Abort{};
     }
     auto node = std::make_unique<Return>(position(t));
-    if (!check(Tok::RBrace) && !check(Tok::End) && !check(Tok::Semicolon) &&
-        !peek().newline_before)
+    if (!check(Tok::RBrace) && !check(Tok::End) && !check(Tok::Semicolon) && !peek().newline_before)
       node->value = expression();
     return node;
   }
@@ -507,8 +536,10 @@ class Parser {
       return node;
     }
     Decl* decl = nullptr;
-    if (auto* l = dynamic_cast<LocalRef*>(target.get())) decl = l->decl;
-    else if (auto* u = dynamic_cast<UpvalueRef*>(target.get())) decl = u->decl;
+    if (auto* l = dynamic_cast<LocalRef*>(target.get()))
+      decl = l->decl;
+    else if (auto* u = dynamic_cast<UpvalueRef*>(target.get()))
+      decl = u->decl;
     else if (auto* g = dynamic_cast<GlobalRef*>(target.get())) {
       Decl* d = find_in(fn_, g->name);
       if (!d && fn_->enclosing) {
@@ -585,9 +616,11 @@ class Parser {
           throw Abort{};
         }
         NodePtr def;
-        if (match(Tok::Colon)) def = expression();
+        if (match(Tok::Colon))
+          def = expression();
         else if (!f->defaults.empty() && f->defaults.back()) {
-          error_pos(position(pname), "parameter '" + n + "' without a default follows one with a default");
+          error_pos(position(pname),
+                    "parameter '" + n + "' without a default follows one with a default");
           throw Abort{};
         }
         f->params.push_back(declare(n, position(pname), false));
@@ -615,8 +648,10 @@ class Parser {
         parameters(f, Tok::RParen);
       }
       expect(Tok::Arrow, "in the lambda");
-      if (check(Tok::LBrace) && !record_ahead()) f->body = block("for the lambda body");
-      else f->body = expression();
+      if (check(Tok::LBrace) && !record_ahead())
+        f->body = block("for the lambda body");
+      else
+        f->body = expression();
     } catch (...) {
       fn_ = saved;
       throw;
@@ -632,10 +667,12 @@ class Parser {
     int depth = 0;
     for (size_t i = pos_; i < tokens_.size(); ++i) {
       Tok k = tokens_[i].kind;
-      if (k == Tok::LParen) ++depth;
+      if (k == Tok::LParen)
+        ++depth;
       else if (k == Tok::RParen && --depth == 0)
         return i + 1 < tokens_.size() && tokens_[i + 1].kind == Tok::Arrow;
-      else if (k == Tok::End) return false;
+      else if (k == Tok::End)
+        return false;
     }
     return false;
   }
@@ -731,8 +768,8 @@ class Parser {
   static NodePtr combine(const BinaryOperator& op, SourcePos p, NodePtr left, NodePtr right) {
     if (op.token == Tok::Arrow)
       return std::make_unique<Implication>(p, std::move(left), std::move(right));
-    if (!op.op) return std::make_unique<Logical>(p, op.token == Tok::And, std::move(left),
-                                                 std::move(right));
+    if (!op.op)
+      return std::make_unique<Logical>(p, op.token == Tok::And, std::move(left), std::move(right));
     return std::make_unique<Binary>(p, *op.op, std::move(left), std::move(right));
   }
 
@@ -857,14 +894,22 @@ class Parser {
     SourcePos p = position(t);
     switch (t.kind) {
       case Tok::Int:
-      case Tok::Float: advance(); return std::make_unique<Literal>(p, number_value(t));
+      case Tok::Float:
+        advance();
+        return std::make_unique<Literal>(p, number_value(t));
       case Tok::String:
         advance();
         if (in_constraint_) return std::make_unique<Literal>(p, make_string(unescaped(t)));
         return string_literal(t);
-      case Tok::True: advance(); return std::make_unique<Literal>(p, Value::boolean(true));
-      case Tok::False: advance(); return std::make_unique<Literal>(p, Value::boolean(false));
-      case Tok::Nil: advance(); return std::make_unique<Literal>(p, Value());
+      case Tok::True:
+        advance();
+        return std::make_unique<Literal>(p, Value::boolean(true));
+      case Tok::False:
+        advance();
+        return std::make_unique<Literal>(p, Value::boolean(false));
+      case Tok::Nil:
+        advance();
+        return std::make_unique<Literal>(p, Value());
       case Tok::Ident:
         advance();
         if (in_constraint_) return std::make_unique<ConstraintWord>(p, std::string(t.text));
@@ -879,14 +924,22 @@ class Parser {
         if (in_constraint_) return std::make_unique<Parenthesised>(p, std::move(e));
         return e;
       }
-      case Tok::LBracket: return list_literal();
+      case Tok::LBracket:
+        return list_literal();
       case Tok::LBrace:
         if (!no_record_ || record_ahead()) return record_literal();
         break;
-      case Tok::Fn: advance(); return function_rest("", p, false);
-      case Tok::If: return if_expr();
-      case Tok::Error: error_at(t, ""); advance(); throw Abort{};
-      default: break;
+      case Tok::Fn:
+        advance();
+        return function_rest("", p, false);
+      case Tok::If:
+        return if_expr();
+      case Tok::Error:
+        error_at(t, "");
+        advance();
+        throw Abort{};
+      default:
+        break;
     }
     error_here(in_constraint_ ? kNotAnAtom : "expected an expression");
     throw Abort{};
@@ -961,8 +1014,10 @@ class Parser {
     node->condition = expression_no_record();
     node->then_branch = block("after the condition");
     if (match(Tok::Else)) {
-      if (check(Tok::If)) node->else_branch = if_expr();
-      else node->else_branch = block("after 'else'");
+      if (check(Tok::If))
+        node->else_branch = if_expr();
+      else
+        node->else_branch = block("after 'else'");
     }
     return node;
   }
@@ -1009,8 +1064,10 @@ class Parser {
       if (s[close] == '"') {  // skip a nested string
         for (++close; close < s.size() && s[close] != '"'; ++close)
           if (s[close] == '\\') ++close;
-      } else if (s[close] == '{') ++depth;
-      else if (s[close] == '}' && --depth == 0) break;
+      } else if (s[close] == '{')
+        ++depth;
+      else if (s[close] == '}' && --depth == 0)
+        break;
       ++close;
     }
     return std::min(close, s.size());
@@ -1104,20 +1161,27 @@ class Parser {
         const Token& level = peek();
         SourcePos lp = position(level);
         bool negative = false;
-        if (level.kind == Tok::Minus) { negative = true; advance(); }
+        if (level.kind == Tok::Minus) {
+          negative = true;
+          advance();
+        }
         const Token& v = peek();
         Value value;
-        if (v.kind == Tok::Ident && !negative) value = make_string(std::string(v.text));
-        else if (v.kind == Tok::String && !negative) value = make_string(unescaped(v));
+        if (v.kind == Tok::Ident && !negative)
+          value = make_string(std::string(v.text));
+        else if (v.kind == Tok::String && !negative)
+          value = make_string(unescaped(v));
         else if (v.kind == Tok::Int || v.kind == Tok::Float) {
           value = number_value(v);
-          if (negative) value = value.is_int() ? Value::integer(-value.as_int())
-                                               : Value::number(-value.as_float());
+          if (negative)
+            value =
+                value.is_int() ? Value::integer(-value.as_int()) : Value::number(-value.as_float());
         } else if ((v.kind == Tok::True || v.kind == Tok::False) && !negative)
           value = Value::boolean(v.kind == Tok::True);
         else {
-          error_here("levels in [...] are bare words, strings or numbers (to compute levels, "
-                     "bind them to a name and write 'factor: name')");
+          error_here(
+              "levels in [...] are bare words, strings or numbers (to compute levels, "
+              "bind them to a name and write 'factor: name')");
           throw Abort{};
         }
         advance();
@@ -1188,9 +1252,15 @@ class Parser {
 
   static const char* comparison_text(Op op) {
     switch (op) {
-      case Op::Eq: case Op::Ne: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge:
+      case Op::Eq:
+      case Op::Ne:
+      case Op::Lt:
+      case Op::Le:
+      case Op::Gt:
+      case Op::Ge:
         return op_text(op);
-      default: return nullptr;
+      default:
+        return nullptr;
     }
   }
 

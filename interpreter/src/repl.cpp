@@ -116,7 +116,10 @@ class Repl {
     if (name == ":quit" || name == ":q") return false;
     if (name == ":help") return help(arg);
     if (name == ":type") {
-      if (arg.empty()) { std::cerr << "usage: :type EXPR\n"; return true; }
+      if (arg.empty()) {
+        std::cerr << "usage: :type EXPR\n";
+        return true;
+      }
       try {
         in_.out() << in_.type_of(arg) << "\n";
       } catch (const ScriptError& e) {
@@ -125,7 +128,10 @@ class Repl {
       return true;
     }
     if (name == ":load") {
-      if (arg.empty()) { std::cerr << "usage: :load FILE\n"; return true; }
+      if (arg.empty()) {
+        std::cerr << "usage: :load FILE\n";
+        return true;
+      }
       try {
         in_.run_file(arg);
       } catch (const ScriptError& e) {

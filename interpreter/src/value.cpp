@@ -11,7 +11,7 @@ namespace tess::lang {
 namespace {
 thread_local Heap* current_heap = nullptr;
 thread_local size_t alive = 0;
-}
+}  // namespace
 
 size_t Heap::objects_alive() { return alive; }
 
@@ -41,9 +41,12 @@ Object::Object(Type type) : type_(type) {
 Object::~Object() {
   --alive;
   if (Heap* h = current_heap) {
-    if (prev_) prev_->next_ = next_;
-    else if (h->head_ == this) h->head_ = next_;
-    else return;  // not registered with this heap
+    if (prev_)
+      prev_->next_ = next_;
+    else if (h->head_ == this)
+      h->head_ = next_;
+    else
+      return;  // not registered with this heap
     if (next_) next_->prev_ = prev_;
     --h->live_;
   }
@@ -62,8 +65,10 @@ Value* RecordObj::find(const std::string& name) {
 }
 
 void RecordObj::set(const std::string& name, Value v) {
-  if (Value* slot = find(name)) *slot = std::move(v);
-  else fields.emplace_back(name, std::move(v));
+  if (Value* slot = find(name))
+    *slot = std::move(v);
+  else
+    fields.emplace_back(name, std::move(v));
 }
 
 bool NativeObject::get_field(const std::string&, Value&) const { return false; }
@@ -79,17 +84,28 @@ Value make_range(int64_t lo, int64_t hi) { return Value(new RangeObj(lo, hi)); }
 
 std::string type_name(const Value& v) {
   switch (v.type()) {
-    case Type::Nil: return "nil";
-    case Type::Bool: return "bool";
-    case Type::Int: return "int";
-    case Type::Float: return "float";
-    case Type::String: return "string";
-    case Type::List: return "list";
-    case Type::Record: return "record";
-    case Type::Range: return "range";
-    case Type::Function: return "function";
-    case Type::Native: return v.as<NativeObject>()->type_name();
-    case Type::Cell: return "cell";
+    case Type::Nil:
+      return "nil";
+    case Type::Bool:
+      return "bool";
+    case Type::Int:
+      return "int";
+    case Type::Float:
+      return "float";
+    case Type::String:
+      return "string";
+    case Type::List:
+      return "list";
+    case Type::Record:
+      return "record";
+    case Type::Range:
+      return "range";
+    case Type::Function:
+      return "function";
+    case Type::Native:
+      return v.as<NativeObject>()->type_name();
+    case Type::Cell:
+      return "cell";
   }
   return "?";
 }
@@ -110,12 +126,24 @@ std::string quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      case '$': out += "\\$"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '$':
+        out += "\\$";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];
@@ -132,11 +160,16 @@ std::string quote(const std::string& s) {
 // Printing nests; a list that contains itself prints "[...]" at the second visit.
 std::string show(const Value& v, bool top, std::vector<const Object*>& visiting) {
   switch (v.type()) {
-    case Type::Nil: return "nil";
-    case Type::Bool: return v.as_bool() ? "true" : "false";
-    case Type::Int: return std::to_string(v.as_int());
-    case Type::Float: return format_float(v.as_float());
-    case Type::String: return top ? v.as<StringObj>()->text : quote(v.as<StringObj>()->text);
+    case Type::Nil:
+      return "nil";
+    case Type::Bool:
+      return v.as_bool() ? "true" : "false";
+    case Type::Int:
+      return std::to_string(v.as_int());
+    case Type::Float:
+      return format_float(v.as_float());
+    case Type::String:
+      return top ? v.as<StringObj>()->text : quote(v.as<StringObj>()->text);
     case Type::Range: {
       auto* r = v.as<RangeObj>();
       return std::to_string(r->lo) + ".." + std::to_string(r->hi);
@@ -146,10 +179,13 @@ std::string show(const Value& v, bool top, std::vector<const Object*>& visiting)
       if (f->builtin) return "<builtin " + f->name + ">";
       return f->name.empty() ? "<fn>" : "<fn " + f->name + ">";
     }
-    case Type::Native: return v.as<NativeObject>()->repr();
-    case Type::Cell: return "<cell>";
+    case Type::Native:
+      return v.as<NativeObject>()->repr();
+    case Type::Cell:
+      return "<cell>";
     case Type::List:
-    case Type::Record: break;
+    case Type::Record:
+      break;
   }
   const Object* o = v.as_object();
   for (const Object* seen : visiting)
@@ -185,9 +221,12 @@ bool equal(const Value& a, const Value& b, int depth) {
   }
   if (a.type() != b.type()) return false;
   switch (a.type()) {
-    case Type::Nil: return true;
-    case Type::Bool: return a.as_bool() == b.as_bool();
-    case Type::String: return a.as<StringObj>()->text == b.as<StringObj>()->text;
+    case Type::Nil:
+      return true;
+    case Type::Bool:
+      return a.as_bool() == b.as_bool();
+    case Type::String:
+      return a.as<StringObj>()->text == b.as<StringObj>()->text;
     case Type::Range:
       return a.as<RangeObj>()->lo == b.as<RangeObj>()->lo &&
              a.as<RangeObj>()->hi == b.as<RangeObj>()->hi;
@@ -209,8 +248,10 @@ bool equal(const Value& a, const Value& b, int depth) {
       }
       return true;
     }
-    case Type::Native: return a.as<NativeObject>()->equals(*b.as<NativeObject>());
-    default: return a.as_object() == b.as_object();
+    case Type::Native:
+      return a.as<NativeObject>()->equals(*b.as<NativeObject>());
+    default:
+      return a.as_object() == b.as_object();
   }
 }
 
@@ -230,8 +271,11 @@ bool values_equal(const Value& a, const Value& b) { return equal(a, b, 0); }
 
 size_t utf8_char_size(const std::string& s, size_t at) {
   auto lead = static_cast<unsigned char>(s[at]);
-  size_t n = lead < 0x80 ? 1 : lead >= 0xC2 && lead <= 0xDF ? 2 : lead >= 0xE0 && lead <= 0xEF ? 3
-           : lead >= 0xF0 && lead <= 0xF4 ? 4 : 1;
+  size_t n = lead < 0x80                    ? 1
+             : lead >= 0xC2 && lead <= 0xDF ? 2
+             : lead >= 0xE0 && lead <= 0xEF ? 3
+             : lead >= 0xF0 && lead <= 0xF4 ? 4
+                                            : 1;
   if (at + n > s.size()) return 1;
   for (size_t i = 1; i < n; ++i)
     if ((static_cast<unsigned char>(s[at + i]) & 0xC0) != 0x80) return 1;

@@ -30,7 +30,8 @@ class Writer {
   }
   void floats(const Eigen::VectorXf& v) {
     pod<uint64_t>(static_cast<uint64_t>(v.size()));
-    buf_.append(reinterpret_cast<const char*>(v.data()), sizeof(float) * static_cast<size_t>(v.size()));
+    buf_.append(reinterpret_cast<const char*>(v.data()),
+                sizeof(float) * static_cast<size_t>(v.size()));
   }
   std::string& bytes() { return buf_; }
 
@@ -65,7 +66,9 @@ class Reader {
     return v;
   }
   bool done() const { return at_ == n_; }
-  [[noreturn]] void fail(const std::string& what) const { throw CheckpointError("checkpoint '" + path_ + "': " + what); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw CheckpointError("checkpoint '" + path_ + "': " + what);
+  }
 
  private:
   void need(uint64_t n) const {
@@ -77,8 +80,8 @@ class Reader {
 };
 
 void write_config(Writer& w, const PolicyConfig& c) {
-  for (int v : {c.obs_tokens, c.obs_dim, c.proprio_dim, c.action_dim, c.chunk, c.width, c.heads, c.qformer_layers,
-                c.head_layers, c.mlp_ratio})
+  for (int v : {c.obs_tokens, c.obs_dim, c.proprio_dim, c.action_dim, c.chunk, c.width, c.heads,
+                c.qformer_layers, c.head_layers, c.mlp_ratio})
     w.pod<int32_t>(v);
   w.pod<uint32_t>(static_cast<uint32_t>(c.levels.size()));
   for (int l : c.levels) w.pod<int32_t>(l);
@@ -88,8 +91,8 @@ void write_config(Writer& w, const PolicyConfig& c) {
 // Version 1 checkpoints predate relative_positions (always off there).
 PolicyConfig read_config(Reader& r, uint32_t version) {
   PolicyConfig c;
-  for (int* f : {&c.obs_tokens, &c.obs_dim, &c.proprio_dim, &c.action_dim, &c.chunk, &c.width, &c.heads, &c.qformer_layers,
-                 &c.head_layers, &c.mlp_ratio})
+  for (int* f : {&c.obs_tokens, &c.obs_dim, &c.proprio_dim, &c.action_dim, &c.chunk, &c.width,
+                 &c.heads, &c.qformer_layers, &c.head_layers, &c.mlp_ratio})
     *f = r.pod<int32_t>();
   const uint32_t n = r.pod<uint32_t>();
   if (n > 1024) r.fail("implausible number of instruction slots " + std::to_string(n));
@@ -117,13 +120,16 @@ Normalizer read_normalizer(Reader& r, int dim, const char* what) {
   n.mean = r.floats();
   n.scale = r.floats();
   if (n.mean.size() != dim || n.scale.size() != dim)
-    r.fail(std::string(what) + " normalisation has " + std::to_string(n.mean.size()) + " dims, expected " + std::to_string(dim));
+    r.fail(std::string(what) + " normalisation has " + std::to_string(n.mean.size()) +
+           " dims, expected " + std::to_string(dim));
   return n;
 }
 
 void write_pose_encoder(Writer& w, const PoseEncoder& e) {
   const PoseEncoderConfig& c = e.config();
-  for (int v : {c.height, c.width, c.cameras, c.channels, c.features, c.hidden, c.targets, c.steps, c.batch}) w.pod<int32_t>(v);
+  for (int v : {c.height, c.width, c.cameras, c.channels, c.features, c.hidden, c.targets, c.steps,
+                c.batch})
+    w.pod<int32_t>(v);
   w.pod<double>(c.lr);
   w.pod<uint64_t>(c.seed);
   write_normalizer(w, e.targets);
@@ -132,15 +138,16 @@ void write_pose_encoder(Writer& w, const PoseEncoder& e) {
 
 std::shared_ptr<PoseEncoder> read_pose_encoder(Reader& r) {
   PoseEncoderConfig c;
-  for (int* f : {&c.height, &c.width, &c.cameras, &c.channels, &c.features, &c.hidden, &c.targets, &c.steps, &c.batch})
+  for (int* f : {&c.height, &c.width, &c.cameras, &c.channels, &c.features, &c.hidden, &c.targets,
+                 &c.steps, &c.batch})
     *f = r.pod<int32_t>();
   c.lr = r.pod<double>();
   c.seed = r.pod<uint64_t>();
   std::shared_ptr<PoseEncoder> e;
   try {
     c.validate();
-    if (c.height > 4096 || c.width > 4096 || c.cameras > 16 || c.channels > 4096 || c.features > 4096 || c.hidden > 65536 ||
-        c.targets > 65536)
+    if (c.height > 4096 || c.width > 4096 || c.cameras > 16 || c.channels > 4096 ||
+        c.features > 4096 || c.hidden > 65536 || c.targets > 65536)
       throw std::invalid_argument("implausible sizes");
     e = std::make_shared<PoseEncoder>(c);
   } catch (const std::invalid_argument& err) {
@@ -149,7 +156,8 @@ std::shared_ptr<PoseEncoder> read_pose_encoder(Reader& r) {
   e->targets = read_normalizer(r, c.targets, "pose encoder targets");
   const Eigen::VectorXf v = r.floats();
   if (static_cast<size_t>(v.size()) != e->params().size())
-    r.fail("pose encoder: " + std::to_string(v.size()) + " weights, its network has " + std::to_string(e->params().size()));
+    r.fail("pose encoder: " + std::to_string(v.size()) + " weights, its network has " +
+           std::to_string(e->params().size()));
   if (!v.allFinite()) r.fail("pose encoder: non-finite weights");
   e->params().value = v;
   return e;
@@ -173,7 +181,8 @@ void write_policy(Writer& w, const Policy& policy, const std::string* descriptio
   w.floats(policy.optimizer.m);
   w.floats(policy.optimizer.v);
   w.floats(policy.ema);
-  w.floats(Eigen::Map<const Eigen::VectorXf>(policy.losses.data(), static_cast<Eigen::Index>(policy.losses.size())));
+  w.floats(Eigen::Map<const Eigen::VectorXf>(policy.losses.data(),
+                                             static_cast<Eigen::Index>(policy.losses.size())));
   w.pod<uint8_t>(policy.encoder ? 1 : 0);
   if (policy.encoder) {
     const EncoderConfig& e = *policy.encoder;
@@ -194,27 +203,32 @@ Policy read_policy(Reader& r, uint32_t version) {
   Params<float>& p = policy.model->params();
   const uint64_t n = r.pod<uint64_t>();
   if (n != p.entries().size())
-    r.fail(std::to_string(n) + " parameter tensors, the network has " + std::to_string(p.entries().size()));
+    r.fail(std::to_string(n) + " parameter tensors, the network has " +
+           std::to_string(p.entries().size()));
   for (const ParamEntry& e : p.entries()) {
     const std::string name = r.str();
     const int rows = r.pod<int32_t>(), cols = r.pod<int32_t>();
     if (name != e.name || rows != e.rows || cols != e.cols)
-      r.fail("parameter '" + name + "' " + std::to_string(rows) + "x" + std::to_string(cols) + " where the network has '" + e.name +
-             "' " + std::to_string(e.rows) + "x" + std::to_string(e.cols));
+      r.fail("parameter '" + name + "' " + std::to_string(rows) + "x" + std::to_string(cols) +
+             " where the network has '" + e.name + "' " + std::to_string(e.rows) + "x" +
+             std::to_string(e.cols));
   }
   p.value = r.floats();
-  if (static_cast<size_t>(p.value.size()) != p.size()) r.fail("parameter values do not match the parameter table");
+  if (static_cast<size_t>(p.value.size()) != p.size())
+    r.fail("parameter values do not match the parameter table");
   policy.optimizer.step = r.pod<int64_t>();
   policy.optimizer.m = r.floats();
   policy.optimizer.v = r.floats();
   policy.ema = r.floats();
   for (const Eigen::VectorXf* v : {&policy.optimizer.m, &policy.optimizer.v, &policy.ema})
-    if (v->size() != 0 && static_cast<size_t>(v->size()) != p.size()) r.fail("optimizer or EMA state has the wrong size");
+    if (v->size() != 0 && static_cast<size_t>(v->size()) != p.size())
+      r.fail("optimizer or EMA state has the wrong size");
   const Eigen::VectorXf losses = r.floats();
   policy.losses.assign(losses.data(), losses.data() + losses.size());
   if (r.pod<uint8_t>()) {
     EncoderConfig e;
-    for (int* f : {&e.height, &e.width, &e.patch, &e.cameras, &e.hidden, &e.features}) *f = r.pod<int32_t>();
+    for (int* f : {&e.height, &e.width, &e.patch, &e.cameras, &e.hidden, &e.features})
+      *f = r.pod<int32_t>();
     e.seed = r.pod<uint64_t>();
     try {
       e.validate();
@@ -227,8 +241,8 @@ Policy read_policy(Reader& r, uint32_t version) {
     if (policy.encoder) r.fail("both a random and a pretrained encoder");
     policy.pose_encoder = read_pose_encoder(r);
     if (policy.pose_encoder->config().targets != cfg.obs_tokens * cfg.obs_dim)
-      r.fail("the pose encoder estimates " + std::to_string(policy.pose_encoder->config().targets) + " numbers, the policy reads " +
-             std::to_string(cfg.obs_tokens * cfg.obs_dim));
+      r.fail("the pose encoder estimates " + std::to_string(policy.pose_encoder->config().targets) +
+             " numbers, the policy reads " + std::to_string(cfg.obs_tokens * cfg.obs_dim));
   }
   if (version >= 4) policy.description = r.str();
   if (!p.value.allFinite()) r.fail("non-finite parameter values");
@@ -237,7 +251,8 @@ Policy read_policy(Reader& r, uint32_t version) {
 
 // Magic, version, payload size, payload and checksum, to a temporary name renamed onto `path`;
 // the temporary is removed when any step fails.
-void write_framed(const std::string& path, const char (&magic)[8], uint32_t version, const std::string& payload) {
+void write_framed(const std::string& path, const char (&magic)[8], uint32_t version,
+                  const std::string& payload) {
   const uint64_t size = payload.size(), sum = base::fnv1a(payload.data(), payload.size());
   try {
     base::write_file_atomic(path, [&](std::ostream& out) {
@@ -250,15 +265,16 @@ void write_framed(const std::string& path, const char (&magic)[8], uint32_t vers
   } catch (const base::AtomicWriteError& e) {
     using Step = base::AtomicWriteError::Step;
     const std::string where = "checkpoint '" + path + "': ";
-    if (e.step == Step::create) throw CheckpointError(where + "cannot open '" + e.temp + "' for writing");
+    if (e.step == Step::create)
+      throw CheckpointError(where + "cannot open '" + e.temp + "' for writing");
     if (e.step == Step::write) throw CheckpointError(where + "write to '" + e.temp + "' failed");
     throw CheckpointError(where + "rename failed: " + e.reason);
   }
 }
 
 // A framed file's payload, its magic, size and checksum checked; `version` is set from the header.
-std::string read_framed(const std::string& path, const char (&magic)[8], const char* what, uint32_t max_version,
-                        uint32_t& version) {
+std::string read_framed(const std::string& path, const char (&magic)[8], const char* what,
+                        uint32_t max_version, uint32_t& version) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CheckpointError("checkpoint '" + path + "': cannot open for reading");
   std::stringstream ss;
@@ -272,12 +288,14 @@ std::string read_framed(const std::string& path, const char (&magic)[8], const c
   std::memcpy(&version, file.data() + sizeof magic, sizeof version);
   std::memcpy(&size, file.data() + sizeof magic + sizeof version, sizeof size);
   if (version < 1 || version > max_version)
-    head.fail("version " + std::to_string(version) + ", this build reads versions 1 to " + std::to_string(max_version));
+    head.fail("version " + std::to_string(version) + ", this build reads versions 1 to " +
+              std::to_string(max_version));
   if (size != file.size() - header - sizeof(uint64_t))
-    head.fail("payload size " + std::to_string(size) + " does not match the file size " + std::to_string(file.size()) +
-              " (truncated or padded)");
+    head.fail("payload size " + std::to_string(size) + " does not match the file size " +
+              std::to_string(file.size()) + " (truncated or padded)");
   std::memcpy(&sum, file.data() + header + size, sizeof sum);
-  if (base::fnv1a(file.data() + header, size) != sum) head.fail("checksum mismatch (the file is corrupt)");
+  if (base::fnv1a(file.data() + header, size) != sum)
+    head.fail("checksum mismatch (the file is corrupt)");
   return file.substr(header, size);
 }
 
@@ -291,7 +309,8 @@ void save_policy(const Policy& policy, const std::string& path, const std::strin
 
 Policy load_policy(const std::string& path) {
   uint32_t version;
-  const std::string payload = read_framed(path, kMagic, "policy checkpoint", kCheckpointVersion, version);
+  const std::string payload =
+      read_framed(path, kMagic, "policy checkpoint", kCheckpointVersion, version);
   Reader r(path, payload.data(), payload.size());
   Policy policy = read_policy(r, version);
   if (!r.done()) r.fail("unexpected bytes after the loss curve");
@@ -306,7 +325,8 @@ void save_pose_encoder(const PoseEncoder& encoder, const std::string& path) {
 
 PoseEncoder load_pose_encoder(const std::string& path) {
   uint32_t version;
-  const std::string payload = read_framed(path, kEncoderMagic, "pose encoder", kEncoderVersion, version);
+  const std::string payload =
+      read_framed(path, kEncoderMagic, "pose encoder", kEncoderVersion, version);
   Reader r(path, payload.data(), payload.size());
   std::shared_ptr<PoseEncoder> e = read_pose_encoder(r);
   if (!r.done()) r.fail("unexpected bytes after the pose encoder");
@@ -331,7 +351,8 @@ void save_training(const Policy& policy, const TrainingState& s, const std::stri
 
 TrainingCheckpoint load_training(const std::string& path) {
   uint32_t version;
-  const std::string payload = read_framed(path, kTrainingMagic, "training checkpoint", kTrainingCheckpointVersion, version);
+  const std::string payload =
+      read_framed(path, kTrainingMagic, "training checkpoint", kTrainingCheckpointVersion, version);
   Reader r(path, payload.data(), payload.size());
   if (version != kTrainingCheckpointVersion)
     r.fail("version " + std::to_string(version) + ", from an older build (this one reads version " +
@@ -342,7 +363,8 @@ TrainingCheckpoint load_training(const std::string& path) {
   s.steps = r.pod<int64_t>();
   s.seed = r.pod<uint64_t>();
   const uint64_t n = r.pod<uint64_t>();
-  if (n > payload.size() / sizeof(uint64_t)) r.fail("implausible data order of " + std::to_string(n) + " windows");
+  if (n > payload.size() / sizeof(uint64_t))
+    r.fail("implausible data order of " + std::to_string(n) + " windows");
   s.order.resize(n);
   for (uint64_t& i : s.order) {
     i = r.pod<uint64_t>();
@@ -361,16 +383,16 @@ TrainingCheckpoint load_training(const std::string& path) {
   s.loss_n = r.pod<int64_t>();
   if (!r.done()) r.fail("unexpected bytes after the training state");
   if (s.step < 0 || s.step > s.steps || s.cursor > n || s.loss_n < 0)
-    r.fail("step " + std::to_string(s.step) + " of " + std::to_string(s.steps) + ", cursor " + std::to_string(s.cursor) + " of " +
-           std::to_string(n) + ": out of range");
+    r.fail("step " + std::to_string(s.step) + " of " + std::to_string(s.steps) + ", cursor " +
+           std::to_string(s.cursor) + " of " + std::to_string(n) + ": out of range");
   return c;
 }
 
 Policy load_policy(const std::string& path, const PolicyConfig& expected) {
   Policy p = load_policy(path);
   if (!(p.config == expected))
-    throw CheckpointError("checkpoint '" + path + "': made for a different network (" + p.config.describe() + "), expected " +
-                          expected.describe());
+    throw CheckpointError("checkpoint '" + path + "': made for a different network (" +
+                          p.config.describe() + "), expected " + expected.describe());
   return p;
 }
 

@@ -13,7 +13,8 @@ void check_finite(const Eigen::MatrixXf& m, const std::string& what) {
   for (Eigen::Index t = 0; t < m.cols(); ++t)
     for (Eigen::Index i = 0; i < m.rows(); ++i)
       if (!std::isfinite(m(i, t)))
-        throw std::invalid_argument(what + " has a non-finite value at step " + std::to_string(t) + ", dim " + std::to_string(i));
+        throw std::invalid_argument(what + " has a non-finite value at step " + std::to_string(t) +
+                                    ", dim " + std::to_string(i));
 }
 }  // namespace
 
@@ -27,8 +28,9 @@ void validate(const Dataset& data, const PolicyConfig& cfg) {
     if (T == 0) throw std::invalid_argument(name + " has no steps");
     auto shape = [&](const Eigen::MatrixXf& m, long rows, const char* what) {
       if (m.rows() != rows || m.cols() != T)
-        throw std::invalid_argument(name + " " + what + " has shape " + std::to_string(m.rows()) + "x" + std::to_string(m.cols()) +
-                                    ", expected " + std::to_string(rows) + "x" + std::to_string(T));
+        throw std::invalid_argument(name + " " + what + " has shape " + std::to_string(m.rows()) +
+                                    "x" + std::to_string(m.cols()) + ", expected " +
+                                    std::to_string(rows) + "x" + std::to_string(T));
     };
     shape(demo.actions, cfg.action_dim, "actions");
     shape(demo.proprio, cfg.proprio_dim, "proprio");
@@ -39,15 +41,18 @@ void validate(const Dataset& data, const PolicyConfig& cfg) {
     for (Eigen::Index t = 0; t < T; ++t)
       for (Eigen::Index i = 0; i < demo.actions.rows(); ++i)
         if (std::abs(demo.actions(i, t)) > 1.0f)
-          throw std::invalid_argument(name + " action " + std::to_string(demo.actions(i, t)) + " at step " + std::to_string(t) +
-                                      ", dim " + std::to_string(i) + " is outside [-1, 1]");
+          throw std::invalid_argument(name + " action " + std::to_string(demo.actions(i, t)) +
+                                      " at step " + std::to_string(t) + ", dim " +
+                                      std::to_string(i) + " is outside [-1, 1]");
     if (demo.instruction.size() != static_cast<size_t>(cfg.slots()))
-      throw std::invalid_argument(name + " instruction has " + std::to_string(demo.instruction.size()) + " slots, expected " +
+      throw std::invalid_argument(name + " instruction has " +
+                                  std::to_string(demo.instruction.size()) + " slots, expected " +
                                   std::to_string(cfg.slots()));
     for (int s = 0; s < cfg.slots(); ++s)
       if (demo.instruction[s] < 0 || demo.instruction[s] >= cfg.levels[s])
-        throw std::invalid_argument(name + " instruction slot " + std::to_string(s) + " has level " +
-                                    std::to_string(demo.instruction[s]) + ", expected 0.." + std::to_string(cfg.levels[s] - 1));
+        throw std::invalid_argument(name + " instruction slot " + std::to_string(s) +
+                                    " has level " + std::to_string(demo.instruction[s]) +
+                                    ", expected 0.." + std::to_string(cfg.levels[s] - 1));
   }
 }
 
@@ -73,7 +78,8 @@ std::vector<Window> stage_start_windows(const Dataset& data, int start_steps) {
   std::vector<Window> w;
   for (size_t d = 0; d < data.demos.size(); ++d) {
     const int steps = data.demos[d].steps();
-    std::vector<char> taken(static_cast<size_t>(steps), 0);  // stages closer than start_steps share windows
+    std::vector<char> taken(static_cast<size_t>(steps),
+                            0);  // stages closer than start_steps share windows
     for (int s : stage_starts(data.demos[d]))
       for (int t = s; t < std::min(s + start_steps, steps); ++t)
         if (!taken[static_cast<size_t>(t)]) {

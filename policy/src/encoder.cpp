@@ -11,7 +11,9 @@ namespace tess::nn {
 
 void EncoderConfig::validate() const {
   auto positive = [](int v, const char* name) {
-    if (v <= 0) throw std::invalid_argument(std::string("encoder config: ") + name + " must be positive, got " + std::to_string(v));
+    if (v <= 0)
+      throw std::invalid_argument(std::string("encoder config: ") + name +
+                                  " must be positive, got " + std::to_string(v));
   };
   positive(height, "height");
   positive(width, "width");
@@ -20,9 +22,11 @@ void EncoderConfig::validate() const {
   positive(hidden, "hidden");
   positive(features, "features");
   if (height % patch != 0 || width % patch != 0)
-    throw std::invalid_argument("encoder config: image " + std::to_string(height) + "x" + std::to_string(width) +
-                                " is not a whole number of " + std::to_string(patch) + "-pixel patches");
-  if (features % 4 != 0) throw std::invalid_argument("encoder config: features must be a multiple of 4 (2-D sinusoids)");
+    throw std::invalid_argument("encoder config: image " + std::to_string(height) + "x" +
+                                std::to_string(width) + " is not a whole number of " +
+                                std::to_string(patch) + "-pixel patches");
+  if (features % 4 != 0)
+    throw std::invalid_argument("encoder config: features must be a multiple of 4 (2-D sinusoids)");
 }
 
 FrozenEncoder::FrozenEncoder(const EncoderConfig& cfg) : cfg_(cfg) {
@@ -32,7 +36,8 @@ FrozenEncoder::FrozenEncoder(const EncoderConfig& cfg) : cfg_(cfg) {
   // He-scaled Gaussian weights keep the ReLU features at unit scale for centred pixels.
   auto gaussian = [&](Eigen::MatrixXf& m, int rows, int cols, double stddev) {
     m.resize(rows, cols);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<float>(stddev * rng.normal());
+    for (Eigen::Index i = 0; i < m.size(); ++i)
+      m.data()[i] = static_cast<float>(stddev * rng.normal());
   };
   gaussian(w1_, cfg.hidden, in, std::sqrt(2.0 / in) * 2.0);  // x2: pixels span [-0.5, 0.5]
   b1_.resize(cfg.hidden);
@@ -56,12 +61,14 @@ FrozenEncoder::FrozenEncoder(const EncoderConfig& cfg) : cfg_(cfg) {
 
 Eigen::MatrixXf FrozenEncoder::encode(const std::vector<const uint8_t*>& frames, int n) const {
   if (static_cast<int>(frames.size()) != cfg_.cameras)
-    throw std::invalid_argument("encoder: got " + std::to_string(frames.size()) + " cameras, configured for " +
-                                std::to_string(cfg_.cameras));
+    throw std::invalid_argument("encoder: got " + std::to_string(frames.size()) +
+                                " cameras, configured for " + std::to_string(cfg_.cameras));
   if (n < 0) throw std::invalid_argument("encoder: negative frame count");
   for (size_t c = 0; c < frames.size(); ++c)
-    if (n > 0 && !frames[c]) throw std::invalid_argument("encoder: camera " + std::to_string(c) + " has no image data");
-  const int P = cfg_.patch, cols = cfg_.width / P, per = patches_per_camera(), F = cfg_.features, To = tokens();
+    if (n > 0 && !frames[c])
+      throw std::invalid_argument("encoder: camera " + std::to_string(c) + " has no image data");
+  const int P = cfg_.patch, cols = cfg_.width / P, per = patches_per_camera(), F = cfg_.features,
+            To = tokens();
   const size_t frame_bytes = static_cast<size_t>(cfg_.height) * cfg_.width * 3;
   Eigen::MatrixXf out(static_cast<Eigen::Index>(To) * F, n);
   // One frame of one camera at a time: gather its patches (P*P*3, per), then two GEMMs.
@@ -75,14 +82,19 @@ Eigen::MatrixXf FrozenEncoder::encode(const std::vector<const uint8_t*>& frames,
         for (int y = 0; y < P; ++y)
           for (int x = 0; x < P; ++x)
             for (int ch = 0; ch < 3; ++ch)
-              patches(i++, k) = static_cast<float>(img[(static_cast<size_t>(r0 + y) * cfg_.width + (c0 + x)) * 3 + ch]) / 255.0f - 0.5f;
+              patches(i++, k) =
+                  static_cast<float>(
+                      img[(static_cast<size_t>(r0 + y) * cfg_.width + (c0 + x)) * 3 + ch]) /
+                      255.0f -
+                  0.5f;
       }
       hidden.noalias() = w1_ * patches;
       hidden = (hidden.colwise() + b1_).cwiseMax(0.0f);
       feat.noalias() = w2_ * hidden;
       feat += pos_;
       feat.colwise() += cam_.col(c);
-      out.col(f).segment(static_cast<Eigen::Index>(c) * per * F, static_cast<Eigen::Index>(per) * F) =
+      out.col(f).segment(static_cast<Eigen::Index>(c) * per * F,
+                         static_cast<Eigen::Index>(per) * F) =
           Eigen::Map<const Eigen::VectorXf>(feat.data(), feat.size());
     }
   return out;

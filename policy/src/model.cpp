@@ -52,14 +52,17 @@ void Model<S>::check(const Mat<S>& m, const std::string& where) const {
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i)
       if (!std::isfinite(static_cast<double>(m(i, j))))
-        throw NonFiniteError("non-finite value " + std::to_string(static_cast<double>(m(i, j))) + " in " + where +
-                             " output at (" + std::to_string(i) + ", " + std::to_string(j) + ")");
+        throw NonFiniteError("non-finite value " + std::to_string(static_cast<double>(m(i, j))) +
+                             " in " + where + " output at (" + std::to_string(i) + ", " +
+                             std::to_string(j) + ")");
 }
 
 namespace {
-[[noreturn]] void bad_shape(const std::string& what, long rows, long cols, long want_rows, long want_cols) {
-  throw std::invalid_argument("policy input " + what + " has shape " + std::to_string(rows) + "x" + std::to_string(cols) +
-                              ", expected " + std::to_string(want_rows) + "x" + std::to_string(want_cols));
+[[noreturn]] void bad_shape(const std::string& what, long rows, long cols, long want_rows,
+                            long want_cols) {
+  throw std::invalid_argument("policy input " + what + " has shape " + std::to_string(rows) + "x" +
+                              std::to_string(cols) + ", expected " + std::to_string(want_rows) +
+                              "x" + std::to_string(want_cols));
 }
 }  // namespace
 
@@ -72,7 +75,8 @@ void Model<S>::condition(const Condition<S>& c) {
   if (c.proprio.rows() != cfg_.proprio_dim || c.proprio.cols() != B)
     bad_shape("proprio", c.proprio.rows(), c.proprio.cols(), cfg_.proprio_dim, B);
   if (c.instruction.size() != static_cast<size_t>(B) * Sl)
-    bad_shape("instruction", static_cast<long>(c.instruction.size()), 1, static_cast<long>(B) * Sl, 1);
+    bad_shape("instruction", static_cast<long>(c.instruction.size()), 1, static_cast<long>(B) * Sl,
+              1);
   if (!c.obs_mask.empty() && c.obs_mask.size() != static_cast<size_t>(B) * To)
     bad_shape("obs_mask", static_cast<long>(c.obs_mask.size()), 1, static_cast<long>(B) * To, 1);
   B_ = B;
@@ -87,8 +91,9 @@ void Model<S>::condition(const Condition<S>& c) {
     for (int s = 0; s < Sl; ++s) {
       const int level = c.instruction[static_cast<size_t>(b) * Sl + s];
       if (level < 0 || level >= cfg_.levels[s])
-        throw std::invalid_argument("policy input: instruction slot " + std::to_string(s) + " of batch item " +
-                                    std::to_string(b) + " has level " + std::to_string(level) + ", expected 0.." +
+        throw std::invalid_argument("policy input: instruction slot " + std::to_string(s) +
+                                    " of batch item " + std::to_string(b) + " has level " +
+                                    std::to_string(level) + ", expected 0.." +
                                     std::to_string(cfg_.levels[s] - 1));
       level_idx_[static_cast<size_t>(b) * Sl + s] = offset + level;
       slot_idx_[static_cast<size_t>(b) * Sl + s] = s;
@@ -118,7 +123,8 @@ void Model<S>::condition(const Condition<S>& c) {
   proprio_in_.forward(c.proprio, prop_tok_);
   cond_raw_.resize(C, static_cast<Eigen::Index>(B) * (Sl + 1));
   for (int b = 0; b < B; ++b) {
-    cond_raw_.middleCols(static_cast<Eigen::Index>(b) * (Sl + 1), Sl) = q_.back().middleCols(static_cast<Eigen::Index>(b) * Sl, Sl);
+    cond_raw_.middleCols(static_cast<Eigen::Index>(b) * (Sl + 1), Sl) =
+        q_.back().middleCols(static_cast<Eigen::Index>(b) * Sl, Sl);
     cond_raw_.col(static_cast<Eigen::Index>(b) * (Sl + 1) + Sl) = prop_tok_.col(b);
   }
   cond_ln_.forward(cond_raw_, cond_);
@@ -139,7 +145,8 @@ void Model<S>::velocity(const Mat<S>& x, const Vec<S>& t, Mat<S>& V) {
   act_in_.forward(x, h_[0]);
   act_pos_.forward_add(act_pos_idx_, h_[0]);
   time_.forward(t, temb_);
-  for (int b = 0; b < B; ++b) h_[0].middleCols(static_cast<Eigen::Index>(b) * Hc, Hc).colwise() += temb_.col(b);
+  for (int b = 0; b < B; ++b)
+    h_[0].middleCols(static_cast<Eigen::Index>(b) * Hc, Hc).colwise() += temb_.col(b);
   check(h_[0], "head.in");
   for (size_t l = 0; l < head_.size(); ++l) {
     head_[l].forward(h_[l], cond_, B, nullptr, h_[l + 1]);
@@ -177,7 +184,7 @@ void Model<S>::backward(const FlowBatch<S>& batch, S scale) {
   const int B = B_, Hc = cfg_.chunk, Sl = cfg_.slots(), C = cfg_.width;
   // Gradient buffers are members, reused from step to step.
   Mat<S>&dpred = g_pred_, &dhn = g_hn_, &dh = g_h_, &dcond = g_cond_, &dtemb = g_temb_,
-         &dcond_raw = g_cond_raw_, &dq = g_q_, &dprop = g_prop_, &dctx = g_ctx_, &dobs = g_obs_;
+  &dcond_raw = g_cond_raw_, &dq = g_q_, &dprop = g_prop_, &dctx = g_ctx_, &dobs = g_obs_;
   mse_backward(pred_, target_, dpred, scale);
   act_out_.backward(hn_, dpred, &dhn, true);
   dh.setZero(C, dpred.cols());
@@ -187,7 +194,8 @@ void Model<S>::backward(const FlowBatch<S>& batch, S scale) {
   dcond.setZero(C, cond_.cols());
   for (size_t l = head_.size(); l-- > 0;) head_[l].backward(cond_, B, dh, dcond);
   dtemb.resize(C, B);
-  for (int b = 0; b < B; ++b) dtemb.col(b) = dh.middleCols(static_cast<Eigen::Index>(b) * Hc, Hc).rowwise().sum();
+  for (int b = 0; b < B; ++b)
+    dtemb.col(b) = dh.middleCols(static_cast<Eigen::Index>(b) * Hc, Hc).rowwise().sum();
   time_.backward(dtemb);
   act_pos_.backward(act_pos_idx_, dh);
   act_in_.backward(x_t_, dh, nullptr);
@@ -198,7 +206,8 @@ void Model<S>::backward(const FlowBatch<S>& batch, S scale) {
   dq.resize(C, static_cast<Eigen::Index>(B) * Sl);
   dprop.resize(C, B);
   for (int b = 0; b < B; ++b) {
-    dq.middleCols(static_cast<Eigen::Index>(b) * Sl, Sl) = dcond_raw.middleCols(static_cast<Eigen::Index>(b) * (Sl + 1), Sl);
+    dq.middleCols(static_cast<Eigen::Index>(b) * Sl, Sl) =
+        dcond_raw.middleCols(static_cast<Eigen::Index>(b) * (Sl + 1), Sl);
     dprop.col(b) = dcond_raw.col(static_cast<Eigen::Index>(b) * (Sl + 1) + Sl);
   }
   proprio_in_.backward(batch.cond.proprio, dprop, nullptr);

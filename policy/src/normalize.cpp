@@ -33,7 +33,8 @@ Normalizer stats(const Dataset& data, Get get) {
   const Eigen::VectorXd mean = sum / n;
   const Eigen::VectorXd var = (sq / n - mean.cwiseProduct(mean)).cwiseMax(0.0);
   out.mean = mean.cast<float>();
-  const Eigen::VectorXd sd = var.cwiseSqrt().unaryExpr([](double s) { return s < kMinScale ? 1.0 : s; });
+  const Eigen::VectorXd sd =
+      var.cwiseSqrt().unaryExpr([](double s) { return s < kMinScale ? 1.0 : s; });
   out.scale = sd.cast<float>();
   return out;
 }
@@ -45,10 +46,15 @@ Normalization compute_normalization(const Dataset& data, const PolicyConfig& cfg
   n.obs = stats(data, [&](const Demo& d) {
     Eigen::MatrixXf obs = d.obs;
     make_relative(cfg, obs, d.proprio);
-    return Eigen::MatrixXf(Eigen::Map<const Eigen::MatrixXf>(obs.data(), cfg.obs_dim, obs.size() / cfg.obs_dim));
+    return Eigen::MatrixXf(
+        Eigen::Map<const Eigen::MatrixXf>(obs.data(), cfg.obs_dim, obs.size() / cfg.obs_dim));
   });
-  n.proprio = stats(data, [](const Demo& d) { return Eigen::Map<const Eigen::MatrixXf>(d.proprio.data(), d.proprio.rows(), d.proprio.cols()); });
-  n.action = stats(data, [](const Demo& d) { return Eigen::Map<const Eigen::MatrixXf>(d.actions.data(), d.actions.rows(), d.actions.cols()); });
+  n.proprio = stats(data, [](const Demo& d) {
+    return Eigen::Map<const Eigen::MatrixXf>(d.proprio.data(), d.proprio.rows(), d.proprio.cols());
+  });
+  n.action = stats(data, [](const Demo& d) {
+    return Eigen::Map<const Eigen::MatrixXf>(d.actions.data(), d.actions.rows(), d.actions.cols());
+  });
   return n;
 }
 

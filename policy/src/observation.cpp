@@ -16,7 +16,9 @@ PolicyConfig rgb_config(const FrozenEncoder& encoder, const std::vector<int>& le
 }
 
 PolicyConfig state_config(int entities, const std::vector<int>& levels) {
-  if (entities <= 0) throw std::invalid_argument("state observation: need at least one entity, got " + std::to_string(entities));
+  if (entities <= 0)
+    throw std::invalid_argument("state observation: need at least one entity, got " +
+                                std::to_string(entities));
   PolicyConfig c;
   c.obs_tokens = entities;
   c.obs_dim = kPoseDim;

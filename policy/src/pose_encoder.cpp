@@ -13,7 +13,8 @@ namespace tess::nn {
 void PoseEncoderConfig::validate() const {
   auto positive = [](long v, const char* name) {
     if (v <= 0)
-      throw std::invalid_argument(std::string("pose encoder config: ") + name + " must be positive, got " + std::to_string(v));
+      throw std::invalid_argument(std::string("pose encoder config: ") + name +
+                                  " must be positive, got " + std::to_string(v));
   };
   positive(height, "height");
   positive(width, "width");
@@ -24,11 +25,13 @@ void PoseEncoderConfig::validate() const {
   positive(targets, "targets");
   positive(steps, "steps");
   positive(batch, "batch");
-  if (!(lr > 0) || !std::isfinite(lr)) throw std::invalid_argument("pose encoder config: lr must be positive and finite");
+  if (!(lr > 0) || !std::isfinite(lr))
+    throw std::invalid_argument("pose encoder config: lr must be positive and finite");
 }
 
 template <class S>
-void im2col_3x3_stride2(const uint8_t* image, int height, int width, Mat<S>& X, Eigen::Index first) {
+void im2col_3x3_stride2(const uint8_t* image, int height, int width, Mat<S>& X,
+                        Eigen::Index first) {
   const int ho = (height + 1) / 2, wo = (width + 1) / 2;
   for (int r = 0; r < ho; ++r)
     for (int c = 0; c < wo; ++c) {
@@ -38,7 +41,10 @@ void im2col_3x3_stride2(const uint8_t* image, int height, int width, Mat<S>& X, 
           const int y = 2 * r + dy - 1, x = 2 * c + dx - 1;
           const bool inside = y >= 0 && y < height && x >= 0 && x < width;
           for (int ch = 0; ch < 3; ++ch)
-            *col++ = inside ? static_cast<S>(image[(static_cast<size_t>(y) * width + x) * 3 + ch]) / S(255) - S(0.5) : S(0);
+            *col++ = inside ? static_cast<S>(image[(static_cast<size_t>(y) * width + x) * 3 + ch]) /
+                                      S(255) -
+                                  S(0.5)
+                            : S(0);
         }
     }
 }
@@ -47,7 +53,8 @@ KeypointTarget keypoint_target(const PoseEncoderConfig& cfg, double x, double y)
   KeypointTarget t;
   if (!(x >= 0 && x < cfg.width && y >= 0 && y < cfg.height)) return t;
   const int h2 = cfg.middle_height(), w2 = cfg.middle_width();
-  const double r = std::clamp((y - 0.5) / 4, 0.0, h2 - 1.0), c = std::clamp((x - 0.5) / 4, 0.0, w2 - 1.0);
+  const double r = std::clamp((y - 0.5) / 4, 0.0, h2 - 1.0),
+               c = std::clamp((x - 0.5) / 4, 0.0, w2 - 1.0);
   const int r0 = static_cast<int>(r), c0 = static_cast<int>(c);
   const int r1 = std::min(r0 + 1, h2 - 1), c1 = std::min(c0 + 1, w2 - 1);
   const float fy = static_cast<float>(r - r0), fx = static_cast<float>(c - c0);
@@ -58,14 +65,22 @@ KeypointTarget keypoint_target(const PoseEncoderConfig& cfg, double x, double y)
 
 template <class S>
 PoseNet<S>::PoseNet(Params<S>& p, const PoseEncoderConfig& cfg)
-    : cfg_(cfg), fc1_(p, "pose.fc1", cfg.cameras * cfg.per_camera(), cfg.hidden), fc2_(p, "pose.fc2", cfg.hidden, cfg.targets) {
+    : cfg_(cfg),
+      fc1_(p, "pose.fc1", cfg.cameras * cfg.per_camera(), cfg.hidden),
+      fc2_(p, "pose.fc2", cfg.hidden, cfg.targets) {
   cfg.validate();
-  const int h1 = cfg.out_height(), w1 = cfg.out_width(), h2 = cfg.middle_height(), w2 = cfg.middle_width();
+  const int h1 = cfg.out_height(), w1 = cfg.out_width(), h2 = cfg.middle_height(),
+            w2 = cfg.middle_width();
   for (int c = 0; c < cfg.cameras; ++c) {
     const std::string name = "pose.camera" + std::to_string(c);
     cams_.push_back({Linear<S>(p, name + ".conv1", 27, cfg.channels),
                      Conv3x3s2<S>(p, name + ".conv2", cfg.channels, cfg.features, h1, w1),
-                     Conv3x3s2<S>(p, name + ".conv3", cfg.features, cfg.features, h2, w2), SpatialSoftmax<S>(h2, w2), {}, {}, {}, {}});
+                     Conv3x3s2<S>(p, name + ".conv3", cfg.features, cfg.features, h2, w2),
+                     SpatialSoftmax<S>(h2, w2),
+                     {},
+                     {},
+                     {},
+                     {}});
   }
 }
 
@@ -83,12 +98,13 @@ void PoseNet<S>::init(Rng& rng) {
 template <class S>
 void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out) {
   if (static_cast<int>(cols.size()) != cfg_.cameras)
-    throw std::invalid_argument("pose encoder: got " + std::to_string(cols.size()) + " cameras, configured for " +
-                                std::to_string(cfg_.cameras));
+    throw std::invalid_argument("pose encoder: got " + std::to_string(cols.size()) +
+                                " cameras, configured for " + std::to_string(cfg_.cameras));
   cols_ = &cols;
   key_targets_ = nullptr;
-  const Eigen::Index B = cols[0].cols() / (static_cast<Eigen::Index>(cfg_.out_height()) * cfg_.out_width()), F = cfg_.flat(),
-                     Z = cfg_.per_camera();
+  const Eigen::Index B = cols[0].cols() /
+                         (static_cast<Eigen::Index>(cfg_.out_height()) * cfg_.out_width()),
+                     F = cfg_.flat(), Z = cfg_.per_camera();
   z_.resize(static_cast<Eigen::Index>(cfg_.cameras) * Z, B);
   for (int c = 0; c < cfg_.cameras; ++c) {
     Camera& cam = cams_[static_cast<size_t>(c)];
@@ -100,7 +116,8 @@ void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out) {
     cam.a3 = cam.a3.cwiseMax(S(0));
     cam.keypoints.forward(cam.a2, cam.points);
     // An item's pixel columns are contiguous, so its flattened map is one column of F numbers.
-    z_.middleRows(static_cast<Eigen::Index>(c) * Z, F) = Eigen::Map<const Mat<S>>(cam.a3.data(), F, B);
+    z_.middleRows(static_cast<Eigen::Index>(c) * Z, F) =
+        Eigen::Map<const Mat<S>>(cam.a3.data(), F, B);
     z_.middleRows(static_cast<Eigen::Index>(c) * Z + F, Z - F) = cam.points;
   }
   fc1_.forward(z_, h_);
@@ -111,7 +128,8 @@ void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out) {
 template <class S>
 double PoseNet<S>::keypoint_loss(const KeypointTarget* t, int channels, S weight) {
   if (channels < 0 || channels > cfg_.features)
-    throw std::invalid_argument("pose encoder: " + std::to_string(channels) + " supervised keypoints, the middle map has " +
+    throw std::invalid_argument("pose encoder: " + std::to_string(channels) +
+                                " supervised keypoints, the middle map has " +
                                 std::to_string(cfg_.features) + " channels");
   const int N = cfg_.middle_height() * cfg_.middle_width();
   double loss = 0;
@@ -127,7 +145,8 @@ double PoseNet<S>::keypoint_loss(const KeypointTarget* t, int channels, S weight
         for (int j = 0; j < 4; ++j)
           if (k.weight[static_cast<size_t>(j)] > 0)
             loss -= k.weight[static_cast<size_t>(j)] *
-                    std::log(std::max(static_cast<double>(P(e, b * N + k.cell[static_cast<size_t>(j)])), 1e-30));
+                    std::log(std::max(
+                        static_cast<double>(P(e, b * N + k.cell[static_cast<size_t>(j)])), 1e-30));
       }
   }
   key_targets_ = visible > 0 ? t : nullptr;
@@ -139,7 +158,9 @@ double PoseNet<S>::keypoint_loss(const KeypointTarget* t, int channels, S weight
 template <class S>
 void PoseNet<S>::backward(const Mat<S>& dout) {
   // A ReLU's gradient from its output: zero where the output is.
-  auto relu_back = [](const Mat<S>& y, Mat<S>& d) { d = d.cwiseProduct((y.array() > S(0)).template cast<S>().matrix()); };
+  auto relu_back = [](const Mat<S>& y, Mat<S>& d) {
+    d = d.cwiseProduct((y.array() > S(0)).template cast<S>().matrix());
+  };
   const Eigen::Index F = cfg_.flat(), Z = cfg_.per_camera(), B = dout.cols();
   Mat<S> dh, dz, d3, d2, d1;
   fc2_.backward(h_, dout, &dh, true);
@@ -151,7 +172,8 @@ void PoseNet<S>::backward(const Mat<S>& dout) {
     d3.resize(cfg_.features, F / cfg_.features * B);  // back to one column per pixel
     relu_back(cam.a3, d3);
     cam.conv3.backward(d3, &d2);
-    cam.keypoints.backward_add(cam.points, dz.middleRows(static_cast<Eigen::Index>(c) * Z + F, Z - F), d2);
+    cam.keypoints.backward_add(cam.points,
+                               dz.middleRows(static_cast<Eigen::Index>(c) * Z + F, Z - F), d2);
     if (key_targets_) add_keypoint_gradient(c, d2);
     relu_back(cam.a2, d2);
     cam.conv2.backward(d2, &d1);
@@ -171,7 +193,9 @@ void PoseNet<S>::add_keypoint_gradient(int c, Mat<S>& d2) const {
       const KeypointTarget& k = key_targets_[(b * cfg_.cameras + c) * key_channels_ + e];
       if (!k.visible()) continue;
       d2.row(e).segment(b * N, N) += key_scale_ * P.row(e).segment(b * N, N);
-      for (int j = 0; j < 4; ++j) d2(e, b * N + k.cell[static_cast<size_t>(j)]) -= key_scale_ * S(k.weight[static_cast<size_t>(j)]);
+      for (int j = 0; j < 4; ++j)
+        d2(e, b * N + k.cell[static_cast<size_t>(j)]) -=
+            key_scale_ * S(k.weight[static_cast<size_t>(j)]);
     }
 }
 
@@ -183,12 +207,15 @@ template void im2col_3x3_stride2<double>(const uint8_t*, int, int, Mat<double>&,
 namespace {
 
 // Camera c's im2col of frames[i][c] for the listed frames, side by side.
-std::vector<Mat<float>> gather(const PoseEncoderConfig& cfg, const std::vector<CameraFrame>& frames, const std::vector<size_t>& which) {
+std::vector<Mat<float>> gather(const PoseEncoderConfig& cfg, const std::vector<CameraFrame>& frames,
+                               const std::vector<size_t>& which) {
   const Eigen::Index pixels = static_cast<Eigen::Index>(cfg.out_height()) * cfg.out_width();
-  std::vector<Mat<float>> cols(static_cast<size_t>(cfg.cameras), Mat<float>(27, pixels * static_cast<Eigen::Index>(which.size())));
+  std::vector<Mat<float>> cols(static_cast<size_t>(cfg.cameras),
+                               Mat<float>(27, pixels * static_cast<Eigen::Index>(which.size())));
   for (size_t c = 0; c < cols.size(); ++c)
     for (size_t j = 0; j < which.size(); ++j)
-      im2col_3x3_stride2(frames[which[j]][c], cfg.height, cfg.width, cols[c], static_cast<Eigen::Index>(j) * pixels);
+      im2col_3x3_stride2(frames[which[j]][c], cfg.height, cfg.width, cols[c],
+                         static_cast<Eigen::Index>(j) * pixels);
   return cols;
 }
 
@@ -209,11 +236,13 @@ PoseEncoder::PoseEncoder(const PoseEncoder& other) : PoseEncoder(other.cfg_) {
 
 Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, int n) const {
   if (static_cast<int>(frames.size()) != cfg_.cameras)
-    throw std::invalid_argument("pose encoder: got " + std::to_string(frames.size()) + " cameras, configured for " +
-                                std::to_string(cfg_.cameras));
+    throw std::invalid_argument("pose encoder: got " + std::to_string(frames.size()) +
+                                " cameras, configured for " + std::to_string(cfg_.cameras));
   if (n < 0) throw std::invalid_argument("pose encoder: negative frame count");
   for (size_t c = 0; c < frames.size(); ++c)
-    if (n > 0 && !frames[c]) throw std::invalid_argument("pose encoder: camera " + std::to_string(c) + " has no image data");
+    if (n > 0 && !frames[c])
+      throw std::invalid_argument("pose encoder: camera " + std::to_string(c) +
+                                  " has no image data");
   const size_t frame_bytes = static_cast<size_t>(cfg_.height) * cfg_.width * 3;
   Eigen::MatrixXf out(cfg_.targets, n), part;
   constexpr int kChunk = 64;  // frames per forward pass, to bound the activations' memory
@@ -223,7 +252,9 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
     std::vector<size_t> which(static_cast<size_t>(m));
     for (int j = 0; j < m; ++j) {
       which[static_cast<size_t>(j)] = static_cast<size_t>(j);
-      for (size_t c = 0; c < frames.size(); ++c) chunk[static_cast<size_t>(j)].push_back(frames[c] + static_cast<size_t>(f0 + j) * frame_bytes);
+      for (size_t c = 0; c < frames.size(); ++c)
+        chunk[static_cast<size_t>(j)].push_back(frames[c] +
+                                                static_cast<size_t>(f0 + j) * frame_bytes);
     }
     net_.forward(gather(cfg_, chunk, which), part);
     targets.invert(part);
@@ -232,20 +263,25 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
   return out;
 }
 
-PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames, const Eigen::MatrixXf& targets,
-                           const std::vector<char>& heldout, const std::function<void(int)>& progress,
+PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames,
+                           const Eigen::MatrixXf& targets, const std::vector<char>& heldout,
+                           const std::function<void(int)>& progress,
                            const KeypointSupervision* keypoints) {
   const PoseEncoderConfig& cfg = enc.config();
   const size_t per_frame = keypoints ? static_cast<size_t>(cfg.cameras * keypoints->channels) : 0;
   if (keypoints && keypoints->targets.size() != frames.size() * per_frame)
-    throw std::invalid_argument("pose encoder training: " + std::to_string(keypoints->targets.size()) + " keypoint targets for " +
-                                std::to_string(frames.size()) + " frames of " + std::to_string(cfg.cameras) + " cameras and " +
-                                std::to_string(keypoints->channels) + " keypoints");
-  if (targets.rows() != cfg.targets || targets.cols() != static_cast<Eigen::Index>(frames.size()) || heldout.size() != frames.size())
-    throw std::invalid_argument("pose encoder training: " + std::to_string(frames.size()) + " frames, " +
-                                std::to_string(targets.cols()) + " target columns of " + std::to_string(targets.rows()) +
-                                " (configured for " + std::to_string(cfg.targets) + "), " + std::to_string(heldout.size()) +
-                                " held-out flags");
+    throw std::invalid_argument(
+        "pose encoder training: " + std::to_string(keypoints->targets.size()) +
+        " keypoint targets for " + std::to_string(frames.size()) + " frames of " +
+        std::to_string(cfg.cameras) + " cameras and " + std::to_string(keypoints->channels) +
+        " keypoints");
+  if (targets.rows() != cfg.targets || targets.cols() != static_cast<Eigen::Index>(frames.size()) ||
+      heldout.size() != frames.size())
+    throw std::invalid_argument("pose encoder training: " + std::to_string(frames.size()) +
+                                " frames, " + std::to_string(targets.cols()) +
+                                " target columns of " + std::to_string(targets.rows()) +
+                                " (configured for " + std::to_string(cfg.targets) + "), " +
+                                std::to_string(heldout.size()) + " held-out flags");
   if (!targets.allFinite()) throw std::invalid_argument("pose encoder training: non-finite target");
   std::vector<size_t> train, test;
   for (size_t i = 0; i < frames.size(); ++i) (heldout[i] ? test : train).push_back(i);
@@ -253,7 +289,9 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
 
   // Target statistics from the training frames; constant targets keep a unit scale.
   Eigen::MatrixXd t(cfg.targets, static_cast<Eigen::Index>(train.size()));
-  for (size_t j = 0; j < train.size(); ++j) t.col(static_cast<Eigen::Index>(j)) = targets.col(static_cast<Eigen::Index>(train[j])).cast<double>();
+  for (size_t j = 0; j < train.size(); ++j)
+    t.col(static_cast<Eigen::Index>(j)) =
+        targets.col(static_cast<Eigen::Index>(train[j])).cast<double>();
   const Eigen::VectorXd mean = t.rowwise().mean();
   const Eigen::VectorXd sd = ((t.colwise() - mean).array().square().rowwise().mean()).sqrt();
   enc.targets.mean = mean.cast<float>();
@@ -275,32 +313,45 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
       batch[static_cast<size_t>(j)] = i;
       want.col(j) = targets.col(static_cast<Eigen::Index>(i));
       if (keypoints)
-        std::copy_n(keypoints->targets.begin() + static_cast<std::ptrdiff_t>(i * per_frame), per_frame,
-                    batch_keypoints.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(j) * per_frame));
+        std::copy_n(keypoints->targets.begin() + static_cast<std::ptrdiff_t>(i * per_frame),
+                    per_frame,
+                    batch_keypoints.begin() +
+                        static_cast<std::ptrdiff_t>(static_cast<size_t>(j) * per_frame));
     }
     enc.targets.apply(want);
     const std::vector<Mat<float>> cols = gather(cfg, frames, batch);
     net.forward(cols, pred);
     const Mat<float> diff = pred - want;
     const double loss = diff.squaredNorm() / static_cast<double>(diff.size());
-    if (!std::isfinite(loss)) throw std::runtime_error("pose encoder training: non-finite loss at step " + std::to_string(step));
+    if (!std::isfinite(loss))
+      throw std::runtime_error("pose encoder training: non-finite loss at step " +
+                               std::to_string(step));
     fit.losses.push_back(static_cast<float>(loss));
     if (keypoints) {
-      const double ce = net.keypoint_loss(batch_keypoints.data(), keypoints->channels, keypoints->weight);
-      if (!std::isfinite(ce)) throw std::runtime_error("pose encoder training: non-finite keypoint loss at step " + std::to_string(step));
+      const double ce =
+          net.keypoint_loss(batch_keypoints.data(), keypoints->channels, keypoints->weight);
+      if (!std::isfinite(ce))
+        throw std::runtime_error("pose encoder training: non-finite keypoint loss at step " +
+                                 std::to_string(step));
       fit.keypoint_losses.push_back(static_cast<float>(ce));
     }
     p.grad.setZero();
     net.backward(diff * (2.0f / static_cast<float>(diff.size())));
     const double norm = grad_norm(p, all);
-    adamw_step(p, opt, o, all, schedule_lr(step, cfg.steps, cfg.steps / 20, cfg.lr, cfg.lr * 0.01), norm > 1.0 ? 1.0 / norm : 1.0);
+    adamw_step(p, opt, o, all, schedule_lr(step, cfg.steps, cfg.steps / 20, cfg.lr, cfg.lr * 0.01),
+               norm > 1.0 ? 1.0 / norm : 1.0);
     if (progress) progress(step + 1);
   }
 
   fit.heldout_rms = Eigen::VectorXf::Zero(cfg.targets);
   if (!test.empty()) {
     Eigen::VectorXd sq = Eigen::VectorXd::Zero(cfg.targets);
-    for (size_t i : test) sq += (enc.encode(frames[i], 1).col(0) - targets.col(static_cast<Eigen::Index>(i))).cast<double>().array().square().matrix();
+    for (size_t i : test)
+      sq += (enc.encode(frames[i], 1).col(0) - targets.col(static_cast<Eigen::Index>(i)))
+                .cast<double>()
+                .array()
+                .square()
+                .matrix();
     fit.heldout_rms = (sq / static_cast<double>(test.size())).array().sqrt().cast<float>();
   }
   return fit;

@@ -32,7 +32,8 @@ class EmaSwap {
 
 namespace {
 // Integrates x from t = 0 to 1 in place with m's velocity field for the conditioning c.
-void integrate(Model<float>& m, const Condition<float>& c, Eigen::MatrixXf& x, const SampleOptions& opts) {
+void integrate(Model<float>& m, const Condition<float>& c, Eigen::MatrixXf& x,
+               const SampleOptions& opts) {
   m.condition(c);
   Eigen::MatrixXf v, v2, xp;
   const float dt = 1.0f / static_cast<float>(opts.steps);
@@ -53,10 +54,14 @@ void integrate(Model<float>& m, const Condition<float>& c, Eigen::MatrixXf& x, c
 
 }  // namespace
 
-Eigen::MatrixXf sample_chunk(Policy& policy, const Eigen::MatrixXf& obs, const Eigen::MatrixXf& proprio,
-                             const std::vector<int>& instruction, Rng& rng, const SampleOptions& opts) {
-  if (opts.steps < 1) throw std::invalid_argument("sample: steps must be >= 1, got " + std::to_string(opts.steps));
-  if (opts.threads < 1) throw std::invalid_argument("sample: threads must be >= 1, got " + std::to_string(opts.threads));
+Eigen::MatrixXf sample_chunk(Policy& policy, const Eigen::MatrixXf& obs,
+                             const Eigen::MatrixXf& proprio, const std::vector<int>& instruction,
+                             Rng& rng, const SampleOptions& opts) {
+  if (opts.steps < 1)
+    throw std::invalid_argument("sample: steps must be >= 1, got " + std::to_string(opts.steps));
+  if (opts.threads < 1)
+    throw std::invalid_argument("sample: threads must be >= 1, got " +
+                                std::to_string(opts.threads));
   const PolicyConfig& cfg = policy.config;
   EmaSwap swap(policy, opts.use_ema);
   Condition<float> c;
@@ -80,7 +85,8 @@ Eigen::MatrixXf sample_chunk(Policy& policy, const Eigen::MatrixXf& obs, const E
       try {
         const int b0 = s * B / T, n = (s + 1) * B / T - b0;
         Model<float>& m = s == 0 ? *policy.model : *replicas[static_cast<size_t>(s - 1)];
-        Eigen::MatrixXf xs = x.middleCols(static_cast<Eigen::Index>(b0) * Hc, static_cast<Eigen::Index>(n) * Hc);
+        Eigen::MatrixXf xs =
+            x.middleCols(static_cast<Eigen::Index>(b0) * Hc, static_cast<Eigen::Index>(n) * Hc);
         Condition<float> cs;
         slice_condition(c, cfg, b0, n, cs);
         integrate(m, cs, xs, opts);

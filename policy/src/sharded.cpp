@@ -6,17 +6,21 @@
 
 namespace tess::nn {
 
-void slice_condition(const Condition<float>& cond, const PolicyConfig& c, int b0, int n, Condition<float>& out) {
+void slice_condition(const Condition<float>& cond, const PolicyConfig& c, int b0, int n,
+                     Condition<float>& out) {
   const Eigen::Index To = c.obs_tokens, Sl = c.slots();
   out.B = n;
   out.obs = cond.obs.middleCols(b0 * To, n * To);
   out.obs_mask.clear();
-  if (!cond.obs_mask.empty()) out.obs_mask.assign(cond.obs_mask.begin() + b0 * To, cond.obs_mask.begin() + (b0 + n) * To);
+  if (!cond.obs_mask.empty())
+    out.obs_mask.assign(cond.obs_mask.begin() + b0 * To, cond.obs_mask.begin() + (b0 + n) * To);
   out.proprio = cond.proprio.middleCols(b0, n);
-  out.instruction.assign(cond.instruction.begin() + b0 * Sl, cond.instruction.begin() + (b0 + n) * Sl);
+  out.instruction.assign(cond.instruction.begin() + b0 * Sl,
+                         cond.instruction.begin() + (b0 + n) * Sl);
 }
 
-void slice_batch(const FlowBatch<float>& batch, const PolicyConfig& c, int b0, int n, FlowBatch<float>& out) {
+void slice_batch(const FlowBatch<float>& batch, const PolicyConfig& c, int b0, int n,
+                 FlowBatch<float>& out) {
   const Eigen::Index Hc = c.chunk;
   slice_condition(batch.cond, c, b0, n, out.cond);
   out.actions = batch.actions.middleCols(b0 * Hc, n * Hc);
@@ -25,7 +29,8 @@ void slice_batch(const FlowBatch<float>& batch, const PolicyConfig& c, int b0, i
 }
 
 ShardedGradient::ShardedGradient(Model<float>& main, int threads) : main_(main) {
-  for (int i = 1; i < threads; ++i) replicas_.push_back(std::make_unique<Model<float>>(main.config()));
+  for (int i = 1; i < threads; ++i)
+    replicas_.push_back(std::make_unique<Model<float>>(main.config()));
   shards_.resize(static_cast<size_t>(threads));
 }
 
@@ -61,7 +66,8 @@ float ShardedGradient::compute(const FlowBatch<float>& batch) {
     try {
       Model<float>& m = s == 0 ? main_ : *replicas_[static_cast<size_t>(s - 1)];
       m.params().grad.setZero();
-      loss[static_cast<size_t>(s)] = accumulate(m, batch, s * B / T, (s + 1) * B / T, shards_[static_cast<size_t>(s)]);
+      loss[static_cast<size_t>(s)] =
+          accumulate(m, batch, s * B / T, (s + 1) * B / T, shards_[static_cast<size_t>(s)]);
     } catch (...) {
       error[static_cast<size_t>(s)] = std::current_exception();
     }

@@ -18,7 +18,9 @@
 namespace tess::nn {
 
 void set_threads(int threads) {
-  if (threads < 1) throw std::invalid_argument("policy: threads must be at least 1, got " + std::to_string(threads));
+  if (threads < 1)
+    throw std::invalid_argument("policy: threads must be at least 1, got " +
+                                std::to_string(threads));
 #ifdef _OPENMP
   omp_set_num_threads(threads);
 #endif
@@ -30,24 +32,31 @@ void set_threads(int threads) {
 namespace {
 
 void check_options(const TrainOptions& o) {
-  if (o.steps < 0) throw std::invalid_argument("train: steps must be >= 0, got " + std::to_string(o.steps));
-  if (o.batch < 1) throw std::invalid_argument("train: batch must be >= 1, got " + std::to_string(o.batch));
-  if (!(o.lr > 0) || !std::isfinite(o.lr)) throw std::invalid_argument("train: lr must be positive and finite");
+  if (o.steps < 0)
+    throw std::invalid_argument("train: steps must be >= 0, got " + std::to_string(o.steps));
+  if (o.batch < 1)
+    throw std::invalid_argument("train: batch must be >= 1, got " + std::to_string(o.batch));
+  if (!(o.lr > 0) || !std::isfinite(o.lr))
+    throw std::invalid_argument("train: lr must be positive and finite");
   if (o.ema < 0 || o.ema >= 1) throw std::invalid_argument("train: ema decay must be in [0, 1)");
   if (o.clip < 0) throw std::invalid_argument("train: clip must be >= 0");
   if (!(o.identity_init > 0) || !std::isfinite(o.identity_init))
     throw std::invalid_argument("train: identity_init must be positive and finite");
   if (o.checkpoint_every < 1)
-    throw std::invalid_argument("train: checkpoint_every must be >= 1, got " + std::to_string(o.checkpoint_every));
+    throw std::invalid_argument("train: checkpoint_every must be >= 1, got " +
+                                std::to_string(o.checkpoint_every));
   if (o.start_steps < 0 || o.start_repeat < 1)
-    throw std::invalid_argument("train: start_steps must be >= 0 and start_repeat >= 1, got " + std::to_string(o.start_steps) +
-                                " and " + std::to_string(o.start_repeat));
+    throw std::invalid_argument("train: start_steps must be >= 0 and start_repeat >= 1, got " +
+                                std::to_string(o.start_steps) + " and " +
+                                std::to_string(o.start_repeat));
 }
 
 // Names the first parameter tensor whose gradient is NaN or Inf.
 std::string first_bad_gradient(const Params<float>& p) {
   for (const ParamEntry& e : p.entries())
-    if (!p.grad.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())).allFinite()) return e.name;
+    if (!p.grad.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()))
+             .allFinite())
+      return e.name;
   return "?";
 }
 
@@ -57,12 +66,16 @@ TrainingState resume(Policy& policy, const TrainOptions& o, size_t windows) {
   TrainingCheckpoint c = load_training(o.checkpoint_path);
   const TrainingState& s = c.state;
   auto mismatch = [&](const std::string& what) {
-    throw CheckpointError("checkpoint '" + o.checkpoint_path + "': made by other training (" + what + ")");
+    throw CheckpointError("checkpoint '" + o.checkpoint_path + "': made by other training (" +
+                          what + ")");
   };
   if (!(c.policy.config == policy.config)) mismatch("network " + c.policy.config.describe());
-  if (s.steps != o.steps) mismatch(std::to_string(s.steps) + " steps, not " + std::to_string(o.steps));
-  if (s.seed != o.seed) mismatch("seed " + std::to_string(s.seed) + ", not " + std::to_string(o.seed));
-  if (s.order.size() != windows) mismatch(std::to_string(s.order.size()) + " windows, not " + std::to_string(windows));
+  if (s.steps != o.steps)
+    mismatch(std::to_string(s.steps) + " steps, not " + std::to_string(o.steps));
+  if (s.seed != o.seed)
+    mismatch("seed " + std::to_string(s.seed) + ", not " + std::to_string(o.seed));
+  if (s.order.size() != windows)
+    mismatch(std::to_string(s.order.size()) + " windows, not " + std::to_string(windows));
   policy.norm = c.policy.norm;
   policy.model->params().value = c.policy.model->params().value;
   policy.optimizer = c.policy.optimizer;
@@ -103,7 +116,8 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
     // Epochs of a fresh Fisher-Yates shuffle: every window once per epoch.
     for (int b = 0; b < o.batch; ++b) {
       if (cursor == order.size()) {
-        for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[data_rng.below_modulo(i)]);
+        for (size_t i = order.size(); i > 1; --i)
+          std::swap(order[i - 1], order[data_rng.below_modulo(i)]);
         cursor = 0;
       }
       picked[static_cast<size_t>(b)] = all[order[cursor++]];
@@ -121,7 +135,8 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
         throw NonFiniteError("training step " + std::to_string(step) + ": " + e.what());
       }
       model.set_check_finite(false);
-      throw NonFiniteError("training step " + std::to_string(step) + ": non-finite loss " + std::to_string(loss));
+      throw NonFiniteError("training step " + std::to_string(step) + ": non-finite loss " +
+                           std::to_string(loss));
     }
     const double gn = grad_norm(model.params(), trainable);
     if (!std::isfinite(gn))
@@ -137,8 +152,8 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
     ++loss_n;
     if (!o.checkpoint_path.empty() && (step + 1) % o.checkpoint_every == 0 && step + 1 < o.steps)
       save_training(policy,
-                    {step + 1, o.steps, o.seed, std::vector<uint64_t>(order.begin(), order.end()), cursor, data_rng.state(),
-                     noise_rng.state(), loss_sum, loss_n},
+                    {step + 1, o.steps, o.seed, std::vector<uint64_t>(order.begin(), order.end()),
+                     cursor, data_rng.state(), noise_rng.state(), loss_sum, loss_n},
                     o.checkpoint_path);
     if (o.progress && ((step + 1) % std::max(1, o.progress_every) == 0 || step + 1 == o.steps)) {
       o.progress({step + 1, o.steps, loss_sum / loss_n, lr, gn});

@@ -27,10 +27,13 @@ CameraView camera_view(CameraId id, const Pose& eef) {
   return v;
 }
 
-std::optional<std::array<double, 2>> project(const CameraView& view, const std::array<double, 3>& p, int width, int height) {
+std::optional<std::array<double, 2>> project(const CameraView& view, const std::array<double, 3>& p,
+                                             int width, int height) {
   const Eigen::Vector3d eye(view.eye[0], view.eye[1], view.eye[2]);
-  const Eigen::Vector3d f = (Eigen::Vector3d(view.target[0], view.target[1], view.target[2]) - eye).normalized();
-  const Eigen::Vector3d s = f.cross(Eigen::Vector3d(view.up[0], view.up[1], view.up[2])).normalized();
+  const Eigen::Vector3d f =
+      (Eigen::Vector3d(view.target[0], view.target[1], view.target[2]) - eye).normalized();
+  const Eigen::Vector3d s =
+      f.cross(Eigen::Vector3d(view.up[0], view.up[1], view.up[2])).normalized();
   const Eigen::Vector3d u = s.cross(f);
   const Eigen::Vector3d d = Eigen::Vector3d(p[0], p[1], p[2]) - eye;
   const double depth = d.dot(f);

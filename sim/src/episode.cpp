@@ -22,7 +22,8 @@ Outcome run_episode(World& world, const Task& task, const Controller& controller
   StageTracker tracker(world.spec(), task);
   const CameraSpec& vs = world.spec().video;
   std::unique_ptr<Mp4Writer> video;
-  if (!options.video_path.empty()) video = std::make_unique<Mp4Writer>(options.video_path, vs.width, vs.height);
+  if (!options.video_path.empty())
+    video = std::make_unique<Mp4Writer>(options.video_path, vs.width, vs.height);
   int steps = 0;
   while (steps < options.horizon) {
     if (video) video->add(renderer->render(world, CameraId::agentview, vs.width, vs.height));
@@ -49,7 +50,8 @@ void write_image(const Image& image, const std::string& path) {
     throw std::runtime_error("cannot write image '" + path + "': " + e.what());
   }
   if (!ok) throw std::runtime_error("cannot write image '" + path + "'");
-  if (tmp.commit()) throw std::runtime_error("cannot rename '" + tmp.temp() + "' to '" + path + "'");
+  if (tmp.commit())
+    throw std::runtime_error("cannot rename '" + tmp.temp() + "' to '" + path + "'");
 }
 
 void save_png(const World& world, Renderer& renderer, const std::string& path) {

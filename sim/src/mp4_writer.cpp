@@ -26,10 +26,13 @@ struct Mp4Writer::Impl {
   cv::VideoWriter writer;
 };
 
-Mp4Writer::Mp4Writer(const std::string& path, int width, int height) : impl_(std::make_unique<Impl>(path)) {
-  impl_->writer.open(impl_->file.temp(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 20.0, cv::Size(width, height));
+Mp4Writer::Mp4Writer(const std::string& path, int width, int height)
+    : impl_(std::make_unique<Impl>(path)) {
+  impl_->writer.open(impl_->file.temp(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 20.0,
+                     cv::Size(width, height));
   if (!impl_->writer.isOpened())
-    throw std::runtime_error("cannot write video '" + path + "' (through '" + impl_->file.temp() + "')");
+    throw std::runtime_error("cannot write video '" + path + "' (through '" + impl_->file.temp() +
+                             "')");
 }
 
 // The writer is closed before the temporary file is removed (the members' order in Impl).
@@ -40,7 +43,8 @@ void Mp4Writer::add(const Image& rgb) { impl_->writer.write(to_bgr(rgb)); }
 void Mp4Writer::finish() {
   impl_->writer.release();
   if (impl_->file.commit())
-    throw std::runtime_error("cannot rename '" + impl_->file.temp() + "' to '" + impl_->file.path() + "'");
+    throw std::runtime_error("cannot rename '" + impl_->file.temp() + "' to '" +
+                             impl_->file.path() + "'");
 }
 
 }  // namespace tess::sim

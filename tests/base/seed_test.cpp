@@ -24,7 +24,8 @@ TEST(Splitmix64, TheKthOutputOfAGeneratorIsOneStep) {
 TEST(Splitmix64, TheDerivationsWrittenOnItKeepTheirValues) {
   // experiment::episode_seed(7, 2, 5) and runtime::derive_seed(7, {2, 5}) as first written.
   EXPECT_EQ(splitmix64(splitmix64(splitmix64(7) ^ 2) ^ 5), 8699863324141622855ull);
-  EXPECT_EQ(splitmix64(splitmix64(splitmix64(7) ^ splitmix64(3)) ^ splitmix64(6)), 6939948048469363987ull);
+  EXPECT_EQ(splitmix64(splitmix64(splitmix64(7) ^ splitmix64(3)) ^ splitmix64(6)),
+            6939948048469363987ull);
 }
 
 }  // namespace

@@ -22,8 +22,10 @@ TEST(Write, ToAFolderIsAnErrorAndLeavesNoTemporaryFile) {
   } catch (const ScriptError& e) {
     message = e.formatted();
   }
-  EXPECT_NE(message.find("w.tess:1:6: error: write(): '" + (dir / "target").string() + "' is a directory"),
-            std::string::npos) << message;
+  EXPECT_NE(message.find("w.tess:1:6: error: write(): '" + (dir / "target").string() +
+                         "' is a directory"),
+            std::string::npos)
+      << message;
   std::vector<std::string> left;
   for (auto& entry : fs::directory_iterator(dir)) left.push_back(entry.path().filename().string());
   EXPECT_EQ(left, std::vector<std::string>{"target"});

@@ -54,7 +54,8 @@ TEST(Eval, ClosuresCaptureFreshBindingsPerIteration) {
 
 TEST(Eval, ErrorsCarryPositionCaretAndStack) {
   std::string e = error_of("fn f(x) {\n  x + \"s\"\n}\nf(1)");
-  EXPECT_NE(e.find("test.tess:2:5: error: cannot apply '+' to int and string"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.tess:2:5: error: cannot apply '+' to int and string"), std::string::npos)
+      << e;
   EXPECT_NE(e.find("    ^"), std::string::npos) << e;
   EXPECT_NE(e.find("test.tess:4:2: in main chunk"), std::string::npos) << e;
 }
@@ -104,7 +105,9 @@ TEST(Eval, HeapFreesCycles) {
   size_t before = Heap::objects_alive();
   {
     Interpreter in;
-    run(in, "let xs = []\npush(xs, xs)\nfn make() { fn self_ref() { self_ref }\n self_ref }\nlet g = make()");
+    run(in,
+        "let xs = []\npush(xs, xs)\nfn make() { fn self_ref() { self_ref }\n self_ref }\nlet g = "
+        "make()");
     EXPECT_GT(Heap::objects_alive(), before);
   }
   EXPECT_EQ(Heap::objects_alive(), before);

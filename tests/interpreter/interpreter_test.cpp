@@ -42,10 +42,12 @@ std::string run_error(Interpreter& in, const std::string& file) {
 
 TEST_F(Files, AFolderIsNotAScript) {
   Interpreter in;
-  EXPECT_EQ(run_error(in, dir_.string()), "tessera: error: cannot open '" + dir_.string() + "': it is a directory\n");
+  EXPECT_EQ(run_error(in, dir_.string()),
+            "tessera: error: cannot open '" + dir_.string() + "': it is a directory\n");
   auto diagnostics = in.check_file(dir_.string());
   ASSERT_EQ(diagnostics.size(), 1u);
-  EXPECT_EQ(format(diagnostics[0]), "tessera: error: cannot open '" + dir_.string() + "': it is a directory\n");
+  EXPECT_EQ(format(diagnostics[0]),
+            "tessera: error: cannot open '" + dir_.string() + "': it is a directory\n");
 }
 
 TEST_F(Files, AMissingScriptSaysWhy) {
@@ -60,7 +62,8 @@ TEST_F(Files, ImportsFindTessPathModules) {
   Options o;
   o.module_dirs = {path("lib")};
   Interpreter in(o);
-  put("main.tess", "import shapes\nimport \"nested/more.tess\"\nassert(shapes.sides + more.n == 11)\n");
+  put("main.tess",
+      "import shapes\nimport \"nested/more.tess\"\nassert(shapes.sides + more.n == 11)\n");
   EXPECT_EQ(run_error(in, path("main.tess")), "");
 }
 
@@ -69,10 +72,13 @@ TEST_F(Files, ImportsAreTessModulesOnTheSearchPath) {
   put("abs.tess", "let x = 1\n");
   Interpreter in;
   put("a.tess", "import \"data.txt\"\n");
-  EXPECT_NE(run_error(in, path("a.tess")).find("a.tess:1:1: error: cannot import 'data.txt': only .tess modules can be imported"),
-            std::string::npos);
+  EXPECT_NE(
+      run_error(in, path("a.tess"))
+          .find("a.tess:1:1: error: cannot import 'data.txt': only .tess modules can be imported"),
+      std::string::npos);
   put("b.tess", "import \"" + path("abs.tess") + "\"\n");
-  EXPECT_NE(run_error(in, path("b.tess")).find("error: cannot import '" + path("abs.tess") + "': a module path is relative"),
+  EXPECT_NE(run_error(in, path("b.tess"))
+                .find("error: cannot import '" + path("abs.tess") + "': a module path is relative"),
             std::string::npos);
 }
 

@@ -14,9 +14,9 @@ std::vector<Token> tokens(const std::string& text) {
 
 TEST(Lexer, KindsAndText) {
   auto t = tokens("let x = 1..4 => 2.5e3 \"s\" // != <= #c\n");
-  std::vector<Tok> kinds = {Tok::Let, Tok::Ident, Tok::Eq, Tok::Int, Tok::DotDot, Tok::Int,
-                            Tok::Arrow, Tok::Float, Tok::String, Tok::SlashSlash, Tok::NotEq,
-                            Tok::LessEq, Tok::End};
+  std::vector<Tok> kinds = {Tok::Let,   Tok::Ident,  Tok::Eq,    Tok::Int,    Tok::DotDot,
+                            Tok::Int,   Tok::Arrow,  Tok::Float, Tok::String, Tok::SlashSlash,
+                            Tok::NotEq, Tok::LessEq, Tok::End};
   ASSERT_EQ(t.size(), kinds.size());
   for (size_t i = 0; i < kinds.size(); ++i) EXPECT_EQ(t[i].kind, kinds[i]) << i;
   EXPECT_EQ(t[1].text, "x");

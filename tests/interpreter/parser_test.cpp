@@ -32,15 +32,24 @@ std::string cond_tree(const SpaceSpec::Cond& c) {
   };
   std::string at = "@" + std::to_string(c.pos.col);
   switch (c.kind) {
-    case K::Compare: return "(" + kids((" " + c.op + " ").c_str()) + ")" + at;
-    case K::In: return "(" + kids(" in ") + ")" + at;
-    case K::And: return "(" + kids(" and ") + ")" + at;
-    case K::Or: return "(" + kids(" or ") + ")" + at;
-    case K::Implies: return "(" + kids(" => ") + ")" + at;
-    case K::Not: return "(not " + kids("") + ")" + at;
-    case K::Name: return c.name + at;
-    case K::Literal: return "<" + repr(c.literal) + ">" + at;
-    case K::List: return "[" + kids(", ") + "]" + at;
+    case K::Compare:
+      return "(" + kids((" " + c.op + " ").c_str()) + ")" + at;
+    case K::In:
+      return "(" + kids(" in ") + ")" + at;
+    case K::And:
+      return "(" + kids(" and ") + ")" + at;
+    case K::Or:
+      return "(" + kids(" or ") + ")" + at;
+    case K::Implies:
+      return "(" + kids(" => ") + ")" + at;
+    case K::Not:
+      return "(not " + kids("") + ")" + at;
+    case K::Name:
+      return c.name + at;
+    case K::Literal:
+      return "<" + repr(c.literal) + ">" + at;
+    case K::List:
+      return "[" + kids(", ") + "]" + at;
   }
   return "?";
 }
@@ -187,7 +196,8 @@ TEST(Constraints, ErrorsOfMalformedConditions) {
             "t.tess:3:16: error: expected a factor, a level or '(' in the constraint, found '['");
   EXPECT_EQ(constraints("require a == b == c"),
             "t.tess:3:18: error: expected a new line or ';' after the statement, found '=='");
-  EXPECT_EQ(constraints("require --3"), "t.tess:3:12: error: expected a number after '-', found '-'");
+  EXPECT_EQ(constraints("require --3"),
+            "t.tess:3:12: error: expected a number after '-', found '-'");
   EXPECT_EQ(constraints("require a in (x)"),
             "t.tess:3:16: error: expected '[' after 'in' (a list of levels), found '('");
   EXPECT_EQ(constraints("require a in [a == b]"),

@@ -187,9 +187,9 @@ TEST(Demo, NoisyDemoIsSeededReplaysExactlyAndLabelsTheTrackersActions) {
 
 TEST(Demo, DescribeNamesEverySetting) {
   const std::string d = describe(PlannerSettings{});
-  for (const char* key : {"knots=24", "max_speed=0.4 ", "max_accel=2.5 ", "clearance=", "jitter=",
-                          "approach_height=", "max_yaw_rate=", "max_attempts=5", "derivative_test=0",
-                          "noise=0 ", "noise_corr=0"})
+  for (const char* key :
+       {"knots=24", "max_speed=0.4 ", "max_accel=2.5 ", "clearance=", "jitter=", "approach_height=",
+        "max_yaw_rate=", "max_attempts=5", "derivative_test=0", "noise=0 ", "noise_corr=0"})
     EXPECT_NE(d.find(key), std::string::npos) << d;
   PlannerSettings other;
   other.jitter = 0.02;

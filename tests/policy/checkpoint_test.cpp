@@ -7,10 +7,10 @@
 #include <fstream>
 
 #include "synthetic.hpp"
-#include "test_util.hpp"
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/sampler.hpp"
 #include "tess/nn/train.hpp"
+#include "test_util.hpp"
 
 namespace tess::nn {
 namespace {
@@ -20,8 +20,9 @@ namespace fs = std::filesystem;
 class Checkpoint : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("tess_ckpt_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("tess_ckpt_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -48,7 +49,9 @@ std::string read_all(const std::string& p) {
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
-void write_all(const std::string& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+void write_all(const std::string& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary) << s;
+}
 
 // Weights, optimizer state, EMA and loss curve equal, bit for bit.
 void expect_same_training(const Policy& a, const Policy& b) {
@@ -69,7 +72,8 @@ TEST_F(Checkpoint, RoundTripIsExact) {
   p.encoder = enc;
   p.description = "{\"obs\": \"rgb\"}";
   save_policy(p, path("a.ckpt"));
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1) << "temporary file left behind";
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1)
+      << "temporary file left behind";
   Policy q = load_policy(path("a.ckpt"), c);
   EXPECT_EQ(q.config, p.config);
   expect_same_training(q, p);
@@ -94,7 +98,8 @@ TEST_F(Checkpoint, PoseEncoderRoundTripsInThePolicyAndAlone) {
   const Dataset data = test::smooth_demos(c, 2, 6, 3);
   Policy p = trained(c, data);
   PoseEncoderConfig ec;
-  ec.height = ec.width = 8, ec.channels = 2, ec.features = 2, ec.hidden = 4, ec.targets = 8, ec.seed = 5;
+  ec.height = ec.width = 8, ec.channels = 2, ec.features = 2, ec.hidden = 4, ec.targets = 8,
+  ec.seed = 5;
   auto enc = std::make_shared<PoseEncoder>(ec);
   enc->targets.mean.setConstant(0.25f);
   enc->targets.scale.setConstant(2.0f);
@@ -106,21 +111,25 @@ TEST_F(Checkpoint, PoseEncoderRoundTripsInThePolicyAndAlone) {
   EXPECT_EQ(q.pose_encoder->params().value, enc->params().value);
   EXPECT_EQ(q.pose_encoder->targets.mean, enc->targets.mean);
   const std::vector<uint8_t> frame(8 * 8 * 3, 90);
-  EXPECT_EQ(q.pose_encoder->encode({frame.data(), frame.data()}, 1), enc->encode({frame.data(), frame.data()}, 1));
+  EXPECT_EQ(q.pose_encoder->encode({frame.data(), frame.data()}, 1),
+            enc->encode({frame.data(), frame.data()}, 1));
 
   save_pose_encoder(*enc, path("e.tenc"));
   EXPECT_EQ(load_pose_encoder(path("e.tenc")).params().value, enc->params().value);
   std::string bad = read_all(path("e.tenc"));
   bad[bad.size() / 2] ^= 0x10;
   write_all(path("bad.tenc"), bad);
-  test::expect_error<CheckpointError>([&] { load_pose_encoder(path("bad.tenc")); }, "checkpoint '" + path("bad.tenc") + "': checksum mismatch");
-  test::expect_error<CheckpointError>([&] { load_pose_encoder(path("a.ckpt")); }, "not a tessera pose encoder (bad magic)");
+  test::expect_error<CheckpointError>([&] { load_pose_encoder(path("bad.tenc")); },
+                                      "checkpoint '" + path("bad.tenc") + "': checksum mismatch");
+  test::expect_error<CheckpointError>([&] { load_pose_encoder(path("a.ckpt")); },
+                                      "not a tessera pose encoder (bad magic)");
 
   // An encoder whose estimates do not fit the policy's tokens is named.
   ec.targets = 6;
   p.pose_encoder = std::make_shared<PoseEncoder>(ec);
   save_policy(p, path("mismatch.ckpt"));
-  expect_rejected(path("mismatch.ckpt"), "the pose encoder estimates 6 numbers, the policy reads 8");
+  expect_rejected(path("mismatch.ckpt"),
+                  "the pose encoder estimates 6 numbers, the policy reads 8");
 }
 
 TEST_F(Checkpoint, FinetuneAfterReloadMatchesUninterrupted) {
@@ -171,7 +180,8 @@ TEST_F(Checkpoint, MismatchedConfigIsRejected) {
   save_policy(trained(c, data), path("a.ckpt"));
   PolicyConfig other = c;
   other.levels = {3};
-  test::expect_error<CheckpointError>([&] { load_policy(path("a.ckpt"), other); }, "made for a different network");
+  test::expect_error<CheckpointError>([&] { load_policy(path("a.ckpt"), other); },
+                                      "made for a different network");
 }
 
 // Options for the resume tests: EMA, two threads, repeated windows and checkpoints mid-epoch.
@@ -209,7 +219,8 @@ TEST_F(Checkpoint, TrainingStoppedPartWayResumesToTheSameBits) {
   EXPECT_THROW(train_policy(data, c, o), Stopped);
   ASSERT_TRUE(fs::exists(partial));
   EXPECT_EQ(load_training(partial).state.step, 20);
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1) << "temporary file left behind";
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1)
+      << "temporary file left behind";
 
   // Resume: steps 20..36 again, and every bit equals the uninterrupted run's.
   int resumed_at = -1;
@@ -220,10 +231,12 @@ TEST_F(Checkpoint, TrainingStoppedPartWayResumesToTheSameBits) {
   expect_same_training(again, whole);
   save_policy(whole, path("whole.tpol"));
   save_policy(again, path("again.tpol"));
-  EXPECT_TRUE(read_all(path("whole.tpol")) == read_all(path("again.tpol"))) << "the saved policies differ";
+  EXPECT_TRUE(read_all(path("whole.tpol")) == read_all(path("again.tpol")))
+      << "the saved policies differ";
 
   // Finetuning resumes the same way, from a checkpoint holding the base policy's losses too.
-  Policy base_a = train_policy(data, c, resumable("")), base_b = train_policy(data, c, resumable(""));
+  Policy base_a = train_policy(data, c, resumable("")),
+         base_b = train_policy(data, c, resumable(""));
   TrainOptions f = resumable("");
   f.steps = 23;
   finetune(base_a, data, f);
@@ -253,21 +266,25 @@ TEST_F(Checkpoint, DamagedOrForeignTrainingCheckpointsAreNamed) {
   const std::string good = read_all(partial);
 
   write_all(partial, good.substr(0, good.size() - 5));
-  test::expect_error<CheckpointError>([&] { train_policy(data, c, o); }, "checkpoint '" + partial + "': payload size");
+  test::expect_error<CheckpointError>([&] { train_policy(data, c, o); },
+                                      "checkpoint '" + partial + "': payload size");
   std::string bad = good;
   bad[bad.size() / 3] ^= 0x10;
   write_all(partial, bad);
   test::expect_error<CheckpointError>([&] { train_policy(data, c, o); }, "checksum mismatch");
   write_all(partial, good);
-  test::expect_error<CheckpointError>([&] { load_policy(partial); }, "not a tessera policy checkpoint");
+  test::expect_error<CheckpointError>([&] { load_policy(partial); },
+                                      "not a tessera policy checkpoint");
 
   // Another schedule or seed cannot continue from it.
   TrainOptions other = o;
   other.steps = 40;
-  test::expect_error<CheckpointError>([&] { train_policy(data, c, other); }, "made by other training (37 steps, not 40)");
+  test::expect_error<CheckpointError>([&] { train_policy(data, c, other); },
+                                      "made by other training (37 steps, not 40)");
   other = o;
   other.seed = 5;
-  test::expect_error<CheckpointError>([&] { train_policy(data, c, other); }, "made by other training (seed 21, not 5)");
+  test::expect_error<CheckpointError>([&] { train_policy(data, c, other); },
+                                      "made by other training (seed 21, not 5)");
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ TEST(Data, WindowsCoverEveryStepAndPadWithTheLastAction) {
   Rng rng(1);
   const FlowBatch<float>& fb = builder.build(data, {w[7]}, rng, TimeSampling::Uniform);
   const Demo& d = data.demos[1];
-  for (int k = 0; k < c.chunk; ++k) EXPECT_EQ(fb.actions.col(k), d.actions.col(std::min(2 + k, 4))) << "chunk step " << k;
+  for (int k = 0; k < c.chunk; ++k)
+    EXPECT_EQ(fb.actions.col(k), d.actions.col(std::min(2 + k, 4))) << "chunk step " << k;
   EXPECT_EQ(fb.cond.proprio.col(0), d.proprio.col(2));
   // Observation column (To*F) becomes To token columns of F features.
   EXPECT_EQ(fb.cond.obs.col(1), d.obs.col(2).segment(4, 4));
@@ -46,12 +47,14 @@ TEST(Data, StageStartsAreTheFirstStepAndEveryReleaseBeforeAnotherGrasp) {
 TEST(Data, StageStartWindowsTakeEachStepOnce) {
   const PolicyConfig c = test::small_config(2, 4, {2});
   Dataset data = test::smooth_demos(c, 2, 10, 1);
-  const float grip[10] = {-1, 1, -1, -1, 1, 1, 1, 1, 1, -1};  // stages start at 0 and 2 (release before the grasp at 4)
+  const float grip[10] = {
+      -1, 1, -1, -1, 1, 1, 1, 1, 1, -1};  // stages start at 0 and 2 (release before the grasp at 4)
   for (Demo& d : data.demos)
     for (int t = 0; t < 10; ++t) d.actions(6, t) = grip[t];
   std::vector<std::pair<int, int>> got;
   for (const Window& w : stage_start_windows(data, 3)) got.push_back({w.demo, w.start});
-  const std::vector<std::pair<int, int>> want = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}};
+  const std::vector<std::pair<int, int>> want = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4},
+                                                 {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}};
   EXPECT_EQ(got, want);
 }
 

@@ -12,7 +12,9 @@ std::vector<uint8_t> gradient_image(int h, int w, int shift) {
   std::vector<uint8_t> img(static_cast<size_t>(h) * w * 3);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) img[(static_cast<size_t>(y) * w + x) * 3 + c] = static_cast<uint8_t>((x * 3 + y * 2 + c * 40 + shift) % 256);
+      for (int c = 0; c < 3; ++c)
+        img[(static_cast<size_t>(y) * w + x) * 3 + c] =
+            static_cast<uint8_t>((x * 3 + y * 2 + c * 40 + shift) % 256);
   return img;
 }
 
@@ -22,7 +24,8 @@ TEST(Encoder, ShapesAndDeterminism) {
   EXPECT_EQ(a.tokens(), 72);
   EXPECT_EQ(a.dim(), 64);
   const auto i0 = gradient_image(84, 84, 0), i1 = gradient_image(84, 84, 50);
-  const Eigen::MatrixXf fa = a.encode({i0.data(), i1.data()}, 1), fb = b.encode({i0.data(), i1.data()}, 1);
+  const Eigen::MatrixXf fa = a.encode({i0.data(), i1.data()}, 1),
+                        fb = b.encode({i0.data(), i1.data()}, 1);
   ASSERT_EQ(fa.rows(), 72 * 64);
   ASSERT_EQ(fa.cols(), 1);
   EXPECT_EQ(fa, fb);

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <iostream>
 
-#include "test_util.hpp"
 #include "tess/nn/pose_encoder.hpp"
+#include "test_util.hpp"
 
 namespace {
 
@@ -25,7 +25,8 @@ void write_bin(const std::filesystem::path& p, const double* data, size_t n) {
 void export_pose_encoder(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   tess::nn::PoseEncoderConfig cfg;
-  cfg.height = 7, cfg.width = 6, cfg.channels = 3, cfg.features = 4, cfg.hidden = 5, cfg.targets = 3;
+  cfg.height = 7, cfg.width = 6, cfg.channels = 3, cfg.features = 4, cfg.hidden = 5,
+  cfg.targets = 3;
   tess::nn::Params<double> p;
   tess::nn::PoseNet<double> net(p, cfg);
   p.allocate();
@@ -33,22 +34,24 @@ void export_pose_encoder(const std::filesystem::path& dir) {
   net.init(rng);
   for (Eigen::Index i = 0; i < p.value.size(); ++i) p.value[i] += 0.2 * rng.normal();
   const int B = 2, frame = cfg.height * cfg.width * 3, pixels = cfg.out_height() * cfg.out_width();
-  std::vector<uint8_t> images(static_cast<size_t>(cfg.cameras * B * frame));  // camera-major, then item
+  std::vector<uint8_t> images(
+      static_cast<size_t>(cfg.cameras * B * frame));  // camera-major, then item
   for (uint8_t& v : images) v = static_cast<uint8_t>(rng.below_modulo(256));
   std::vector<tess::nn::Mat<double>> cols(2, tess::nn::Mat<double>(27, B * pixels));
   for (int c = 0; c < 2; ++c)
     for (int b = 0; b < B; ++b)
-      tess::nn::im2col_3x3_stride2(images.data() + static_cast<size_t>((c * B + b) * frame), cfg.height, cfg.width,
-                                   cols[static_cast<size_t>(c)], b * pixels);
+      tess::nn::im2col_3x3_stride2(images.data() + static_cast<size_t>((c * B + b) * frame),
+                                   cfg.height, cfg.width, cols[static_cast<size_t>(c)], b * pixels);
   const tess::nn::Mat<double> R = tess::nn::test::random_mat(rng, cfg.targets, B);
   tess::nn::Mat<double> out;
   net.forward(cols, out);
   p.grad.setZero();
   net.backward(R);
   std::ofstream meta(dir / "meta.txt");
-  meta << "config " << cfg.height << " " << cfg.width << " " << cfg.channels << " " << cfg.features << " " << cfg.hidden << " "
-       << cfg.targets << "\nbatch " << B << "\n";
-  for (const auto& e : p.entries()) meta << "param " << e.name << " " << e.rows << " " << e.cols << " " << e.offset << "\n";
+  meta << "config " << cfg.height << " " << cfg.width << " " << cfg.channels << " " << cfg.features
+       << " " << cfg.hidden << " " << cfg.targets << "\nbatch " << B << "\n";
+  for (const auto& e : p.entries())
+    meta << "param " << e.name << " " << e.rows << " " << e.cols << " " << e.offset << "\n";
   std::vector<double> pixels_d(images.begin(), images.end());
   write_bin(dir / "images.bin", pixels_d.data(), pixels_d.size());
   write_bin(dir / "params.bin", p.value.data(), p.size());
@@ -80,7 +83,8 @@ int main(int argc, char** argv) {
   Rng rng(2024);
   m.init(rng);
   // Perturb everything (norm gains, biases, embeddings) so no tensor is at a special value.
-  for (Eigen::Index i = 0; i < m.params().value.size(); ++i) m.params().value[i] += 0.2 * rng.normal();
+  for (Eigen::Index i = 0; i < m.params().value.size(); ++i)
+    m.params().value[i] += 0.2 * rng.normal();
   const int B = 3;
   tess::nn::FlowBatch<double> fb = tess::nn::test::random_batch(c, B, rng);
   fb.cond.obs_mask = {1, 1, 0, 1, 1, 0, 1, 1, 1, 1, 1, 0, 0, 0, 1};
@@ -91,16 +95,19 @@ int main(int argc, char** argv) {
 
   std::ofstream meta(dir / "meta.txt");
   meta.precision(17);
-  meta << "config " << c.obs_tokens << " " << c.obs_dim << " " << c.proprio_dim << " " << c.action_dim << " " << c.chunk << " "
-       << c.width << " " << c.heads << " " << c.qformer_layers << " " << c.head_layers << " " << c.mlp_ratio << "\n";
+  meta << "config " << c.obs_tokens << " " << c.obs_dim << " " << c.proprio_dim << " "
+       << c.action_dim << " " << c.chunk << " " << c.width << " " << c.heads << " "
+       << c.qformer_layers << " " << c.head_layers << " " << c.mlp_ratio << "\n";
   meta << "levels";
   for (int l : c.levels) meta << " " << l;
   meta << "\nbatch " << B << "\nloss " << loss << "\n";
-  for (const auto& e : m.params().entries()) meta << "param " << e.name << " " << e.rows << " " << e.cols << " " << e.offset << "\n";
+  for (const auto& e : m.params().entries())
+    meta << "param " << e.name << " " << e.rows << " " << e.cols << " " << e.offset << "\n";
   write_bin(dir / "params.bin", m.params().value.data(), m.params().size());
   write_bin(dir / "grads.bin", m.params().grad.data(), m.params().size());
   write_bin(dir / "obs.bin", fb.cond.obs.data(), static_cast<size_t>(fb.cond.obs.size()));
-  write_bin(dir / "proprio.bin", fb.cond.proprio.data(), static_cast<size_t>(fb.cond.proprio.size()));
+  write_bin(dir / "proprio.bin", fb.cond.proprio.data(),
+            static_cast<size_t>(fb.cond.proprio.size()));
   write_bin(dir / "actions.bin", fb.actions.data(), static_cast<size_t>(fb.actions.size()));
   write_bin(dir / "noise.bin", fb.noise.data(), static_cast<size_t>(fb.noise.size()));
   write_bin(dir / "t.bin", fb.t.data(), static_cast<size_t>(fb.t.size()));
@@ -111,7 +118,7 @@ int main(int argc, char** argv) {
   for (int v : fb.cond.instruction) ints << " " << v;
   ints << "\n";
   export_pose_encoder(dir / "pose");
-  std::printf("exported %zu parameters in %zu tensors, loss %.17g, to %s\n", m.params().size(), m.params().entries().size(), loss,
-              dir.c_str());
+  std::printf("exported %zu parameters in %zu tensors, loss %.17g, to %s\n", m.params().size(),
+              m.params().entries().size(), loss, dir.c_str());
   return 0;
 }

@@ -1,8 +1,8 @@
 // The float GEMM (oneDNN) against Eigen in double, for every operand form the layers use.
 #include <gtest/gtest.h>
 
-#include "test_util.hpp"
 #include "tess/nn/gemm.hpp"
+#include "test_util.hpp"
 
 namespace tess::nn {
 namespace {
@@ -31,7 +31,8 @@ TEST(Gemm, MatchesEigenForEveryOperandForm) {
       EXPECT_LT(rel_error(C, op(A, a) * op(B, b)), 1e-6) << "overwrite, ops " << int(a) << int(b);
       C = C0.cast<float>();
       gemm(Af, a, Bf, b, C, true);
-      EXPECT_LT(rel_error(C, C0 + op(A, a) * op(B, b)), 1e-6) << "accumulate, ops " << int(a) << int(b);
+      EXPECT_LT(rel_error(C, C0 + op(A, a) * op(B, b)), 1e-6)
+          << "accumulate, ops " << int(a) << int(b);
       // The double overload computes the same product in Eigen.
       MatD Cd = C0;
       gemm(A, a, B, b, Cd, true);
@@ -42,11 +43,14 @@ TEST(Gemm, MatchesEigenForEveryOperandForm) {
 
 TEST(Gemm, ReadsAndWritesBlocksOfLargerMatrices) {
   Rng rng(32);
-  const Mat<float> big_a = random_mat(rng, 40, 30).cast<float>(), big_b = random_mat(rng, 25, 50).cast<float>();
+  const Mat<float> big_a = random_mat(rng, 40, 30).cast<float>(),
+                   big_b = random_mat(rng, 25, 50).cast<float>();
   Mat<float> big_c = Mat<float>::Zero(60, 60);
   // A 10 x 20 block of A (leading dimension 40) times a 20 x 7 block of B into a 10 x 7 block of C.
-  gemm(big_a.block(3, 5, 10, 20), Op::N, big_b.block(2, 9, 20, 7), Op::N, big_c.block(4, 6, 10, 7), false);
-  const MatD want = big_a.block(3, 5, 10, 20).cast<double>() * big_b.block(2, 9, 20, 7).cast<double>();
+  gemm(big_a.block(3, 5, 10, 20), Op::N, big_b.block(2, 9, 20, 7), Op::N, big_c.block(4, 6, 10, 7),
+       false);
+  const MatD want =
+      big_a.block(3, 5, 10, 20).cast<double>() * big_b.block(2, 9, 20, 7).cast<double>();
   EXPECT_LT(rel_error(big_c.block(4, 6, 10, 7), want), 1e-6);
   big_c.block(4, 6, 10, 7).setZero();
   EXPECT_EQ(big_c.norm(), 0.0f) << "the product wrote outside its block";
@@ -68,7 +72,8 @@ TEST(Gemm, RejectsShapesThatDoNotAgree) {
     gemm(A, Op::N, B, Op::N, C, false);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("(3 x 4) (5 x 2) into (3 x 2)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(3 x 4) (5 x 2) into (3 x 2)"), std::string::npos)
+        << e.what();
   }
 }
 

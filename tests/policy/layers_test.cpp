@@ -1,11 +1,11 @@
 // Every layer's backward against central finite differences, in double precision.
 #include <gtest/gtest.h>
 
-#include "test_util.hpp"
 #include "tess/nn/block.hpp"
 #include "tess/nn/embedding.hpp"
 #include "tess/nn/loss.hpp"
 #include "tess/nn/time_embedding.hpp"
+#include "test_util.hpp"
 
 namespace tess::nn {
 namespace {
@@ -17,8 +17,10 @@ constexpr double kTol = 1e-6;
 
 // Checks the gradient of L = sum(forward(X) .* R) with respect to X and to every parameter.
 // fwd computes Y from X; bwd accumulates dX (and parameter gradients) given dY = R.
-void check_layer(Params<double>& p, MatD& X, const MatD& R, const std::function<void(const MatD&, MatD&)>& fwd,
-                 const std::function<void(const MatD&, const MatD&, MatD&)>& bwd, bool check_input = true) {
+void check_layer(Params<double>& p, MatD& X, const MatD& R,
+                 const std::function<void(const MatD&, MatD&)>& fwd,
+                 const std::function<void(const MatD&, const MatD&, MatD&)>& bwd,
+                 bool check_input = true) {
   MatD Y;
   fwd(X, Y);
   ASSERT_EQ(Y.rows(), R.rows());
@@ -35,8 +37,12 @@ void check_layer(Params<double>& p, MatD& X, const MatD& R, const std::function<
     EXPECT_LT(fd_rel_error(X.data(), X.size(), loss, dX.data()), kTol) << "input gradient";
   }
   for (const ParamEntry& e : p.entries()) {
-    const Vec<double> g = p.grad.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()));
-    EXPECT_LT(fd_rel_error(p.value.data() + e.offset, static_cast<Eigen::Index>(e.size()), loss, g.data()), kTol) << e.name;
+    const Vec<double> g =
+        p.grad.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()));
+    EXPECT_LT(fd_rel_error(p.value.data() + e.offset, static_cast<Eigen::Index>(e.size()), loss,
+                           g.data()),
+              kTol)
+        << e.name;
     EXPECT_GT(g.norm(), 0.0) << e.name << " got no gradient";
   }
 }
@@ -53,8 +59,9 @@ TEST(Layers, LinearGradient) {
   p.allocate();
   randomize(p, rng);
   MatD X = random_mat(rng, 5, 6), R = random_mat(rng, 4, 6);
-  check_layer(p, X, R, [&](const MatD& x, MatD& y) { lin.forward(x, y); },
-              [&](const MatD& x, const MatD& dy, MatD& dx) { lin.backward(x, dy, &dx); });
+  check_layer(
+      p, X, R, [&](const MatD& x, MatD& y) { lin.forward(x, y); },
+      [&](const MatD& x, const MatD& dy, MatD& dx) { lin.backward(x, dy, &dx); });
 }
 
 TEST(Layers, LinearMatchesDefinition) {
@@ -76,8 +83,9 @@ TEST(Layers, LayerNormGradient) {
   p.allocate();
   randomize(p, rng);
   MatD X = random_mat(rng, 6, 5, 2.0), R = random_mat(rng, 6, 5);
-  check_layer(p, X, R, [&](const MatD& x, MatD& y) { ln.forward(x, y); },
-              [&](const MatD&, const MatD& dy, MatD& dx) { ln.backward(dy, dx); });
+  check_layer(
+      p, X, R, [&](const MatD& x, MatD& y) { ln.forward(x, y); },
+      [&](const MatD&, const MatD& dy, MatD& dx) { ln.backward(dy, dx); });
 }
 
 TEST(Layers, LayerNormNormalises) {
@@ -100,8 +108,9 @@ TEST(Layers, GeluGradientAndValues) {
   Params<double> p;
   p.allocate();
   MatD X = random_mat(rng, 4, 7, 2.0), R = random_mat(rng, 4, 7);
-  check_layer(p, X, R, [&](const MatD& x, MatD& y) { gelu_forward(x, y); },
-              [&](const MatD& x, const MatD& dy, MatD& dx) { gelu_backward(x, dy, dx); });
+  check_layer(
+      p, X, R, [&](const MatD& x, MatD& y) { gelu_forward(x, y); },
+      [&](const MatD& x, const MatD& dy, MatD& dx) { gelu_backward(x, dy, dx); });
   MatD x(1, 3), y;
   x << -3.0, 0.0, 1.0;
   gelu_forward(x, y);
@@ -117,8 +126,9 @@ TEST(Layers, MlpGradient) {
   p.allocate();
   randomize(p, rng);
   MatD X = random_mat(rng, 4, 5), R = random_mat(rng, 3, 5);
-  check_layer(p, X, R, [&](const MatD& x, MatD& y) { mlp.forward(x, y); },
-              [&](const MatD& x, const MatD& dy, MatD& dx) { mlp.backward(x, dy, dx); });
+  check_layer(
+      p, X, R, [&](const MatD& x, MatD& y) { mlp.forward(x, y); },
+      [&](const MatD& x, const MatD& dy, MatD& dx) { mlp.backward(x, dy, dx); });
 }
 
 TEST(Layers, SelfAttentionGradient) {
@@ -129,8 +139,9 @@ TEST(Layers, SelfAttentionGradient) {
   randomize(p, rng);
   const int B = 3;
   MatD X = random_mat(rng, 8, B * 4), R = random_mat(rng, 8, B * 4);
-  check_layer(p, X, R, [&](const MatD& x, MatD& y) { att.forward(x, x, B, nullptr, y); },
-              [&](const MatD& x, const MatD& dy, MatD& dx) { att.backward(x, x, B, dy, dx, dx); });
+  check_layer(
+      p, X, R, [&](const MatD& x, MatD& y) { att.forward(x, x, B, nullptr, y); },
+      [&](const MatD& x, const MatD& dy, MatD& dx) { att.backward(x, x, B, dy, dx, dx); });
 }
 
 TEST(Layers, CrossAttentionWithMaskGradient) {
@@ -140,7 +151,8 @@ TEST(Layers, CrossAttentionWithMaskGradient) {
   p.allocate();
   randomize(p, rng);
   const int B = 2, Tq = 3, Tk = 5;
-  MatD X = random_mat(rng, 8, B * Tq), R = random_mat(rng, 8, B * Tq), ctx = random_mat(rng, 6, B * Tk);
+  MatD X = random_mat(rng, 8, B * Tq), R = random_mat(rng, 8, B * Tq),
+       ctx = random_mat(rng, 6, B * Tk);
   const std::vector<unsigned char> mask = {1, 0, 1, 1, 0, 0, 0, 1, 1, 1};
   auto fwd = [&](MatD& y) { att.forward(X, ctx, B, mask.data(), y); };
   MatD Y;
@@ -190,7 +202,8 @@ TEST(Layers, ResidualAndOverwriteFormsMatchPlainForms) {
   p.allocate();
   randomize(p, rng);
   const int B = 2;
-  const MatD X = random_mat(rng, 8, B * 3), dY = random_mat(rng, 8, B * 3), Y0 = random_mat(rng, 8, B * 3);
+  const MatD X = random_mat(rng, 8, B * 3), dY = random_mat(rng, 8, B * 3),
+             Y0 = random_mat(rng, 8, B * 3);
   using Fwd = std::function<void(MatD&, bool)>;
   using Bwd = std::function<void(MatD&, bool)>;
   const std::vector<std::pair<Fwd, Bwd>> layers = {
@@ -198,7 +211,9 @@ TEST(Layers, ResidualAndOverwriteFormsMatchPlainForms) {
        [&](MatD& dx, bool over) { lin.backward(X, dY, &dx, over); }},
       {[&](MatD& y, bool add) { add ? mlp.forward_add(X, y) : mlp.forward(X, y); },
        [&](MatD& dx, bool over) { mlp.backward(X, dY, dx, over); }},
-      {[&](MatD& y, bool add) { add ? att.forward_add(X, X, B, nullptr, y) : att.forward(X, X, B, nullptr, y); },
+      {[&](MatD& y, bool add) {
+         add ? att.forward_add(X, X, B, nullptr, y) : att.forward(X, X, B, nullptr, y);
+       },
        [&](MatD& dx, bool over) { att.backward(X, X, B, dY, dx, dx, over); }},
   };
   for (size_t i = 0; i < layers.size(); ++i) {
@@ -206,7 +221,8 @@ TEST(Layers, ResidualAndOverwriteFormsMatchPlainForms) {
     layers[i].first(plain, false);
     layers[i].first(added, true);
     EXPECT_LT((added - Y0 - plain).norm(), 1e-12 * plain.norm()) << "layer " << i;
-    MatD accumulated = MatD::Zero(X.rows(), X.cols()), overwritten = random_mat(rng, X.rows(), X.cols());
+    MatD accumulated = MatD::Zero(X.rows(), X.cols()),
+         overwritten = random_mat(rng, X.rows(), X.cols());
     layers[i].second(accumulated, false);
     layers[i].second(overwritten, true);
     EXPECT_LT((overwritten - accumulated).norm(), 1e-12 * accumulated.norm()) << "layer " << i;
@@ -260,14 +276,16 @@ TEST(Layers, BlockGradient) {
   p.allocate();
   randomize(p, rng);
   const int B = 2, T = 3, Tk = 4;
-  MatD X = random_mat(rng, 8, B * T), R = random_mat(rng, 8, B * T), ctx = random_mat(rng, 8, B * Tk);
+  MatD X = random_mat(rng, 8, B * T), R = random_mat(rng, 8, B * T),
+       ctx = random_mat(rng, 8, B * Tk);
   const std::vector<unsigned char> mask = {1, 1, 0, 1, 0, 1, 1, 1};
   MatD dctx = MatD::Zero(8, B * Tk);
-  check_layer(p, X, R, [&](const MatD& x, MatD& y) { block.forward(x, ctx, B, mask.data(), y); },
-              [&](const MatD&, const MatD& dy, MatD& dx) {
-                dx = dy;  // the block's backward is in place
-                block.backward(ctx, B, dx, dctx);
-              });
+  check_layer(
+      p, X, R, [&](const MatD& x, MatD& y) { block.forward(x, ctx, B, mask.data(), y); },
+      [&](const MatD&, const MatD& dy, MatD& dx) {
+        dx = dy;  // the block's backward is in place
+        block.backward(ctx, B, dx, dctx);
+      });
   auto loss = [&] {
     MatD y;
     block.forward(X, ctx, B, mask.data(), y);

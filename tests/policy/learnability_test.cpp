@@ -8,11 +8,11 @@
 #include <fstream>
 
 #include "synthetic.hpp"
-#include "test_util.hpp"
 #include "tess/nn/batch.hpp"
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/relative.hpp"
 #include "tess/nn/train.hpp"
+#include "test_util.hpp"
 
 namespace tess::nn {
 namespace {
@@ -31,20 +31,23 @@ TEST(Relative, SubtractsTheEefFromEveryTokenPositionOnly) {
   for (int b = 0; b < 2; ++b)
     for (int t = 0; t < 3; ++t)
       for (int k = 0; k < 7; ++k)
-        EXPECT_FLOAT_EQ(obs(t * 7 + k, b), before(t * 7 + k, b) - (k < 3 ? proprio(k, b) : 0.0f)) << b << " " << t << " " << k;
+        EXPECT_FLOAT_EQ(obs(t * 7 + k, b), before(t * 7 + k, b) - (k < 3 ? proprio(k, b) : 0.0f))
+            << b << " " << t << " " << k;
   PolicyConfig off = c;
   off.relative_positions = false;
   Eigen::MatrixXf same = before;
   make_relative(off, same, proprio);
   EXPECT_EQ(same, before);
   Eigen::MatrixXf wrong = Eigen::MatrixXf::Zero(14, 2);
-  test::expect_error<std::invalid_argument>([&] { make_relative(c, wrong, proprio); }, "relative positions: obs is 14x2");
+  test::expect_error<std::invalid_argument>([&] { make_relative(c, wrong, proprio); },
+                                            "relative positions: obs is 14x2");
 }
 
 TEST(Relative, ConfigNeedsThreePositionFeatures) {
   PolicyConfig c = test::small_config(3, 2, {2});
   c.relative_positions = true;
-  test::expect_error<std::invalid_argument>([&] { c.validate(); }, "relative_positions needs obs_dim");
+  test::expect_error<std::invalid_argument>([&] { c.validate(); },
+                                            "relative_positions needs obs_dim");
 }
 
 TEST(Relative, ShiftingLayoutAndHandTogetherLeavesTheInputsUnchanged) {
@@ -56,7 +59,8 @@ TEST(Relative, ShiftingLayoutAndHandTogetherLeavesTheInputsUnchanged) {
     d.proprio.topRows(3).array() += 0.25f;
   }
   const Normalization n = compute_normalization(data, c), m = compute_normalization(moved, c);
-  EXPECT_TRUE(n.obs.mean.isApprox(m.obs.mean, 1e-5f)) << n.obs.mean.transpose() << " vs " << m.obs.mean.transpose();
+  EXPECT_TRUE(n.obs.mean.isApprox(m.obs.mean, 1e-5f))
+      << n.obs.mean.transpose() << " vs " << m.obs.mean.transpose();
   EXPECT_TRUE(n.obs.scale.isApprox(m.obs.scale, 1e-4f));
   Condition<float> a, b;
   make_condition(c, n, data.demos[0].obs, data.demos[0].proprio, std::vector<int>(10, 0), a);
@@ -77,7 +81,9 @@ TEST(Relative, FlagSurvivesCheckpointsAndVersionOneLoadsWithItOff) {
   o.steps = 3;
   o.batch = 4;
   const Policy p = train_policy(data, c, o);
-  const std::string path = (std::filesystem::temp_directory_path() / ("tess_rel_" + std::to_string(::getpid()) + ".ckpt")).string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("tess_rel_" + std::to_string(::getpid()) + ".ckpt"))
+                               .string();
   save_policy(p, path);
   EXPECT_TRUE(load_policy(path, c).config.relative_positions);
   // A version 1 file: the same payload without the flag byte (after the levels) and without
@@ -97,7 +103,8 @@ TEST(Relative, FlagSurvivesCheckpointsAndVersionOneLoadsWithItOff) {
   const uint32_t version = 1;
   const uint64_t size = payload.size();
   std::string old = file.substr(0, 8);
-  old.append(reinterpret_cast<const char*>(&version), 4).append(reinterpret_cast<const char*>(&size), 8);
+  old.append(reinterpret_cast<const char*>(&version), 4)
+      .append(reinterpret_cast<const char*>(&size), 8);
   old += payload;
   old.append(reinterpret_cast<const char*>(&h), 8);
   std::ofstream(path, std::ios::binary | std::ios::trunc) << old;
@@ -133,7 +140,12 @@ TEST(IdentityInit, ScalesTheEntityAndInstructionEmbeddingsOnly) {
   auto rms = [](const Policy& p, const std::string& name) {
     const Params<float>& ps = p.model->params();
     for (const ParamEntry& e : ps.entries())
-      if (e.name == name) return std::sqrt(ps.value.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())).squaredNorm() / e.size());
+      if (e.name == name)
+        return std::sqrt(
+            ps.value
+                .segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()))
+                .squaredNorm() /
+            e.size());
     ADD_FAILURE() << "no parameter " << name;
     return 0.0f;
   };

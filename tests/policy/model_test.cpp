@@ -31,7 +31,8 @@ TEST(Model, WholeGradientMatchesFiniteDifferences) {
   Rng rng(21);
   m.init(rng);
   // Non-trivial norm gains and biases, so every parameter takes part.
-  for (Eigen::Index i = 0; i < m.params().value.size(); ++i) m.params().value[i] += 0.3 * rng.normal();
+  for (Eigen::Index i = 0; i < m.params().value.size(); ++i)
+    m.params().value[i] += 0.3 * rng.normal();
   FlowBatch<double> fb = random_batch(c, 3, rng);
   fb.cond.obs_mask = {1, 0, 1, 1, 1, 1, 0, 0, 1};
   m.params().grad.setZero();
@@ -40,10 +41,13 @@ TEST(Model, WholeGradientMatchesFiniteDifferences) {
   const Vec<double> g = m.params().grad;
   auto loss = [&] { return m.loss(fb); };
   for (const ParamEntry& e : m.params().entries()) {
-    const double err = test::fd_rel_error(m.params().value.data() + e.offset, static_cast<Eigen::Index>(e.size()), loss,
-                                          g.data() + e.offset);
+    const double err =
+        test::fd_rel_error(m.params().value.data() + e.offset, static_cast<Eigen::Index>(e.size()),
+                           loss, g.data() + e.offset);
     EXPECT_LT(err, 1e-6) << e.name;
-    EXPECT_GT(g.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())).norm(), 0.0)
+    EXPECT_GT(
+        g.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())).norm(),
+        0.0)
         << e.name << " got no gradient";
   }
 }
@@ -67,7 +71,8 @@ TEST(Model, FloatAndDoubleAgree) {
     const auto seg = [&](const auto& v) {
       return v.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()));
     };
-    const Vec<double> gd = seg(md.params().grad), gf = seg(mf.params().grad).template cast<double>();
+    const Vec<double> gd = seg(md.params().grad),
+                      gf = seg(mf.params().grad).template cast<double>();
     EXPECT_LT((gf - gd).norm(), 1e-4 * std::max(gd.norm(), 1e-3)) << e.name;
   }
 }

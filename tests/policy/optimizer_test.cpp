@@ -32,8 +32,10 @@ TEST(Optimizer, AdamWFirstStepsMatchTheFormula) {
   EXPECT_EQ(s.step, 1);
   // Second step with a halved gradient, against the textbook recurrence in double.
   const double g0 = 0.1, g1 = 0.05, b1 = 0.9, b2 = 0.999;
-  const double m = b1 * (1 - b1) * g0 + (1 - b1) * g1, v = b2 * (1 - b2) * g0 * g0 + (1 - b2) * g1 * g1;
-  const double want = (1.0 * (1 - 0.001) - 0.01) * (1 - 0.001) - 0.01 * (m / (1 - b1 * b1)) / (std::sqrt(v / (1 - b2 * b2)) + 1e-8);
+  const double m = b1 * (1 - b1) * g0 + (1 - b1) * g1,
+               v = b2 * (1 - b2) * g0 * g0 + (1 - b2) * g1 * g1;
+  const double want = (1.0 * (1 - 0.001) - 0.01) * (1 - 0.001) -
+                      0.01 * (m / (1 - b1 * b1)) / (std::sqrt(v / (1 - b2 * b2)) + 1e-8);
   t.p.grad[0] = 0.05f;
   adamw_step(t.p, s, o, all, 0.01, 1.0);
   EXPECT_NEAR(t.p.value[0], want, 1e-6);

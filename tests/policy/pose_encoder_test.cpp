@@ -2,9 +2,9 @@
 // differences, and pretraining that locates a coloured square it was never shown at that place.
 #include <gtest/gtest.h>
 
-#include "test_util.hpp"
 #include "tess/nn/pose_encoder.hpp"
 #include "tess/nn/spatial_softmax.hpp"
+#include "test_util.hpp"
 
 namespace tess::nn {
 namespace {
@@ -38,7 +38,8 @@ TEST(PoseEncoder, ConvolutionGradientAndTaps) {
   MatD one = MatD::Zero(2, B * 20), y;
   one(1, 20 + 2 * 4 + 2) = 1.0;
   p.value.setZero();
-  p.value[(4 * 2 + 1) * 3] = 1.0;  // W(0, tap 4 of input channel 1): output channel 0 reads the centre
+  p.value[(4 * 2 + 1) * 3] =
+      1.0;  // W(0, tap 4 of input channel 1): output channel 0 reads the centre
   conv.forward(one, y);
   EXPECT_EQ(y(0, 6 + 1 * 2 + 1), 1.0);
   EXPECT_EQ(y.sum(), 1.0);
@@ -68,7 +69,8 @@ TEST(PoseEncoder, SpatialSoftmaxGradientAndKeypoint) {
 
 TEST(PoseEncoder, NetworkGradient) {
   PoseEncoderConfig cfg;
-  cfg.height = 9, cfg.width = 8, cfg.channels = 3, cfg.features = 2, cfg.hidden = 5, cfg.targets = 3;
+  cfg.height = 9, cfg.width = 8, cfg.channels = 3, cfg.features = 2, cfg.hidden = 5,
+  cfg.targets = 3;
   Params<double> p;
   PoseNet<double> net(p, cfg);
   p.allocate();
@@ -81,8 +83,9 @@ TEST(PoseEncoder, NetworkGradient) {
   std::vector<MatD> cols(2, MatD(27, B * pixels));
   for (int c = 0; c < 2; ++c)
     for (int b = 0; b < B; ++b)
-      im2col_3x3_stride2(images.data() + static_cast<size_t>((c * B + b) * cfg.height * cfg.width * 3), cfg.height, cfg.width,
-                         cols[static_cast<size_t>(c)], b * pixels);
+      im2col_3x3_stride2(
+          images.data() + static_cast<size_t>((c * B + b) * cfg.height * cfg.width * 3), cfg.height,
+          cfg.width, cols[static_cast<size_t>(c)], b * pixels);
   const MatD R = random_mat(rng, cfg.targets, B);
   MatD out;
   net.forward(cols, out);
@@ -94,8 +97,12 @@ TEST(PoseEncoder, NetworkGradient) {
     return o.cwiseProduct(R).sum();
   };
   for (const ParamEntry& e : p.entries()) {
-    const Vec<double> g = p.grad.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()));
-    EXPECT_LT(fd_rel_error(p.value.data() + e.offset, static_cast<Eigen::Index>(e.size()), loss, g.data()), 1e-6) << e.name;
+    const Vec<double> g =
+        p.grad.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()));
+    EXPECT_LT(fd_rel_error(p.value.data() + e.offset, static_cast<Eigen::Index>(e.size()), loss,
+                           g.data()),
+              1e-6)
+        << e.name;
     EXPECT_GT(g.norm(), 0.0) << e.name << " got no gradient";
   }
 
@@ -103,7 +110,9 @@ TEST(PoseEncoder, NetworkGradient) {
   // of view, the others at random places.
   std::vector<KeypointTarget> kt;
   for (int i = 0; i < B * 2 * 2; ++i)
-    kt.push_back(i == 3 ? KeypointTarget{} : keypoint_target(cfg, rng.uniform() * cfg.width, rng.uniform() * cfg.height));
+    kt.push_back(i == 3
+                     ? KeypointTarget{}
+                     : keypoint_target(cfg, rng.uniform() * cfg.width, rng.uniform() * cfg.height));
   auto with_keypoints = [&] {
     MatD o;
     net.forward(cols, o);
@@ -119,11 +128,13 @@ TEST(PoseEncoder, NetworkGradient) {
   p.grad.setZero();
   net.backward(R);
   EXPECT_LT(fd_rel_error(p.value.data(), p.value.size(), loss, p.grad.data()), 1e-6);
-  EXPECT_THROW(net.keypoint_loss(kt.data(), 3, 1.0), std::invalid_argument);  // more than the 2 channels
+  EXPECT_THROW(net.keypoint_loss(kt.data(), 3, 1.0),
+               std::invalid_argument);  // more than the 2 channels
 }
 
 // The four cells' weights put the keypoint on the point itself: cell (r, c) of the middle map is
-// centred on input pixel (4r, 4c), whose centre is at (4c + 0.5, 4r + 0.5) in sim::project's pixels.
+// centred on input pixel (4r, 4c), whose centre is at (4c + 0.5, 4r + 0.5) in sim::project's
+// pixels.
 TEST(PoseEncoder, KeypointTargetIsBilinearAroundThePoint) {
   PoseEncoderConfig cfg;  // 84 x 84: a 21 x 21 middle map
   const KeypointTarget t = keypoint_target(cfg, 10.5, 30.0);
@@ -147,16 +158,17 @@ TEST(PoseEncoder, Im2colPadsWithZeroAndCentresPixels) {
   const uint8_t image[2 * 2 * 3] = {255, 255, 255, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   Mat<float> X(27, 1);
   im2col_3x3_stride2(image, 2, 2, X, 0);
-  EXPECT_EQ(X(0, 0), 0.0f);        // the padded corner
-  EXPECT_EQ(X(4 * 3, 0), 0.5f);    // the centre tap sees the white pixel
-  EXPECT_EQ(X(5 * 3, 0), -0.5f);   // its black right neighbour
+  EXPECT_EQ(X(0, 0), 0.0f);       // the padded corner
+  EXPECT_EQ(X(4 * 3, 0), 0.5f);   // the centre tap sees the white pixel
+  EXPECT_EQ(X(5 * 3, 0), -0.5f);  // its black right neighbour
 }
 
 // Frames with one red square on grey, the target its centre: trained on squares in most places,
 // the encoder finds the square in held-out frames to within a pixel or two.
 TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
   PoseEncoderConfig cfg;
-  cfg.height = cfg.width = 24, cfg.cameras = 1, cfg.channels = 8, cfg.features = 8, cfg.hidden = 32, cfg.targets = 2;
+  cfg.height = cfg.width = 24, cfg.cameras = 1, cfg.channels = 8, cfg.features = 8, cfg.hidden = 32,
+  cfg.targets = 2;
   cfg.steps = 600, cfg.batch = 16, cfg.lr = 3e-3;
   const int S = 4, frames = 200;
   std::vector<std::vector<uint8_t>> images;
@@ -165,7 +177,8 @@ TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
   Rng rng(13);
   for (int i = 0; i < frames; ++i) {
     std::vector<uint8_t> img(static_cast<size_t>(cfg.height * cfg.width * 3), 128);
-    const int x0 = static_cast<int>(rng.below_modulo(cfg.width - S)), y0 = static_cast<int>(rng.below_modulo(cfg.height - S));
+    const int x0 = static_cast<int>(rng.below_modulo(cfg.width - S)),
+              y0 = static_cast<int>(rng.below_modulo(cfg.height - S));
     for (int y = y0; y < y0 + S; ++y)
       for (int x = x0; x < x0 + S; ++x) {
         uint8_t* px = img.data() + (y * cfg.width + x) * 3;
@@ -181,7 +194,8 @@ TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
   const PoseFit fit = train_pose_encoder(enc, fr, targets, heldout);
   ASSERT_EQ(fit.losses.size(), 600u);
   EXPECT_LT(fit.losses.back(), 0.1 * fit.losses.front());
-  EXPECT_LT(fit.heldout_rms.maxCoeff(), 1.5f) << fit.heldout_rms.transpose();  // pixels; the spread is about 6
+  EXPECT_LT(fit.heldout_rms.maxCoeff(), 1.5f)
+      << fit.heldout_rms.transpose();  // pixels; the spread is about 6
 
   // A copy encodes the same numbers.
   PoseEncoder copy(enc);
@@ -193,7 +207,8 @@ TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
   KeypointSupervision ks;
   ks.channels = 1;
   ks.weight = 1;
-  for (int i = 0; i < frames; ++i) ks.targets.push_back(keypoint_target(cfg, targets(0, i), targets(1, i)));
+  for (int i = 0; i < frames; ++i)
+    ks.targets.push_back(keypoint_target(cfg, targets(0, i), targets(1, i)));
   PoseEncoder supervised(cfg);
   const PoseFit sfit = train_pose_encoder(supervised, fr, targets, heldout, {}, &ks);
   ASSERT_EQ(sfit.keypoint_losses.size(), 600u);
@@ -212,7 +227,8 @@ TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
   }
   EXPECT_LT(excess / n, 0.1 * flat / n) << "a flat map's: " << flat / n;
   ks.targets.pop_back();  // one target short
-  EXPECT_THROW(train_pose_encoder(supervised, fr, targets, heldout, {}, &ks), std::invalid_argument);
+  EXPECT_THROW(train_pose_encoder(supervised, fr, targets, heldout, {}, &ks),
+               std::invalid_argument);
 }
 
 TEST(PoseEncoder, RejectsBadConfigAndInputs) {
@@ -223,7 +239,9 @@ TEST(PoseEncoder, RejectsBadConfigAndInputs) {
   EXPECT_THROW(enc.encode({nullptr}, 1), std::invalid_argument);
   const std::vector<uint8_t> img(84 * 84 * 3);
   EXPECT_THROW(enc.encode({img.data(), nullptr}, 1), std::invalid_argument);
-  EXPECT_THROW(train_pose_encoder(enc, {{img.data(), img.data()}}, Eigen::MatrixXf::Zero(2, 1), {0}), std::invalid_argument);
+  EXPECT_THROW(
+      train_pose_encoder(enc, {{img.data(), img.data()}}, Eigen::MatrixXf::Zero(2, 1), {0}),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -33,14 +33,16 @@ Layout random_layout(Rng& rng) {
     if (apart) break;
   }
   for (int k = 0; k < kObjects; ++k) l.order[k] = k;
-  for (int i = kObjects; i > 1; --i) std::swap(l.order[i - 1], l.order[rng.below_modulo(static_cast<uint64_t>(i))]);
+  for (int i = kObjects; i > 1; --i)
+    std::swap(l.order[i - 1], l.order[rng.below_modulo(static_cast<uint64_t>(i))]);
   l.eef[0] = 2 * rng.uniform() - 1;
   l.eef[1] = 2 * rng.uniform() - 1;
   return l;
 }
 
 // Observation tokens (x, y, one-hot type) in the layout's shuffled order, and the proprio.
-void observe(const Layout& l, const double eef[2], Eigen::MatrixXf& obs, Eigen::MatrixXf& proprio, int col) {
+void observe(const Layout& l, const double eef[2], Eigen::MatrixXf& obs, Eigen::MatrixXf& proprio,
+             int col) {
   for (int slot = 0; slot < kObjects; ++slot) {
     const int k = l.order[slot];
     const int base = slot * (2 + kObjects);
@@ -56,7 +58,8 @@ void observe(const Layout& l, const double eef[2], Eigen::MatrixXf& obs, Eigen::
 
 // The demonstrator: close half the remaining distance each step, at most kStepLen.
 void expert_action(const double eef[2], const double target[2], float out[2]) {
-  for (int i = 0; i < 2; ++i) out[i] = static_cast<float>(std::clamp(0.5 * (target[i] - eef[i]) / kStepLen, -1.0, 1.0));
+  for (int i = 0; i < 2; ++i)
+    out[i] = static_cast<float>(std::clamp(0.5 * (target[i] - eef[i]) / kStepLen, -1.0, 1.0));
 }
 
 PolicyConfig routing_config() {
@@ -131,7 +134,8 @@ TEST(Routing, QFormerRoutesByInstruction) {
   int reached = 0, total = 0;
   for (int n = 0; n < 20; ++n) {
     const Layout l = random_layout(eval);
-    for (int target = 0; target < kObjects; ++target, ++total) reached += rollout(p, l, target, eval) < 0.15 ? 1 : 0;
+    for (int target = 0; target < kObjects; ++target, ++total)
+      reached += rollout(p, l, target, eval) < 0.15 ? 1 : 0;
   }
   const double rate = static_cast<double>(reached) / total;
   std::printf("routing: %d of %d goals reached\n", reached, total);

@@ -40,11 +40,15 @@ inline Dataset smooth_demos(const PolicyConfig& c, int demos, int T, uint64_t se
       const double s = static_cast<double>(t) / T;
       demo.obs(0, t) = static_cast<float>(s);
       demo.obs(1, t) = static_cast<float>(d);
-      for (int i = 2; i < demo.obs.rows(); ++i) demo.obs(i, t) = static_cast<float>(std::sin(i * s + d));
-      for (int i = 0; i < c.proprio_dim; ++i) demo.proprio(i, t) = static_cast<float>(std::cos(i + 3 * s));
-      for (int a = 0; a < c.action_dim; ++a) demo.actions(a, t) = static_cast<float>(0.8 * std::sin(freq[a] * 6 * s + phase[a]));
+      for (int i = 2; i < demo.obs.rows(); ++i)
+        demo.obs(i, t) = static_cast<float>(std::sin(i * s + d));
+      for (int i = 0; i < c.proprio_dim; ++i)
+        demo.proprio(i, t) = static_cast<float>(std::cos(i + 3 * s));
+      for (int a = 0; a < c.action_dim; ++a)
+        demo.actions(a, t) = static_cast<float>(0.8 * std::sin(freq[a] * 6 * s + phase[a]));
     }
-    for (int slot = 0; slot < c.slots(); ++slot) demo.instruction.push_back((d + slot) % c.levels[slot]);
+    for (int slot = 0; slot < c.slots(); ++slot)
+      demo.instruction.push_back((d + slot) % c.levels[slot]);
     data.demos.push_back(std::move(demo));
   }
   return data;

@@ -21,8 +21,8 @@ inline MatD random_mat(Rng& rng, int rows, int cols, double scale = 1.0) {
 
 // ||analytic - numeric|| / max(||analytic||, ||numeric||, tiny), numeric by central differences of
 // loss() as each entry of x is moved by +-eps.
-inline double fd_rel_error(double* x, Eigen::Index n, const std::function<double()>& loss, const double* analytic,
-                           double eps = 1e-5) {
+inline double fd_rel_error(double* x, Eigen::Index n, const std::function<double()>& loss,
+                           const double* analytic, double eps = 1e-5) {
   double diff2 = 0, a2 = 0, n2 = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double keep = x[i];
@@ -46,7 +46,8 @@ inline FlowBatch<double> random_batch(const PolicyConfig& c, int B, Rng& rng) {
   fb.cond.obs = random_mat(rng, c.obs_dim, B * c.obs_tokens);
   fb.cond.proprio = random_mat(rng, c.proprio_dim, B);
   for (int b = 0; b < B; ++b)
-    for (int s = 0; s < c.slots(); ++s) fb.cond.instruction.push_back(static_cast<int>(rng.below_modulo(c.levels[s])));
+    for (int s = 0; s < c.slots(); ++s)
+      fb.cond.instruction.push_back(static_cast<int>(rng.below_modulo(c.levels[s])));
   fb.actions = random_mat(rng, c.action_dim, B * c.chunk);
   fb.noise = random_mat(rng, c.action_dim, B * c.chunk);
   fb.t.resize(B);

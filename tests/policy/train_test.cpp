@@ -5,10 +5,10 @@
 #include <cstring>
 
 #include "synthetic.hpp"
-#include "test_util.hpp"
 #include "tess/nn/sampler.hpp"
 #include "tess/nn/sharded.hpp"
 #include "tess/nn/train.hpp"
+#include "test_util.hpp"
 
 namespace tess::nn {
 namespace {
@@ -45,7 +45,8 @@ TEST(Train, OverfitsTinyDatasetAndSamplerReproducesIt) {
   o.time = TimeSampling::Beta;
   const Policy trained = train_policy(data, c, o);
   Policy& p = const_cast<Policy&>(trained);
-  const double first = mean_of(p.losses, 0, 20), last = mean_of(p.losses, p.losses.size() - 100, p.losses.size());
+  const double first = mean_of(p.losses, 0, 20),
+               last = mean_of(p.losses, p.losses.size() - 100, p.losses.size());
   EXPECT_LT(last, 0.03 * first) << "first " << first << " last " << last;
   EXPECT_LT(last, 0.08);
   // Sampled chunks follow the training actions (padded past the end).
@@ -54,11 +55,13 @@ TEST(Train, OverfitsTinyDatasetAndSamplerReproducesIt) {
   for (int d = 0; d < 2; ++d)
     for (int s : {0, 7, 15, 23}) {
       const Demo& demo = data.demos[d];
-      const Eigen::MatrixXf chunk = sample_chunk(p, demo.obs.col(s), demo.proprio.col(s), demo.instruction, rng);
+      const Eigen::MatrixXf chunk =
+          sample_chunk(p, demo.obs.col(s), demo.proprio.col(s), demo.instruction, rng);
       ASSERT_EQ(chunk.rows(), 7);
       ASSERT_EQ(chunk.cols(), 16);
       for (int k = 0; k < 16; ++k) {
-        const Eigen::VectorXf err = (chunk.col(k) - demo.actions.col(std::min(s + k, 23))).cwiseAbs();
+        const Eigen::VectorXf err =
+            (chunk.col(k) - demo.actions.col(std::min(s + k, 23))).cwiseAbs();
         worst = std::max(worst, static_cast<double>(err.maxCoeff()));
         sum += err.sum();
       }
@@ -67,7 +70,8 @@ TEST(Train, OverfitsTinyDatasetAndSamplerReproducesIt) {
   EXPECT_LT(worst, 0.2) << "largest action error, mean " << mean << ", last loss " << last;
   EXPECT_LT(mean, 0.03);
   // The chunk follows the conditioning: demo 1's inputs do not give demo 0's actions.
-  const Eigen::MatrixXf other = sample_chunk(p, data.demos[1].obs.col(0), data.demos[1].proprio.col(0), data.demos[1].instruction, rng);
+  const Eigen::MatrixXf other = sample_chunk(
+      p, data.demos[1].obs.col(0), data.demos[1].proprio.col(0), data.demos[1].instruction, rng);
   EXPECT_GT((other - data.demos[0].actions.leftCols(16)).cwiseAbs().mean(), 0.2);
 }
 
@@ -119,7 +123,10 @@ TEST(Train, FinetuneContinuesAndFreezes) {
   EXPECT_EQ(p.norm.action.mean, mean_before);
   const Eigen::VectorXf& after = p.model->params().value;
   for (const ParamEntry& e : p.model->params().entries()) {
-    const float moved = (after - before).segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())).norm();
+    const float moved =
+        (after - before)
+            .segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()))
+            .norm();
     const bool frozen = e.name.rfind("obs.", 0) == 0 || e.name.rfind("qformer.", 0) == 0;
     if (frozen) {
       EXPECT_EQ(moved, 0.0f) << e.name;
@@ -143,12 +150,14 @@ TEST(Train, BadDataIsNamed) {
   TrainOptions o;
   o.steps = 1;
   data.demos[1].actions(3, 4) = 1.5f;
-  expect_error<std::invalid_argument>([&] { train_policy(data, c, o); },
-                                      "policy data: demo 1 action 1.500000 at step 4, dim 3 is outside [-1, 1]");
+  expect_error<std::invalid_argument>(
+      [&] { train_policy(data, c, o); },
+      "policy data: demo 1 action 1.500000 at step 4, dim 3 is outside [-1, 1]");
   data = smooth_demos(c, 2, 6, 5);
   data.demos[0].proprio(2, 3) = std::nanf("");
-  expect_error<std::invalid_argument>([&] { train_policy(data, c, o); },
-                                      "policy data: demo 0 proprio has a non-finite value at step 3, dim 2");
+  expect_error<std::invalid_argument>(
+      [&] { train_policy(data, c, o); },
+      "policy data: demo 0 proprio has a non-finite value at step 3, dim 2");
   data = smooth_demos(c, 2, 6, 5);
   data.demos[1].instruction = {2};
   EXPECT_THROW(train_policy(data, c, o), std::invalid_argument);
@@ -162,8 +171,10 @@ TEST(Train, NonFiniteWeightsAreReportedWithLayerAndStep) {
   o.batch = 4;
   Policy p = train_policy(data, c, o);
   for (const ParamEntry& e : p.model->params().entries())
-    if (e.name == "qformer.0.cross.v.weight") p.model->params().value[static_cast<Eigen::Index>(e.offset)] = NAN;
-  expect_error<NonFiniteError>([&] { finetune(p, data, o); }, "training step 0: non-finite value nan in qformer.0 output");
+    if (e.name == "qformer.0.cross.v.weight")
+      p.model->params().value[static_cast<Eigen::Index>(e.offset)] = NAN;
+  expect_error<NonFiniteError>([&] { finetune(p, data, o); },
+                               "training step 0: non-finite value nan in qformer.0 output");
 }
 
 // Two models with the same weights; b's loss and gradient must match a's.
@@ -179,7 +190,8 @@ TEST(Train, ShardedGradientMatchesOneThread) {
   Rng rng(31);
   one.init(rng);
   two.params().value = one.params().value;
-  const FlowBatch<float> fb = test::to_float(test::random_batch(c, 7, rng));  // unequal shards of 3 and 4
+  const FlowBatch<float> fb =
+      test::to_float(test::random_batch(c, 7, rng));  // unequal shards of 3 and 4
   const float l1 = ShardedGradient(one, 1).compute(fb), l2 = ShardedGradient(two, 2).compute(fb);
   expect_same_gradient(one, l1, two, l2);
 }
@@ -191,7 +203,8 @@ TEST(Train, MicroBatchesMatchOnePass) {
   whole.init(rng);
   one.params().value = two.params().value = whole.params().value;
   // One thread: two full micro-batches and a short one; two threads: a full and a short one each.
-  const FlowBatch<float> fb = test::to_float(test::random_batch(c, 2 * ShardedGradient::kMicroBatch + 5, rng));
+  const FlowBatch<float> fb =
+      test::to_float(test::random_batch(c, 2 * ShardedGradient::kMicroBatch + 5, rng));
   whole.params().grad.setZero();
   const float l = whole.loss(fb);
   whole.backward(fb);
@@ -210,7 +223,8 @@ TEST(Train, TwoThreadsAreReproducible) {
   EXPECT_EQ(a.model->params().value, b.model->params().value);
   o.threads = 1;
   const Policy one = train_policy(data, c, o);
-  for (size_t i = 0; i < one.losses.size(); ++i) EXPECT_NEAR(a.losses[i], one.losses[i], 1e-4 * one.losses[i]) << "step " << i;
+  for (size_t i = 0; i < one.losses.size(); ++i)
+    EXPECT_NEAR(a.losses[i], one.losses[i], 1e-4 * one.losses[i]) << "step " << i;
 }
 
 TEST(Train, SamplingOnTwoThreadsMatchesOne) {
@@ -238,8 +252,9 @@ TEST(Train, SamplingOnTwoThreadsMatchesOne) {
   const Eigen::MatrixXf alone = sample_chunk(p, obs.col(0), proprio.col(0), {instr[0]}, r3);
   EXPECT_LT((alone - one.leftCols(16)).cwiseAbs().maxCoeff(), 1e-4f);
   obs(3, 2) = INFINITY;
-  expect_error<std::invalid_argument>([&] { sample_chunk(p, obs, proprio, instr, r3); },
-                                      "policy observation: obs has a non-finite value at item 2, dim 3");
+  expect_error<std::invalid_argument>(
+      [&] { sample_chunk(p, obs, proprio, instr, r3); },
+      "policy observation: obs has a non-finite value at item 2, dim 3");
   EXPECT_GT((one.leftCols(16) - one.middleCols(16, 16)).norm(), 1e-3f);
 }
 

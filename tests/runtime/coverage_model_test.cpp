@@ -20,7 +20,8 @@ double sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 
 // Synthetic results: random training sets of PPP of several sizes, every tuple evaluated
 // `episodes` times with success drawn from the logistic model with weights `w`.
-std::vector<MeasuredSet> synthetic(const Space& s, const std::vector<double>& w, int sets, int episodes, uint64_t seed) {
+std::vector<MeasuredSet> synthetic(const Space& s, const std::vector<double>& w, int sets,
+                                   int episodes, uint64_t seed) {
   Rng rng(seed);
   std::vector<MeasuredSet> out;
   Design all = full(s);
@@ -100,7 +101,9 @@ TEST(CoverageFit, RidgeKeepsSeparatedDataFinite) {
   // Every training tuple succeeds and nothing else does: in_train separates perfectly.
   MeasuredSet m;
   m.train = diagonal(s).rows;
-  for (const Tuple& t : full(s).rows) m.tested.push_back({t, 5, m.train.end() != std::find(m.train.begin(), m.train.end(), t) ? 5 : 0});
+  for (const Tuple& t : full(s).rows)
+    m.tested.push_back(
+        {t, 5, m.train.end() != std::find(m.train.begin(), m.train.end(), t) ? 5 : 0});
   CoverageModel model = fit(s, {m});
   for (double w : model.weights) EXPECT_TRUE(std::isfinite(w));
   EXPECT_GT(model.weights[1], 3);  // in_train
@@ -180,6 +183,8 @@ TEST(CoveragePredict, FittedModelIntervalsAndFactorCheck) {
     predict(&m, other, {});
     FAIL() << "expected an error";
   } catch (const DesignError& e) {
-    EXPECT_NE(std::string(e.what()).find("fitted on factors (obj, cont, button)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fitted on factors (obj, cont, button)"),
+              std::string::npos)
+        << e.what();
   }
 }

@@ -28,7 +28,8 @@ TEST(Covering, StandardCasesReachTheBestKnownSizes) {
   EXPECT_EQ(covering(grid(std::vector<int>(10, 2)), strength(2)).size(), 6u);
   EXPECT_EQ(covering(grid(std::vector<int>(5, 4)), strength(3)).size(), 64u);
   EXPECT_EQ(covering(grid(std::vector<int>(4, 3)), strength(2)).size(), 9u);
-  for (auto [k, v, t] : {std::tuple{5, 4, 2}, std::tuple{10, 2, 2}, std::tuple{5, 4, 3}, std::tuple{4, 3, 2}})
+  for (auto [k, v, t] :
+       {std::tuple{5, 4, 2}, std::tuple{10, 2, 2}, std::tuple{5, 4, 3}, std::tuple{4, 3, 2}})
     EXPECT_TRUE(covers(covering(grid(std::vector<int>(k, v)), strength(t)), t, false));
 }
 
@@ -69,8 +70,9 @@ TEST(Covering, ConstraintsAreHonouredAndImpossibleTuplesCounted) {
 TEST(Covering, ImplicationsMakeSomeTuplesUnreachable) {
   Space s = grid({3, 3, 3});
   // f0 == f00 => f1 != f10, and f1 == f10 => f2 != f20: so (f0=0, f1=0) never occurs.
-  s.constraints.push_back(implies(compare(factor_term(0), CmpOp::Eq, level_term("f00"), "f0 == f00"),
-                                  compare(factor_term(1), CmpOp::Ne, level_term("f10"), "f1 != f10"), "c1"));
+  s.constraints.push_back(
+      implies(compare(factor_term(0), CmpOp::Eq, level_term("f00"), "f0 == f00"),
+              compare(factor_term(1), CmpOp::Ne, level_term("f10"), "f1 != f10"), "c1"));
   CoveringResult r = covering_report(s, strength(2));
   EXPECT_TRUE(covers(r.design, 2, true));
   EXPECT_EQ(r.excluded, 1);
@@ -91,7 +93,8 @@ TEST(Covering, IncludeRowsComeFirstAndCount) {
     covering(two_stage(), bad);
     FAIL();
   } catch (const DesignError& e) {
-    EXPECT_STREQ(e.what(), "covering: include row 0 (obj1, rec0, obj1, rec2) violates constraint 'o1 != o2'");
+    EXPECT_STREQ(e.what(),
+                 "covering: include row 0 (obj1, rec0, obj1, rec2) violates constraint 'o1 != o2'");
   }
 }
 
@@ -99,9 +102,11 @@ TEST(Covering, BadOptionsAreErrors) {
   EXPECT_THROW(covering(grid({2, 2}), strength(3)), DesignError);
   EXPECT_THROW(covering(grid({2, 2, 2, 2, 2}), strength(5)), DesignError);
   EXPECT_THROW(covering(grid({2, 2}), strength(0)), DesignError);
-  EXPECT_THROW(covering(grid(std::vector<int>(60, 7)), strength(4)), DesignError);  // 1.2e9 4-tuples
+  EXPECT_THROW(covering(grid(std::vector<int>(60, 7)), strength(4)),
+               DesignError);  // 1.2e9 4-tuples
   Space impossible = grid({2, 2});
-  impossible.constraints.push_back(compare(factor_term(0), CmpOp::Eq, level_term("nothing"), "f0 == nothing"));
+  impossible.constraints.push_back(
+      compare(factor_term(0), CmpOp::Eq, level_term("nothing"), "f0 == nothing"));
   EXPECT_THROW(covering(impossible, strength(2)), DesignError);
 }
 
@@ -130,7 +135,8 @@ TEST(Covering, TimeLimitEndsALongConstruction) {
     covering(grid(std::vector<int>(16, 8)), o);
     FAIL() << "the construction should not finish in 0.3 s";
   } catch (const DesignError& e) {
-    EXPECT_NE(std::string(e.what()).find("time_limit 0.3 s ran out"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("time_limit 0.3 s ran out"), std::string::npos)
+        << e.what();
   }
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
 }
@@ -153,7 +159,8 @@ TEST(Covering, InterruptStopsTheSearchAndIsCleared) {
 
 TEST(Covering, BinaryPairsAreOptimalForEveryWidth) {
   // CAN(2, k, 2) is the least N with C(N-1, ceil(N/2)) >= k (Kleitman-Spencer, Katona).
-  const std::vector<std::pair<int, size_t>> expected = {{4, 5}, {5, 6}, {10, 6}, {11, 7}, {15, 7}, {16, 8}, {35, 8}, {36, 9}};
+  const std::vector<std::pair<int, size_t>> expected = {{4, 5},  {5, 6},  {10, 6}, {11, 7},
+                                                        {15, 7}, {16, 8}, {35, 8}, {36, 9}};
   for (auto [k, n] : expected) {
     Design d = covering(grid(std::vector<int>(k, 2)), strength(2));
     EXPECT_EQ(d.size(), n) << k;

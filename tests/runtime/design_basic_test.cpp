@@ -45,7 +45,8 @@ TEST(DesignBasic, DiagonalAndItsErrors) {
 
 TEST(DesignBasic, ExplicitRowsAreChecked) {
   Space s = ppp();
-  Design d = design(s, std::vector<std::vector<std::string>>{{"cube", "mug", "red"}, {"milk", "bin", "blue"}});
+  Design d = design(
+      s, std::vector<std::vector<std::string>>{{"cube", "mug", "red"}, {"milk", "bin", "blue"}});
   EXPECT_EQ(d.rows[0], (Tuple{1, 1, 0}));
   try {
     design(s, std::vector<std::vector<std::string>>{{"cub", "mug", "red"}});
@@ -71,7 +72,8 @@ TEST(DesignBasic, SetAlgebraKeepsOrder) {
   EXPECT_EQ(unite(a, b).rows, (std::vector<Tuple>{{2, 2}, {0, 1}, {1, 1}, {0, 0}}));
   EXPECT_EQ(intersect(a, b).rows, (std::vector<Tuple>{{2, 2}, {1, 1}}));
   EXPECT_EQ(subtract(a, b).rows, (std::vector<Tuple>{{0, 1}}));
-  EXPECT_EQ(filter(a, [](const Tuple& t) { return t[0] > 0; }).rows, (std::vector<Tuple>{{2, 2}, {1, 1}}));
+  EXPECT_EQ(filter(a, [](const Tuple& t) { return t[0] > 0; }).rows,
+            (std::vector<Tuple>{{2, 2}, {1, 1}}));
   EXPECT_THROW(unite(a, full(grid({3, 2}))), DesignError);
   EXPECT_EQ(a.at(-1), (Tuple{1, 1}));
   EXPECT_THROW(a.at(3), DesignError);

@@ -18,8 +18,15 @@ namespace tess::design::testing {
 inline void each_subset(int k, int t, const std::function<void(const std::vector<int>&)>& visit) {
   std::vector<int> cols;
   std::function<void(int)> rec = [&](int from) {
-    if (static_cast<int>(cols.size()) == t) { visit(cols); return; }
-    for (int c = from; c < k; ++c) { cols.push_back(c); rec(c + 1); cols.pop_back(); }
+    if (static_cast<int>(cols.size()) == t) {
+      visit(cols);
+      return;
+    }
+    for (int c = from; c < k; ++c) {
+      cols.push_back(c);
+      rec(c + 1);
+      cols.pop_back();
+    }
   };
   rec(0);
 }
@@ -48,19 +55,22 @@ inline ::testing::AssertionResult rows_ok(const Design& d) {
   const Space& s = *d.space;
   std::set<Tuple> seen;
   for (const Tuple& row : d.rows) {
-    if (row.size() != s.factors.size()) return ::testing::AssertionFailure() << "row of wrong width";
+    if (row.size() != s.factors.size())
+      return ::testing::AssertionFailure() << "row of wrong width";
     for (size_t f = 0; f < row.size(); ++f)
       if (row[f] < 0 || row[f] >= static_cast<int>(s.factors[f].levels.size()))
         return ::testing::AssertionFailure() << "level out of range in " << s.tuple_text(row);
     if (!s.valid(row)) return ::testing::AssertionFailure() << "invalid row " << s.tuple_text(row);
-    if (!seen.insert(row).second) return ::testing::AssertionFailure() << "repeated row " << s.tuple_text(row);
+    if (!seen.insert(row).second)
+      return ::testing::AssertionFailure() << "repeated row " << s.tuple_text(row);
   }
   return ::testing::AssertionSuccess();
 }
 
 // Every t-tuple some valid tuple contains appears in a row. With `brute` the required set comes
 // from enumerating the space; otherwise (unconstrained spaces) every t-tuple is required.
-inline ::testing::AssertionResult covers(const Design& d, int t, bool brute, long* required_out = nullptr) {
+inline ::testing::AssertionResult covers(const Design& d, int t, bool brute,
+                                         long* required_out = nullptr) {
   ::testing::AssertionResult ok = rows_ok(d);
   if (!ok) return ok;
   const Space& s = *d.space;
@@ -87,7 +97,8 @@ inline ::testing::AssertionResult covers(const Design& d, int t, bool brute, lon
     for (const auto& v : need)
       if (!have.count(v) && missing.empty()) {
         missing = "columns";
-        for (size_t j = 0; j < cols.size(); ++j) missing += " " + s.factors[cols[j]].name + "=" + std::to_string(v[j]);
+        for (size_t j = 0; j < cols.size(); ++j)
+          missing += " " + s.factors[cols[j]].name + "=" + std::to_string(v[j]);
       }
   });
   if (required_out) *required_out = required;
@@ -106,7 +117,8 @@ inline ::testing::AssertionResult orthogonal_ok(const Design& d, int t, bool exa
     for (const Tuple& row : d.rows) ++n[pick(row, cols)];
     long cells = 1;
     for (int c : cols) cells *= static_cast<long>(s.factors[c].levels.size());
-    if (static_cast<long>(d.rows.size()) % cells) problem = "row count not a multiple of the cell count";
+    if (static_cast<long>(d.rows.size()) % cells)
+      problem = "row count not a multiple of the cell count";
     for (const auto& [v, count] : n)
       if (count != static_cast<long>(d.rows.size()) / cells && problem.empty())
         problem = "unbalanced cell on factors " + s.factors[cols[0]].name + "...";

@@ -34,7 +34,7 @@ TEST(DesignDeterminism, SeededDesignsArePinned) {
   CoveringOptions o;
   o.strength = 2;
   o.seed = 11;
-  o.patience = 50000;   // a move budget, so the wall-clock bound never decides the result
+  o.patience = 50000;  // a move budget, so the wall-clock bound never decides the result
   o.time_limit = 60;
   Design c = covering(grid({3, 4, 3, 2, 5, 3, 3, 4}), o);
   Design constrained = covering(two_stage(), o);

@@ -37,7 +37,8 @@ TEST(DesignProperty, RandomSpacesAreCoveredExactly) {
     o.patience = 20000;
     CoveringResult r = covering_report(s, o);
     long required = 0;
-    ASSERT_TRUE(covers(r.design, t, brute, &required)) << "trial " << trial << " k " << k << " t " << t;
+    ASSERT_TRUE(covers(r.design, t, brute, &required))
+        << "trial " << trial << " k " << k << " t " << t;
     if (brute) {
       EXPECT_EQ(r.required, required) << "trial " << trial;
       EXPECT_EQ(r.design.size() <= full(s).size(), true);

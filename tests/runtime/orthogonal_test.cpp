@@ -29,13 +29,14 @@ TEST_P(UniformOA, IsExactlyBalanced) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Constructions, UniformOA,
-                         ::testing::Values(std::tuple{2, 3, 2}, std::tuple{3, 4, 2}, std::tuple{4, 5, 2},
-                                           std::tuple{5, 6, 2}, std::tuple{7, 8, 2}, std::tuple{8, 9, 2},
-                                           std::tuple{9, 10, 2}, std::tuple{3, 13, 2}, std::tuple{2, 7, 2},
-                                           std::tuple{4, 6, 3}, std::tuple{5, 6, 3}, std::tuple{8, 10, 3}, std::tuple{8, 6, 4},
-                                           std::tuple{3, 4, 3}, std::tuple{6, 3, 2}, std::tuple{2, 4, 3},
-                                           std::tuple{5, 3, 1}));
+INSTANTIATE_TEST_SUITE_P(
+    Constructions, UniformOA,
+    ::testing::Values(std::tuple{2, 3, 2}, std::tuple{3, 4, 2}, std::tuple{4, 5, 2},
+                      std::tuple{5, 6, 2}, std::tuple{7, 8, 2}, std::tuple{8, 9, 2},
+                      std::tuple{9, 10, 2}, std::tuple{3, 13, 2}, std::tuple{2, 7, 2},
+                      std::tuple{4, 6, 3}, std::tuple{5, 6, 3}, std::tuple{8, 10, 3},
+                      std::tuple{8, 6, 4}, std::tuple{3, 4, 3}, std::tuple{6, 3, 2},
+                      std::tuple{2, 4, 3}, std::tuple{5, 3, 1}));
 
 TEST(Orthogonal, MixedLevelsCollapseWithANote) {
   Design d = orthogonal(grid({3, 4, 4}), 2);
@@ -55,7 +56,8 @@ TEST(Orthogonal, NoArrayErrorSuggestsCovering) {
     FAIL();
   } catch (const DesignError& e) {
     EXPECT_STREQ(e.what(),
-                 "no orthogonal array of strength 3 for levels 4 x 4 x 4 x 4 x 4 x 4 x 4: Bush's construction over "
+                 "no orthogonal array of strength 3 for levels 4 x 4 x 4 x 4 x 4 x 4 x 4: Bush's "
+                 "construction over "
                  "GF(4) gives at most 6 factors; use covering(S, strength: 3)");
   }
   EXPECT_THROW(orthogonal(grid({2, 2, 2, 2, 2}), 3), DesignError);

@@ -17,7 +17,8 @@ namespace {
 Design small() {
   Space s;
   s.name = "S";
-  s.factors = {named_factor("obj", {"cube", "milk, carton"}), named_factor("cont", {"bin", "mug \"x\""})};
+  s.factors = {named_factor("obj", {"cube", "milk, carton"}),
+               named_factor("cont", {"bin", "mug \"x\""})};
   return design(s, std::vector<Tuple>{{0, 1}, {1, 0}});
 }
 
@@ -62,14 +63,16 @@ TEST(Output, ReportsRender) {
 }
 
 TEST(Output, WriteTextFileReplacesAtomically) {
-  std::string path = (std::filesystem::temp_directory_path() / "tess_design_output_test.csv").string();
+  std::string path =
+      (std::filesystem::temp_directory_path() / "tess_design_output_test.csv").string();
   write_text_file(path, "a\n");
   write_text_file(path, to_csv(small()));
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_EQ(text.str(), to_csv(small()));
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
     EXPECT_EQ(entry.path().string().find(path + ".tmp"), std::string::npos) << entry.path();
   std::filesystem::remove(path);
   EXPECT_THROW(write_text_file("/nonexistent-dir/x.csv", "x"), DesignError);

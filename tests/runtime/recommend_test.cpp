@@ -40,7 +40,8 @@ TEST(Recommend, ReturnsValidDistinctTuplesUnderConstraints) {
     Space random = random_space(rng, 4, 3);
     size_t valid = full(random).size();
     if (valid < 3) continue;
-    for (const Tuple& t : recommend(random, options(3, i)).design.rows) EXPECT_TRUE(random.valid(t));
+    for (const Tuple& t : recommend(random, options(3, i)).design.rows)
+      EXPECT_TRUE(random.valid(t));
   }
 }
 
@@ -97,7 +98,8 @@ TEST(Recommend, ErrorsNameTheProblem) {
     recommend(s, options(65));
     FAIL();
   } catch (const DesignError& e) {
-    EXPECT_STREQ(e.what(), "recommend: budget 65 is more than the 64 valid tuples; ask for at most 64");
+    EXPECT_STREQ(e.what(),
+                 "recommend: budget 65 is more than the 64 valid tuples; ask for at most 64");
   }
   RecommendOptions o = options(61);
   o.given = diagonal(s).rows;

@@ -26,7 +26,8 @@ bool every_level_appears(const Design& d) {
 Space q3_space() {
   Space s;
   s.name = "Q3";
-  s.factors = {make_factor("o1", 4, "obj"), make_factor("o2", 4, "obj"), make_factor("c2", 3, "rec")};
+  s.factors = {make_factor("o1", 4, "obj"), make_factor("o2", 4, "obj"),
+               make_factor("c2", 3, "rec")};
   s.constraints = {differ(s, 0, 1)};
   return s;
 }
@@ -43,8 +44,10 @@ TEST(Sample, MarginalsCoverEveryLevel) {
       EXPECT_TRUE(every_level_appears(d)) << n << " " << seed;
     }
   }
-  EXPECT_EQ(sample(s, 8, SampleCover::Marginals, 3).rows, sample(s, 8, SampleCover::Marginals, 3).rows);
-  EXPECT_NE(sample(s, 8, SampleCover::Marginals, 3).rows, sample(s, 8, SampleCover::Marginals, 4).rows);
+  EXPECT_EQ(sample(s, 8, SampleCover::Marginals, 3).rows,
+            sample(s, 8, SampleCover::Marginals, 3).rows);
+  EXPECT_NE(sample(s, 8, SampleCover::Marginals, 3).rows,
+            sample(s, 8, SampleCover::Marginals, 4).rows);
 }
 
 TEST(Sample, PlainAndErrors) {
@@ -56,7 +59,9 @@ TEST(Sample, PlainAndErrors) {
     sample(ppp(), 3, SampleCover::Marginals, 0);
     FAIL();
   } catch (const DesignError& e) {
-    EXPECT_STREQ(e.what(), "sample: 3 tuples cannot cover the 4 levels of factor 'obj'; ask for at least 4 or use cover: \"none\"");
+    EXPECT_STREQ(e.what(),
+                 "sample: 3 tuples cannot cover the 4 levels of factor 'obj'; ask for at least 4 "
+                 "or use cover: \"none\"");
   }
   EXPECT_EQ(parse_sample_cover("none"), SampleCover::None);
   try {
@@ -87,7 +92,8 @@ TEST(CoverPairs, BuildsThePapersCovSets) {
     for (const Tuple& t : d.rows) ++o2[t[1]];
     for (const auto& [level, n] : o2) EXPECT_EQ(n, 3) << "Cov" << k;
   }
-  EXPECT_EQ(cover_pairs(s, {"o1", "c2"}, 6, 12, 9).rows, cover_pairs(s, {"o1", "c2"}, 6, 12, 9).rows);
+  EXPECT_EQ(cover_pairs(s, {"o1", "c2"}, 6, 12, 9).rows,
+            cover_pairs(s, {"o1", "c2"}, 6, 12, 9).rows);
 }
 
 TEST(CoverPairs, Errors) {

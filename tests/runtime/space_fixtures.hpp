@@ -10,12 +10,15 @@
 namespace tess::design::testing {
 
 // "f3" and the like; append() sidesteps a GCC 12 -Wrestrict false positive on "lit" + string.
-inline std::string numbered(const std::string& prefix, long n) { return std::string(prefix).append(std::to_string(n)); }
+inline std::string numbered(const std::string& prefix, long n) {
+  return std::string(prefix).append(std::to_string(n));
+}
 
 inline Factor make_factor(const std::string& name, int levels, const std::string& prefix = "") {
   Factor f;
   f.name = name;
-  for (int l = 0; l < levels; ++l) f.levels.push_back({numbered(prefix.empty() ? name : prefix, l), std::nullopt});
+  for (int l = 0; l < levels; ++l)
+    f.levels.push_back({numbered(prefix.empty() ? name : prefix, l), std::nullopt});
   return f;
 }
 
@@ -28,7 +31,8 @@ inline Factor named_factor(const std::string& name, const std::vector<std::strin
 
 inline Space grid(const std::vector<int>& sizes) {
   Space s{std::string(1, 'G'), {}, {}};  // not `s.name = "G"`: GCC 12 warns falsely (-Wrestrict)
-  for (size_t i = 0; i < sizes.size(); ++i) s.factors.push_back(make_factor(numbered("f", static_cast<long>(i)), sizes[i]));
+  for (size_t i = 0; i < sizes.size(); ++i)
+    s.factors.push_back(make_factor(numbered("f", static_cast<long>(i)), sizes[i]));
   return s;
 }
 
@@ -66,7 +70,8 @@ inline Constraint implies(const Constraint& a, const Constraint& b, const std::s
 
 // The two factors differ, written on level names (so factors need shared level names).
 inline Constraint differ(const Space& s, int f, int g) {
-  return compare(factor_term(f), CmpOp::Ne, factor_term(g), s.factors[f].name + " != " + s.factors[g].name);
+  return compare(factor_term(f), CmpOp::Ne, factor_term(g),
+                 s.factors[f].name + " != " + s.factors[g].name);
 }
 
 // The paper's pick-place-press space, 4 x 4 x 4.
@@ -93,7 +98,8 @@ inline Space two_stage(int objects = 4, int receptacles = 3) {
 inline Space random_space(Rng& rng, int k, int max_constraints) {
   Space s;
   s.name = "R";
-  for (int f = 0; f < k; ++f) s.factors.push_back(make_factor(numbered("f", f), 2 + static_cast<int>(rng.below(6)), "v"));
+  for (int f = 0; f < k; ++f)
+    s.factors.push_back(make_factor(numbered("f", f), 2 + static_cast<int>(rng.below(6)), "v"));
   int n = static_cast<int>(rng.below(max_constraints + 1));
   for (int c = 0; c < n; ++c) {
     int f = static_cast<int>(rng.below(k)), g = static_cast<int>(rng.below(k));
@@ -103,8 +109,10 @@ inline Space random_space(Rng& rng, int k, int max_constraints) {
     } else {
       std::string a = numbered("v", static_cast<long>(rng.below(s.factors[f].levels.size())));
       std::string b = numbered("v", static_cast<long>(rng.below(s.factors[g].levels.size())));
-      Constraint lhs = compare(factor_term(f), CmpOp::Eq, level_term(a), s.factors[f].name + " == " + a);
-      Constraint rhs = compare(factor_term(g), CmpOp::Ne, level_term(b), s.factors[g].name + " != " + b);
+      Constraint lhs =
+          compare(factor_term(f), CmpOp::Eq, level_term(a), s.factors[f].name + " == " + a);
+      Constraint rhs =
+          compare(factor_term(g), CmpOp::Ne, level_term(b), s.factors[g].name + " != " + b);
       s.constraints.push_back(implies(lhs, rhs, lhs.source + " => " + rhs.source));
     }
   }

@@ -15,7 +15,9 @@ namespace {
 
 // Cosine between a rendered pixel and a colour: shading scales all three channels alike.
 double hue_match(const Image& img, const std::array<double, 2>& at, const Rgb& c) {
-  const std::uint8_t* p = &img.data[(static_cast<std::size_t>(at[1]) * img.width + static_cast<std::size_t>(at[0])) * 3];
+  const std::uint8_t* p =
+      &img.data[(static_cast<std::size_t>(at[1]) * img.width + static_cast<std::size_t>(at[0])) *
+                3];
   const double dot = p[0] * c.r + p[1] * c.g + p[2] * c.b;
   return dot / (std::hypot(p[0], p[1], p[2]) * std::hypot(c.r, c.g, c.b) + 1e-12);
 }
@@ -46,12 +48,14 @@ TEST(Camera, EntitiesAreDrawnWhereTheyProject) {
       const Image img = r.render(w, id, 84, 84);
       for (int i = 0; i < static_cast<int>(spec.objects.size()); ++i)
         if (const auto at = project(w.camera(id), w.object(i).pos, 84, 84)) {
-          EXPECT_GT(hue_match(img, *at, spec.objects[static_cast<std::size_t>(i)].color), 0.97) << "object " << i << " seed " << seed;
+          EXPECT_GT(hue_match(img, *at, spec.objects[static_cast<std::size_t>(i)].color), 0.97)
+              << "object " << i << " seed " << seed;
           ++checked;
         }
       for (int i = 0; i < static_cast<int>(spec.buttons.size()); ++i)
         if (const auto at = project(w.camera(id), w.button(i).pos, 84, 84)) {
-          EXPECT_GT(hue_match(img, *at, spec.buttons[static_cast<std::size_t>(i)].color), 0.9) << "button " << i << " seed " << seed;
+          EXPECT_GT(hue_match(img, *at, spec.buttons[static_cast<std::size_t>(i)].color), 0.9)
+              << "button " << i << " seed " << seed;
           ++checked;
         }
     }

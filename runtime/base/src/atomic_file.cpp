@@ -34,13 +34,17 @@ std::error_code TempFile::commit() {
 }
 
 AtomicWriteError::AtomicWriteError(Step s, std::string t, std::string r)
-    : std::runtime_error("cannot write through '" + t + "': " + r), step(s), temp(std::move(t)), reason(std::move(r)) {}
+    : std::runtime_error("cannot write through '" + t + "': " + r),
+      step(s),
+      temp(std::move(t)),
+      reason(std::move(r)) {}
 
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
   TempFile file(path);
   {
     std::ofstream out(file.temp(), std::ios::binary | std::ios::trunc);
-    if (!out) throw AtomicWriteError(AtomicWriteError::Step::create, file.temp(), std::strerror(errno));
+    if (!out)
+      throw AtomicWriteError(AtomicWriteError::Step::create, file.temp(), std::strerror(errno));
     write(out);
     out.close();
     if (!out) throw AtomicWriteError(AtomicWriteError::Step::write, file.temp(), "write failed");
@@ -50,7 +54,9 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
 }
 
 void write_file_atomic(const std::string& path, std::string_view bytes) {
-  write_file_atomic(path, [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+  write_file_atomic(path, [&](std::ostream& out) {
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  });
 }
 
 }  // namespace tess::base

@@ -1,9 +1,9 @@
 // Bounded integers, normals, permutations and the saved state of the shared generator.
 #include "tess/base/rng.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <algorithm>
 #include <limits>
 #include <numeric>
 #include <sstream>

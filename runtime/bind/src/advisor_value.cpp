@@ -33,7 +33,9 @@ std::string percent(double fraction) {
   return buf;
 }
 
-Value percent_value(double fraction) { return std::isfinite(fraction) ? Value::number(100 * fraction) : Value(); }
+Value percent_value(double fraction) {
+  return std::isfinite(fraction) ? Value::number(100 * fraction) : Value();
+}
 
 std::string factor_list(const std::vector<std::string>& names) {
   std::string out;
@@ -48,7 +50,8 @@ auto advised(const CallArgs& a, F&& f) {
     return f();
   } catch (const design::DesignError& e) {
     std::string message = e.what();
-    if (message.rfind(a.function() + ": ", 0) == 0) message = message.substr(a.function().size() + 2);
+    if (message.rfind(a.function() + ": ", 0) == 0)
+      message = message.substr(a.function().size() + 2);
     throw lang::Error(a.function() + "(): " + message);
   }
 }
@@ -61,12 +64,14 @@ const design::CoverageModel* model_arg(const CallArgs& a, const Value* v) {
 }
 
 // A design over S or a list of tuples of S.
-std::vector<design::Tuple> tuples_arg(const CallArgs& a, const design::Space& s, const Value& v, std::string_view name) {
+std::vector<design::Tuple> tuples_arg(const CallArgs& a, const design::Space& s, const Value& v,
+                                      std::string_view name) {
   if (v.type() == Type::Native)
     if (auto* d = dynamic_cast<DesignValue*>(v.as<lang::NativeObject>())) return d->design.rows;
   if (v.type() != Type::List) a.type_error(name, "a design or a list of tuples", v);
   std::vector<design::Tuple> rows;
-  for (const Value& row : v.as<lang::ListObj>()->items) rows.push_back(to_tuple(s, row, a.function()));
+  for (const Value& row : v.as<lang::ListObj>()->items)
+    rows.push_back(to_tuple(s, row, a.function()));
   return rows;
 }
 
@@ -74,8 +79,10 @@ std::vector<design::Tuple> tuples_arg(const CallArgs& a, const design::Space& s,
 std::vector<const ResultData*> results_args(const CallArgs& a) {
   std::vector<const ResultData*> out;
   auto take = [&](const Value& v) {
-    auto* r = v.type() == Type::Native ? dynamic_cast<ResultValue*>(v.as<lang::NativeObject>()) : nullptr;
-    if (!r) a.type_error("results", "results (from evaluate, load or read_results) or lists of them", v);
+    auto* r =
+        v.type() == Type::Native ? dynamic_cast<ResultValue*>(v.as<lang::NativeObject>()) : nullptr;
+    if (!r)
+      a.type_error("results", "results (from evaluate, load or read_results) or lists of them", v);
     out.push_back(&r->data);
   };
   for (size_t i = 0; i < a.size(); ++i) {
@@ -85,7 +92,8 @@ std::vector<const ResultData*> results_args(const CallArgs& a) {
       take(a[i]);
     }
   }
-  if (out.empty()) throw lang::Error("fit(): give at least one result, e.g. fit(results) or fit(r1, r2)");
+  if (out.empty())
+    throw lang::Error("fit(): give at least one result, e.g. fit(results) or fit(r1, r2)");
   return out;
 }
 
@@ -95,20 +103,24 @@ std::string result_name(const ResultData& r, size_t i) {
 
 // The space the results span (their factors, each with the levels they name) and each one's
 // measurements in it.
-std::pair<design::Space, std::vector<design::MeasuredSet>> measured(const std::vector<const ResultData*>& rs) {
+std::pair<design::Space, std::vector<design::MeasuredSet>> measured(
+    const std::vector<const ResultData*>& rs) {
   design::Space s;
   s.name = "results";
   for (const std::string& f : rs[0]->factors) s.factors.push_back({f, {}});
   for (size_t i = 0; i < rs.size(); ++i) {
     if (rs[i]->factors != rs[0]->factors)
-      throw lang::Error("fit(): " + result_name(*rs[i], i) + " has factors " + factor_list(rs[i]->factors) + " but " +
-                        result_name(*rs[0], 0) + " has " + factor_list(rs[0]->factors) +
+      throw lang::Error("fit(): " + result_name(*rs[i], i) + " has factors " +
+                        factor_list(rs[i]->factors) + " but " + result_name(*rs[0], 0) + " has " +
+                        factor_list(rs[0]->factors) +
                         "; results from another space need a model of their own");
     for (const TupleSummary& t : rs[i]->tuples)
       for (size_t f = 0; f < t.tuple.size(); ++f)
-        if (s.factors[f].find(t.tuple[f]) < 0) s.factors[f].levels.push_back({t.tuple[f], std::nullopt});
+        if (s.factors[f].find(t.tuple[f]) < 0)
+          s.factors[f].levels.push_back({t.tuple[f], std::nullopt});
   }
-  if (s.factors.size() < 2) throw lang::Error("fit(): the results have fewer than two factors, so no factor pairs");
+  if (s.factors.size() < 2)
+    throw lang::Error("fit(): the results have fewer than two factors, so no factor pairs");
   std::vector<design::MeasuredSet> sets;
   for (size_t i = 0; i < rs.size(); ++i) {
     design::MeasuredSet m;
@@ -120,9 +132,11 @@ std::pair<design::Space, std::vector<design::MeasuredSet>> measured(const std::v
       m.tested.push_back({tuple, t.episodes, t.successes});
     }
     if (static_cast<int>(m.train.size()) != rs[i]->budget)
-      throw lang::Error("fit(): " + result_name(*rs[i], i) + " was trained on " + std::to_string(rs[i]->budget) +
-                        " tuples but evaluated on " + std::to_string(m.train.size()) +
-                        " of them, so its training set is unknown; evaluate on a design that holds the training set");
+      throw lang::Error("fit(): " + result_name(*rs[i], i) + " was trained on " +
+                        std::to_string(rs[i]->budget) + " tuples but evaluated on " +
+                        std::to_string(m.train.size()) +
+                        " of them, so its training set is unknown; evaluate on a design that holds "
+                        "the training set");
     sets.push_back(std::move(m));
   }
   return {std::move(s), std::move(sets)};
@@ -163,14 +177,22 @@ std::vector<std::string> ModelValue::field_names() const {
 }
 
 bool ModelValue::get_field(const std::string& name, Value& out) const {
-  if (name == "factors") out = string_list(model.factors);
-  else if (name == "features") out = model_feature_list(model);
-  else if (name == "sets") out = Value::integer(model.sets);
-  else if (name == "tuples") out = Value::integer(model.tuples);
-  else if (name == "episodes") out = Value::integer(model.episodes);
-  else if (name == "log_likelihood") out = Value::number(model.log_likelihood);
-  else if (name == "ridge") out = Value::number(model.ridge);
-  else return false;
+  if (name == "factors")
+    out = string_list(model.factors);
+  else if (name == "features")
+    out = model_feature_list(model);
+  else if (name == "sets")
+    out = Value::integer(model.sets);
+  else if (name == "tuples")
+    out = Value::integer(model.tuples);
+  else if (name == "episodes")
+    out = Value::integer(model.episodes);
+  else if (name == "log_likelihood")
+    out = Value::number(model.log_likelihood);
+  else if (name == "ridge")
+    out = Value::number(model.ridge);
+  else
+    return false;
   return true;
 }
 
@@ -180,9 +202,10 @@ std::string PredictionValue::repr() const {
   size_t in_train = 0;
   for (const auto& t : p.tuples) in_train += t.in_train;
   std::ostringstream out;
-  out << "prediction (" << p.source << ") for " << p.tuples.size() << " tuples, " << in_train << " in training\n";
-  out << "  ID " << percent(p.id) << "  OOD " << percent(p.ood) << " (95% " << percent(p.ood_lo) << " to "
-      << percent(p.ood_hi) << ")";
+  out << "prediction (" << p.source << ") for " << p.tuples.size() << " tuples, " << in_train
+      << " in training\n";
+  out << "  ID " << percent(p.id) << "  OOD " << percent(p.ood) << " (95% " << percent(p.ood_lo)
+      << " to " << percent(p.ood_hi) << ")";
   // An aligned table: factor columns, then train, seen, predicted success and its interval.
   std::vector<std::vector<std::string>> cells;
   std::vector<std::string> head;
@@ -204,11 +227,13 @@ std::string PredictionValue::repr() const {
     for (size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
   for (const auto& row : cells) {
     std::string line = " ";
-    for (size_t c = 0; c < row.size(); ++c) line += " " + row[c] + std::string(width[c] - row[c].size(), ' ');
+    for (size_t c = 0; c < row.size(); ++c)
+      line += " " + row[c] + std::string(width[c] - row[c].size(), ' ');
     while (!line.empty() && line.back() == ' ') line.pop_back();
     out << "\n" << line;
   }
-  if (p.tuples.size() > kShownRows) out << "\n  ... " << p.tuples.size() - kShownRows << " more tuples";
+  if (p.tuples.size() > kShownRows)
+    out << "\n  ... " << p.tuples.size() - kShownRows << " more tuples";
   return out.str();
 }
 
@@ -218,11 +243,16 @@ std::vector<std::string> PredictionValue::field_names() const {
 
 bool PredictionValue::get_field(const std::string& name, Value& out) const {
   const design::Prediction& p = prediction;
-  if (name == "id") out = percent_value(p.id);
-  else if (name == "ood") out = percent_value(p.ood);
-  else if (name == "ood_lo") out = percent_value(p.ood_lo);
-  else if (name == "ood_hi") out = percent_value(p.ood_hi);
-  else if (name == "source") out = lang::make_string(p.source);
+  if (name == "id")
+    out = percent_value(p.id);
+  else if (name == "ood")
+    out = percent_value(p.ood);
+  else if (name == "ood_lo")
+    out = percent_value(p.ood_lo);
+  else if (name == "ood_hi")
+    out = percent_value(p.ood_hi);
+  else if (name == "source")
+    out = lang::make_string(p.source);
   else if (name == "tuples") {
     std::vector<Value> items;
     for (const auto& t : p.tuples) {
@@ -245,17 +275,20 @@ bool PredictionValue::get_field(const std::string& name, Value& out) const {
 
 void define_advisor_builtins(Interpreter& in) {
   def(in, "fit(results..., ridge: 0.1)",
-      "A coverage model: logistic regression of tuple success on which of its factor pairs training holds, how often, "
+      "A coverage model: logistic regression of tuple success on which of its factor pairs "
+      "training holds, how often, "
       "and how often its levels were seen; maximum likelihood with standard errors.",
       [](Interpreter&, CallArgs& a) {
         std::vector<const ResultData*> rs = results_args(a);
         design::FitOptions o;
         o.ridge = a.get_number(CallArgs::keyword_only, "ridge", o.ridge);
         auto [space, sets] = measured(rs);
-        return lang::make_native<ModelValue>(advised(a, [&] { return design::fit(space, sets, o); }));
+        return lang::make_native<ModelValue>(
+            advised(a, [&] { return design::fit(space, sets, o); }));
       });
   def(in, "predict(model, S, train)",
-      "Every tuple of S's predicted success with a 95% interval, and the ID and OOD means, for training set train; "
+      "Every tuple of S's predicted success with a 95% interval, and the ID and OOD means, for "
+      "training set train; "
       "model nil uses the seen-pair prior.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(3, 3);
@@ -268,35 +301,46 @@ void define_advisor_builtins(Interpreter& in) {
         });
       });
   def(in, "recommend(S, budget: nil, model: nil, given: nil, seed: nil)",
-      "The budget valid tuples (beside the given ones) that maximise predicted OOD success; model nil uses the "
+      "The budget valid tuples (beside the given ones) that maximise predicted OOD success; model "
+      "nil uses the "
       "seen-pair prior.",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(1, 1);
         auto s = space_arg(a, 0, "S");
         const Value* b = a.keyword("budget");
-        if (!b || b->is_nil()) throw lang::Error("recommend(): give budget: B, the number of tuples to collect");
+        if (!b || b->is_nil())
+          throw lang::Error("recommend(): give budget: B, the number of tuples to collect");
         int64_t budget = a.get_int(CallArgs::keyword_only, "budget");
-        if (budget < 1) throw lang::Error("recommend(): budget must be 1 or more, got " + std::to_string(budget));
+        if (budget < 1)
+          throw lang::Error("recommend(): budget must be 1 or more, got " + std::to_string(budget));
         design::RecommendOptions o;
         o.budget = static_cast<size_t>(budget);
         o.model = model_arg(a, a.keyword("model"));
         if (const Value* g = a.keyword("given"); g && !g->is_nil()) {
           if (g->type() == Type::Native)
             if (auto* d = dynamic_cast<DesignValue*>(g->as<lang::NativeObject>()))
-              advised(a, [&] { design::check_same_space(design::Design{s, {}, {}}, d->design, "recommend(S, given:)"); return 0; });
+              advised(a, [&] {
+                design::check_same_space(design::Design{s, {}, {}}, d->design,
+                                         "recommend(S, given:)");
+                return 0;
+              });
           o.given = tuples_arg(a, *s, *g, "given");
         }
         o.seed = seed_of(in, a);
         design::Recommendation r = advised(a, [&] { return design::recommend(*s, o); });
-        std::string note = std::string("recommended by the ") + (o.model ? "fitted model" : "seen-pair prior") +
-                           " (seed " + std::to_string(o.seed) + "): predicted OOD success " + percent(r.predicted_ood);
+        std::string note = std::string("recommended by the ") +
+                           (o.model ? "fitted model" : "seen-pair prior") + " (seed " +
+                           std::to_string(o.seed) + "): predicted OOD success " +
+                           percent(r.predicted_ood);
         if (!o.given.empty())
-          note += ", beside " + std::to_string(o.given.size()) + " given tuples (" + percent(r.given_ood) + " with those alone)";
+          note += ", beside " + std::to_string(o.given.size()) + " given tuples (" +
+                  percent(r.given_ood) + " with those alone)";
         r.design.notes.push_back(note);
         return lang::make_native<DesignValue>(std::move(r.design));
       });
   def(in, "stair(S, size: nil, base: nil)",
-      "Gao et al.'s Stair: from a base tuple, change one factor at a time in turn (to its next level), keeping the "
+      "Gao et al.'s Stair: from a base tuple, change one factor at a time in turn (to its next "
+      "level), keeping the "
       "others; ends when every level is collected, or at size tuples.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 1);
@@ -308,7 +352,8 @@ void define_advisor_builtins(Interpreter& in) {
           size = static_cast<size_t>(n);
         }
         auto base = base_arg(a, *s);
-        return advised(a, [&] { return lang::make_native<DesignValue>(design::stair(*s, size, base)); });
+        return advised(
+            a, [&] { return lang::make_native<DesignValue>(design::stair(*s, size, base)); });
       });
   def(in, "l_shape(S, base: nil)",
       "Gao et al.'s L: a base tuple, then each factor varied alone through its other levels.",
@@ -316,15 +361,19 @@ void define_advisor_builtins(Interpreter& in) {
         a.expect_count(1, 1);
         auto s = space_arg(a, 0, "S");
         auto base = base_arg(a, *s);
-        return advised(a, [&] { return lang::make_native<DesignValue>(design::l_shape(*s, base)); });
+        return advised(a,
+                       [&] { return lang::make_native<DesignValue>(design::l_shape(*s, base)); });
       });
   def(in, "read_results(path)",
-      "The results a report's per_tuple.csv holds, one per training set (for fit and for checking predictions).",
+      "The results a report's per_tuple.csv holds, one per training set (for fit and for checking "
+      "predictions).",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 1);
         const std::string path = a.get_string(0, "path");
-        if (!std::filesystem::is_regular_file(path)) throw lang::Error("read_results(): no file '" + path + "'");
-        std::vector<ResultData> rs = guarded("read_results", [&] { return results_from_csv(path); });
+        if (!std::filesystem::is_regular_file(path))
+          throw lang::Error("read_results(): no file '" + path + "'");
+        std::vector<ResultData> rs =
+            guarded("read_results", [&] { return results_from_csv(path); });
         std::vector<Value> items;
         for (ResultData& r : rs) items.push_back(lang::make_native<ResultValue>(std::move(r)));
         return lang::make_list(std::move(items));

@@ -28,8 +28,8 @@ planner::PlannerSettings planner_arg(const CallArgs& a) {
   const Value* v = a.keyword("planner");
   if (!v || v->is_nil()) return s;
   if (v->type() != Type::Record) a.type_error("planner", "a record of planner settings", *v);
-  const std::vector<std::string> known = {"knots", "max_speed", "max_accel", "clearance", "jitter",
-                                          "approach_height", "max_attempts"};
+  const std::vector<std::string> known = {"knots",  "max_speed",       "max_accel",   "clearance",
+                                          "jitter", "approach_height", "max_attempts"};
   for (const auto& field : v->as<lang::RecordObj>()->fields) {
     const std::string& key = field.first;  // not a structured binding: clang 14 cannot capture one
     const Value& value = field.second;
@@ -37,14 +37,23 @@ planner::PlannerSettings planner_arg(const CallArgs& a) {
       if (!value.is_number()) a.type_error("planner." + key, "a number", value);
       return value.as_number();
     };
-    if (key == "knots") s.knots = static_cast<int>(number());
-    else if (key == "max_speed") s.max_speed = number();
-    else if (key == "max_accel") s.max_accel = number();
-    else if (key == "clearance") s.clearance = number();
-    else if (key == "jitter") s.jitter = number();
-    else if (key == "approach_height") s.approach_height = number();
-    else if (key == "max_attempts") s.max_attempts = static_cast<int>(number());
-    else throw lang::Error("demos(): planner has no setting '" + key + "'" + lang::suggest(key, known));
+    if (key == "knots")
+      s.knots = static_cast<int>(number());
+    else if (key == "max_speed")
+      s.max_speed = number();
+    else if (key == "max_accel")
+      s.max_accel = number();
+    else if (key == "clearance")
+      s.clearance = number();
+    else if (key == "jitter")
+      s.jitter = number();
+    else if (key == "approach_height")
+      s.approach_height = number();
+    else if (key == "max_attempts")
+      s.max_attempts = static_cast<int>(number());
+    else
+      throw lang::Error("demos(): planner has no setting '" + key + "'" +
+                        lang::suggest(key, known));
   }
   return s;
 }
@@ -54,7 +63,8 @@ experiment::DemosRequest demos_request(Interpreter& in, const CallArgs& a) {
   const design::Design& d = design_arg(a, 1, "D");
   design::check_same_space(design::Design{t.space, {}, {}}, d, "demos(T, D)");
   int64_t per_tuple = a.get_int(CallArgs::keyword_only, "per_tuple", 10);
-  if (per_tuple < 1 || per_tuple > 100000) throw lang::Error("demos(): per_tuple must be 1 to 100000");
+  if (per_tuple < 1 || per_tuple > 100000)
+    throw lang::Error("demos(): per_tuple must be 1 to 100000");
   if (d.rows.empty()) throw lang::Error("demos(): the design has no tuples");
   uint64_t seed = seed_of(in, a);
   experiment::DemosRequest r;
@@ -68,14 +78,16 @@ experiment::DemosRequest demos_request(Interpreter& in, const CallArgs& a) {
   f.vocab = t.vocab(in).slots;
   for (size_t i = 0; i < d.rows.size(); ++i) {
     experiment::DemoJob job;
-    for (size_t k = 0; k < d.rows[i].size(); ++k) job.tuple.push_back(t.space->factors[k].levels[d.rows[i][k]].name);
+    for (size_t k = 0; k < d.rows[i].size(); ++k)
+      job.tuple.push_back(t.space->factors[k].levels[d.rows[i][k]].name);
     job.instruction = t.instruction_names(in, d.rows[i], "demos");
     job.stages = t.stages(in, d.rows[i], "demos");
     f.instructions[experiment::tuple_key(job.tuple)] = job.instruction;
     // Seeds follow the tuple, not its row in D: a tuple's demos are the same in every design.
     uint64_t tuple_code = 0;
     for (size_t k = 0; k < d.rows[i].size(); ++k)
-      tuple_code = tuple_code * t.space->factors[k].levels.size() + static_cast<uint64_t>(d.rows[i][k]);
+      tuple_code =
+          tuple_code * t.space->factors[k].levels.size() + static_cast<uint64_t>(d.rows[i][k]);
     for (int64_t k = 0; k < per_tuple; ++k) {
       job.seed = experiment::derive_seed(seed, {tuple_code, static_cast<uint64_t>(k)});
       r.jobs.push_back(job);
@@ -103,7 +115,8 @@ void write_demo_video(const data::DemoRecord& d, const std::string& path) {
     cv::Mat b(h, w, CV_8UC3, const_cast<uint8_t*>(d.robot0_eye_in_hand_image.data() + t * frame));
     cv::Mat both, scaled;
     cv::hconcat(a, b, both);
-    cv::resize(both, scaled, cv::Size(), scale, scale, cv::INTER_NEAREST);  // RGB still: the writer converts
+    cv::resize(both, scaled, cv::Size(), scale, scale,
+               cv::INTER_NEAREST);  // RGB still: the writer converts
     big.data.assign(scaled.data, scaled.data + scaled.total() * 3);
     video->add(big);
   }
@@ -114,7 +127,8 @@ void write_demo_video(const data::DemoRecord& d, const std::string& path) {
 std::string demo_checksum(const data::DemoRecord& d) {
   base::Fnv1a h;
   h.add(d.actions.data(), d.actions.size() * sizeof(float));
-  for (const auto* v : {&d.states, &d.robot0_eef_pos, &d.robot0_eef_quat, &d.robot0_gripper_qpos, &d.object})
+  for (const auto* v :
+       {&d.states, &d.robot0_eef_pos, &d.robot0_eef_quat, &d.robot0_gripper_qpos, &d.object})
     h.add(v->data(), v->size() * sizeof(double));
   return h.hex();
 }
@@ -128,12 +142,18 @@ std::vector<std::string> DatasetValue::field_names() const {
 }
 
 bool DatasetValue::get_field(const std::string& name, Value& out) const {
-  if (name == "path") out = lang::make_string(data->path());
-  else if (name == "demos") out = Value::integer(data->size());
-  else if (name == "steps") out = Value::integer(data->total_steps());
-  else if (name == "planner_success") out = Value::number(data->planner_success_rate());
-  else if (name == "key") out = lang::make_string(data->info().key);
-  else if (name == "env_args") out = lang::make_string(data->info().env_args);
+  if (name == "path")
+    out = lang::make_string(data->path());
+  else if (name == "demos")
+    out = Value::integer(data->size());
+  else if (name == "steps")
+    out = Value::integer(data->total_steps());
+  else if (name == "planner_success")
+    out = Value::number(data->planner_success_rate());
+  else if (name == "key")
+    out = lang::make_string(data->info().key);
+  else if (name == "env_args")
+    out = lang::make_string(data->info().env_args);
   else if (name == "tuples") {
     std::vector<Value> rows;
     for (const data::TupleCount& c : data->per_tuple()) {
@@ -183,14 +203,15 @@ const DatasetValue& dataset_arg(const CallArgs& a, size_t i, std::string_view na
 }
 
 Value open_dataset(const std::string& path) {
-  return lang::make_native<DatasetValue>(guarded("load", [&] {
-    return std::make_shared<const data::Dataset>(data::Dataset::open(path));
-  }));
+  return lang::make_native<DatasetValue>(guarded(
+      "load", [&] { return std::make_shared<const data::Dataset>(data::Dataset::open(path)); }));
 }
 
 void define_dataset_builtins(Interpreter& in) {
-  in.define("experiments", "demos(T, D, per_tuple: 10, seed: nil, images: true, horizon: 500, planner: nil)",
-            "Ipopt-planned demonstrations of every tuple of D, per_tuple each, as a robomimic HDF5 dataset "
+  in.define("experiments",
+            "demos(T, D, per_tuple: 10, seed: nil, images: true, horizon: 500, planner: nil)",
+            "Ipopt-planned demonstrations of every tuple of D, per_tuple each, as a robomimic HDF5 "
+            "dataset "
             "(cached: the same call reuses the file).",
             [](Interpreter& in, CallArgs& a) {
               a.expect_count(2, 2);
@@ -200,24 +221,26 @@ void define_dataset_builtins(Interpreter& in) {
                 return std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
               }));
             });
-  in.define("experiments", "show(data, i, path: nil)",
-            "Writes demo i of a dataset as an MP4 (both cameras side by side); returns the path.",
-            [](Interpreter& in, CallArgs& a) {
-              a.expect_count(2, 2);
-              const DatasetValue& d = dataset_arg(a, 0, "data");
-              int64_t i = a.get_int(1, "i");
-              if (i < 0 || i >= d.data->size())
-                throw lang::Error("show(): demo " + std::to_string(i) + " out of range (" +
-                                  std::to_string(d.data->size()) + " demos)");
-              std::string path = a.get_string(CallArgs::keyword_only, "path", "");
-              if (path.empty()) path = (fs::path(in.options().out_dir) / ("demo_" + std::to_string(i) + ".mp4")).string();
-              fs::create_directories(fs::absolute(path).parent_path());
-              guarded("show", [&] {
-                write_demo_video(d.data->read(static_cast<int>(i), true), path);
-                return 0;
-              });
-              return lang::make_string(path);
-            });
+  in.define(
+      "experiments", "show(data, i, path: nil)",
+      "Writes demo i of a dataset as an MP4 (both cameras side by side); returns the path.",
+      [](Interpreter& in, CallArgs& a) {
+        a.expect_count(2, 2);
+        const DatasetValue& d = dataset_arg(a, 0, "data");
+        int64_t i = a.get_int(1, "i");
+        if (i < 0 || i >= d.data->size())
+          throw lang::Error("show(): demo " + std::to_string(i) + " out of range (" +
+                            std::to_string(d.data->size()) + " demos)");
+        std::string path = a.get_string(CallArgs::keyword_only, "path", "");
+        if (path.empty())
+          path = (fs::path(in.options().out_dir) / ("demo_" + std::to_string(i) + ".mp4")).string();
+        fs::create_directories(fs::absolute(path).parent_path());
+        guarded("show", [&] {
+          write_demo_video(d.data->read(static_cast<int>(i), true), path);
+          return 0;
+        });
+        return lang::make_string(path);
+      });
 }
 
 }  // namespace tess::runtime

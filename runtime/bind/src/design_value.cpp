@@ -23,7 +23,8 @@ auto guarded(const CallArgs& a, F&& f) {
   } catch (const design::DesignError& e) {
     std::string message = e.what();
     // The library names its operation already ("sample: ..."); say it the script's way.
-    if (message.rfind(a.function() + ": ", 0) == 0) message = message.substr(a.function().size() + 2);
+    if (message.rfind(a.function() + ": ", 0) == 0)
+      message = message.substr(a.function().size() + 2);
     throw lang::Error(a.function() + "(): " + message);
   }
 }
@@ -47,7 +48,8 @@ std::vector<std::string> names_arg(const CallArgs& a, size_t i, std::string_view
 
 uint64_t seed_arg(Interpreter& in, const CallArgs& a, size_t i) {
   int64_t seed = a.get_int(i, "seed", in.options().seed);
-  if (seed < 0) throw lang::Error(a.function() + "(): seed must be 0 or more, got " + std::to_string(seed));
+  if (seed < 0)
+    throw lang::Error(a.function() + "(): seed must be 0 or more, got " + std::to_string(seed));
   return static_cast<uint64_t>(seed);
 }
 
@@ -59,13 +61,15 @@ int strength_arg(const CallArgs& a, size_t i, int max) {
   return static_cast<int>(t);
 }
 
-std::vector<design::Tuple> rows_arg(const design::Space& s, const CallArgs& a, size_t i, std::string_view name) {
+std::vector<design::Tuple> rows_arg(const design::Space& s, const CallArgs& a, size_t i,
+                                    std::string_view name) {
   std::vector<design::Tuple> rows;
   const Value& v = a.get(i, name);
   if (v.type() == Type::Native)
     if (auto* d = dynamic_cast<DesignValue*>(v.as<lang::NativeObject>())) return d->design.rows;
   if (v.type() != Type::List) a.type_error(name, "a list of tuples or a design", v);
-  for (const Value& row : v.as<lang::ListObj>()->items) rows.push_back(to_tuple(s, row, a.function()));
+  for (const Value& row : v.as<lang::ListObj>()->items)
+    rows.push_back(to_tuple(s, row, a.function()));
   return rows;
 }
 
@@ -90,10 +94,15 @@ class CoverageValue : public lang::NativeObject {
   explicit CoverageValue(design::CoverageReport r) : report(std::move(r)) {}
   std::string type_name() const override { return "coverage"; }
   std::string repr() const override { return without_newline(design::to_table(report)); }
-  std::vector<std::string> field_names() const override { return {"rows", "totals", "histogram", "strength"}; }
+  std::vector<std::string> field_names() const override {
+    return {"rows", "totals", "histogram", "strength"};
+  }
   bool get_field(const std::string& name, Value& out) const override {
     const design::Space& s = *report.space;
-    if (name == "strength") { out = Value::integer(report.strength); return true; }
+    if (name == "strength") {
+      out = Value::integer(report.strength);
+      return true;
+    }
     if (name == "histogram") {
       std::vector<Value> h;
       for (long c : report.histogram) h.push_back(Value::integer(c));
@@ -162,7 +171,8 @@ void def(Interpreter& in, const char* signature, const char* doc, lang::NativeFn
 Value tuple_value(const design::Space& s, const design::Tuple& t) {
   Value rec = lang::make_record();
   for (size_t f = 0; f < s.factors.size(); ++f)
-    rec.as<lang::RecordObj>()->fields.emplace_back(s.factors[f].name, level_value(s.factors[f].levels[t[f]]));
+    rec.as<lang::RecordObj>()->fields.emplace_back(s.factors[f].name,
+                                                   level_value(s.factors[f].levels[t[f]]));
   return rec;
 }
 
@@ -173,11 +183,19 @@ const design::Design& design_arg(const CallArgs& a, size_t i, std::string_view n
   a.type_error(name, "a design", v);
 }
 
-std::string DesignValue::repr() const { return without_newline(design::to_table(design, kShownRows)); }
+std::string DesignValue::repr() const {
+  return without_newline(design::to_table(design, kShownRows));
+}
 
 bool DesignValue::get_field(const std::string& name, Value& out) const {
-  if (name == "space") { out = lang::make_native<SpaceValue>(design.space); return true; }
-  if (name == "notes") { out = string_list(design.notes); return true; }
+  if (name == "space") {
+    out = lang::make_native<SpaceValue>(design.space);
+    return true;
+  }
+  if (name == "notes") {
+    out = string_list(design.notes);
+    return true;
+  }
   if (name == "factors") {
     std::vector<std::string> names;
     for (const auto& f : design.space->factors) names.push_back(f.name);
@@ -199,7 +217,8 @@ bool DesignValue::length(int64_t& out) const {
 }
 
 bool DesignValue::index(Interpreter&, const Value& key, Value& out) const {
-  if (!key.is_int()) throw lang::Error("a design's index must be an int, got " + lang::type_name(key));
+  if (!key.is_int())
+    throw lang::Error("a design's index must be an int, got " + lang::type_name(key));
   try {
     out = tuple_value(*design.space, design.at(static_cast<long>(key.as_int())));
   } catch (const design::DesignError& e) {
@@ -209,10 +228,12 @@ bool DesignValue::index(Interpreter&, const Value& key, Value& out) const {
 }
 
 bool DesignValue::binary(Interpreter&, char op, const Value& other, Value& out) const {
-  const DesignValue* b = other.type() == Type::Native ? dynamic_cast<DesignValue*>(other.as<lang::NativeObject>()) : nullptr;
+  const DesignValue* b = other.type() == Type::Native
+                             ? dynamic_cast<DesignValue*>(other.as<lang::NativeObject>())
+                             : nullptr;
   if (!b || (op != '|' && op != '&' && op != '-')) return false;
   try {
-    out = wrap(op == '|' ? design::unite(design, b->design)
+    out = wrap(op == '|'   ? design::unite(design, b->design)
                : op == '&' ? design::intersect(design, b->design)
                            : design::subtract(design, b->design));
   } catch (const design::DesignError& e) {
@@ -242,10 +263,11 @@ bool DesignValue::equals(const NativeObject& other) const {
 }
 
 void define_design_builtins(Interpreter& in) {
-  def(in, "full(S)", "Every valid tuple of S, first factor slowest.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    return guarded(a, [&] { return wrap(design::full(*space_arg(a, 0, "S"))); });
-  });
+  def(in, "full(S)", "Every valid tuple of S, first factor slowest.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        return guarded(a, [&] { return wrap(design::full(*space_arg(a, 0, "S"))); });
+      });
   def(in, "diagonal(S)", "The tuples (i-th level of every factor); all factors of one size.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 1);
@@ -255,10 +277,13 @@ void define_design_builtins(Interpreter& in) {
       "An orthogonal array: every t-tuple of levels equally often; an error says why none exists.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 2);
-        return guarded(a, [&] { return wrap(design::orthogonal(*space_arg(a, 0, "S"), strength_arg(a, 1, 6))); });
+        return guarded(a, [&] {
+          return wrap(design::orthogonal(*space_arg(a, 0, "S"), strength_arg(a, 1, 6)));
+        });
       });
   def(in, "covering(S, strength: 2, seed: nil, include: nil, time_limit: 1.5)",
-      "A small covering array honouring the constraints: every valid t-tuple at least once; include forces rows in.",
+      "A small covering array honouring the constraints: every valid t-tuple at least once; "
+      "include forces rows in.",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(1, 1);
         auto s = space_arg(a, 0, "S");
@@ -273,7 +298,8 @@ void define_design_builtins(Interpreter& in) {
         return guarded(a, [&] { return wrap(design::covering(*s, o)); });
       });
   def(in, "sample(S, n, cover: \"marginals\", seed: nil)",
-      "n random valid tuples that cover every level of every factor (cover: \"none\" for plain random).",
+      "n random valid tuples that cover every level of every factor (cover: \"none\" for plain "
+      "random).",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(2, 2);
         auto s = space_arg(a, 0, "S");
@@ -281,35 +307,45 @@ void define_design_builtins(Interpreter& in) {
         if (n < 0) throw lang::Error("sample(): n must be 0 or more");
         return guarded(a, [&] {
           return wrap(design::sample(*s, static_cast<size_t>(n),
-                                     design::parse_sample_cover(a.get_string(lang::CallArgs::keyword_only, "cover", "marginals")),
+                                     design::parse_sample_cover(a.get_string(
+                                         lang::CallArgs::keyword_only, "cover", "marginals")),
                                      seed_arg(in, a, lang::CallArgs::keyword_only)));
         });
       });
   def(in, "cover_pairs(S, factors, distinct: 4, size: 12, seed: nil)",
-      "size tuples whose pairs on the two factors take exactly distinct values (the paper's CovK sets).",
+      "size tuples whose pairs on the two factors take exactly distinct values (the paper's CovK "
+      "sets).",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(2, 2);
         auto s = space_arg(a, 0, "S");
-        int64_t distinct = a.get_int(lang::CallArgs::keyword_only, "distinct", 4), size = a.get_int(lang::CallArgs::keyword_only, "size", 12);
-        if (distinct < 1 || size < 1) throw lang::Error("cover_pairs(): distinct and size must be positive");
+        int64_t distinct = a.get_int(lang::CallArgs::keyword_only, "distinct", 4),
+                size = a.get_int(lang::CallArgs::keyword_only, "size", 12);
+        if (distinct < 1 || size < 1)
+          throw lang::Error("cover_pairs(): distinct and size must be positive");
         return guarded(a, [&] {
-          return wrap(design::cover_pairs(*s, names_arg(a, 1, "factors"), static_cast<size_t>(distinct),
-                                          static_cast<size_t>(size), seed_arg(in, a, lang::CallArgs::keyword_only)));
+          return wrap(design::cover_pairs(*s, names_arg(a, 1, "factors"),
+                                          static_cast<size_t>(distinct), static_cast<size_t>(size),
+                                          seed_arg(in, a, lang::CallArgs::keyword_only)));
         });
       });
-  def(in, "design(S, rows)", "Explicit tuples (lists of levels or records), each checked against S.",
+  def(in, "design(S, rows)",
+      "Explicit tuples (lists of levels or records), each checked against S.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(2, 2);
         auto s = space_arg(a, 0, "S");
         std::vector<design::Tuple> rows = rows_arg(*s, a, 1, "rows");
         return guarded(a, [&] { return wrap(design::design(*s, rows)); });
       });
-  def(in, "project(D, factors)", "The design seen through some factors (what a policy is told); repeats merged.",
+  def(in, "project(D, factors)",
+      "The design seen through some factors (what a policy is told); repeats merged.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(2, 2);
-        return guarded(a, [&] { return wrap(design::project(design_arg(a, 0, "D"), names_arg(a, 1, "factors"))); });
+        return guarded(a, [&] {
+          return wrap(design::project(design_arg(a, 0, "D"), names_arg(a, 1, "factors")));
+        });
       });
-  def(in, "csv(D)", "The design as CSV: a header of factor names, then one row of level names per tuple.",
+  def(in, "csv(D)",
+      "The design as CSV: a header of factor names, then one row of level names per tuple.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 1);
         return lang::make_string(design::to_csv(design_arg(a, 0, "D")));
@@ -320,23 +356,27 @@ void define_design_builtins(Interpreter& in) {
         return lang::make_string(design::to_json(design_arg(a, 0, "D")));
       });
   def(in, "coverage(train, test, strength: 2)",
-      "For each test tuple, which of its t-tuples train contains (the seen-pair count), and totals.",
+      "For each test tuple, which of its t-tuples train contains (the seen-pair count), and "
+      "totals.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(2, 3);
         return guarded(a, [&] {
-          return lang::make_native<CoverageValue>(
-              design::coverage(design_arg(a, 0, "train"), design_arg(a, 1, "test"), strength_arg(a, 2, 4)));
+          return lang::make_native<CoverageValue>(design::coverage(
+              design_arg(a, 0, "train"), design_arg(a, 1, "test"), strength_arg(a, 2, 4)));
         });
       });
   def(in, "shift(train, test)",
-      "Proposition 1's marginal and compositional shift terms per factor (p uniform on train, q on test).",
+      "Proposition 1's marginal and compositional shift terms per factor (p uniform on train, q on "
+      "test).",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(2, 2);
         return guarded(a, [&] {
-          return lang::make_native<ShiftValue>(design::shift(design_arg(a, 0, "train"), design_arg(a, 1, "test")));
+          return lang::make_native<ShiftValue>(
+              design::shift(design_arg(a, 0, "train"), design_arg(a, 1, "test")));
         });
       });
-  def(in, "pict(path)", "A space read from a Microsoft PICT model file (parameters, IF/THEN/ELSE, invariants).",
+  def(in, "pict(path)",
+      "A space read from a Microsoft PICT model file (parameters, IF/THEN/ELSE, invariants).",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 1);
         return guarded(a, [&] {
@@ -351,13 +391,17 @@ void define_design_builtins(Interpreter& in) {
       [list_filter](Interpreter& in, CallArgs& a) {
         a.expect_count(2, 2);
         const Value& first = a[0];
-        auto* d = first.type() == Type::Native ? dynamic_cast<DesignValue*>(first.as<lang::NativeObject>()) : nullptr;
+        auto* d = first.type() == Type::Native
+                      ? dynamic_cast<DesignValue*>(first.as<lang::NativeObject>())
+                      : nullptr;
         if (!d) return list_filter->fn(in, a);
         const Value& f = a.get_function(1, "f");
         return guarded(a, [&] {
           return wrap(design::filter(d->design, [&](const design::Tuple& t) {
             Value keep = in.call(f, {tuple_value(*d->design.space, t)});
-            if (!keep.is_bool()) throw lang::Error("filter(): the function must return a bool, got " + lang::type_name(keep));
+            if (!keep.is_bool())
+              throw lang::Error("filter(): the function must return a bool, got " +
+                                lang::type_name(keep));
             return keep.as_bool();
           }));
         });

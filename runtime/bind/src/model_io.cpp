@@ -45,17 +45,26 @@ std::string model_to_json(const design::CoverageModel& m) {
   for (size_t i = 0; i < F; ++i)
     cov.push_back(std::vector<double>(m.covariance.begin() + static_cast<long>(i * F),
                                       m.covariance.begin() + static_cast<long>((i + 1) * F)));
-  nlohmann::ordered_json j{{"format", kFormat},  {"factors", m.factors},        {"features", m.names},
-         {"weights", m.weights}, {"covariance", cov},          {"ridge", m.ridge},
-         {"sets", m.sets},       {"tuples", m.tuples},         {"episodes", m.episodes},
-         {"successes", m.successes}, {"log_likelihood", m.log_likelihood}, {"iterations", m.iterations}};
+  nlohmann::ordered_json j{{"format", kFormat},
+                           {"factors", m.factors},
+                           {"features", m.names},
+                           {"weights", m.weights},
+                           {"covariance", cov},
+                           {"ridge", m.ridge},
+                           {"sets", m.sets},
+                           {"tuples", m.tuples},
+                           {"episodes", m.episodes},
+                           {"successes", m.successes},
+                           {"log_likelihood", m.log_likelihood},
+                           {"iterations", m.iterations}};
   return j.dump(1);
 }
 
 design::CoverageModel model_from_json(const std::string& text, const std::string& path) {
   try {
     json j = json::parse(text);
-    if (j.at("format") != kFormat) throw std::runtime_error("its format is not " + std::string(kFormat));
+    if (j.at("format") != kFormat)
+      throw std::runtime_error("its format is not " + std::string(kFormat));
     design::CoverageModel m;
     m.factors = j.at("factors").get<std::vector<std::string>>();
     if (m.factors.size() < 2) throw std::runtime_error("it names fewer than two factors");
@@ -64,17 +73,22 @@ design::CoverageModel model_from_json(const std::string& text, const std::string
       throw std::runtime_error("its features are not those of its factors");
     const size_t F = m.names.size();
     for (const json& w : j.at("weights")) m.weights.push_back(finite(w, "a weight"));
-    if (m.weights.size() != F) throw std::runtime_error("it has " + std::to_string(m.weights.size()) + " weights for " +
-                                                        std::to_string(F) + " features");
+    if (m.weights.size() != F)
+      throw std::runtime_error("it has " + std::to_string(m.weights.size()) + " weights for " +
+                               std::to_string(F) + " features");
     const json& cov = j.at("covariance");
-    if (!cov.is_array() || cov.size() != F) throw std::runtime_error("its covariance is not " + std::to_string(F) + " x " + std::to_string(F));
+    if (!cov.is_array() || cov.size() != F)
+      throw std::runtime_error("its covariance is not " + std::to_string(F) + " x " +
+                               std::to_string(F));
     for (const json& row : cov) {
       if (!row.is_array() || row.size() != F)
-        throw std::runtime_error("its covariance is not " + std::to_string(F) + " x " + std::to_string(F));
+        throw std::runtime_error("its covariance is not " + std::to_string(F) + " x " +
+                                 std::to_string(F));
       for (const json& x : row) m.covariance.push_back(finite(x, "a covariance entry"));
     }
     for (size_t i = 0; i < F; ++i)
-      if (m.covariance[i * F + i] < 0) throw std::runtime_error("its covariance has a negative variance");
+      if (m.covariance[i * F + i] < 0)
+        throw std::runtime_error("its covariance has a negative variance");
     m.ridge = finite(j.at("ridge"), "ridge");
     m.sets = j.at("sets");
     m.tuples = j.at("tuples");
@@ -91,10 +105,13 @@ design::CoverageModel model_from_json(const std::string& text, const std::string
 
 void define_model_save_load(Interpreter& in) {
   auto old_save = in.find_builtin("save"), old_load = in.find_builtin("load");
-  in.define("experiments", "save(x, path)", "Writes a dataset, policy, result or coverage model to a file; returns the path.",
+  in.define("experiments", "save(x, path)",
+            "Writes a dataset, policy, result or coverage model to a file; returns the path.",
             [old_save](Interpreter& in, CallArgs& a) {
               const Value* x = a.find(0, "x");
-              auto* m = x && x->type() == Type::Native ? dynamic_cast<ModelValue*>(x->as<lang::NativeObject>()) : nullptr;
+              auto* m = x && x->type() == Type::Native
+                            ? dynamic_cast<ModelValue*>(x->as<lang::NativeObject>())
+                            : nullptr;
               if (!m) return old_save->fn(in, a);
               a.expect_count(2, 2);
               const std::string path = a.get_string(1, "path");
@@ -105,15 +122,18 @@ void define_model_save_load(Interpreter& in) {
               return lang::make_string(path);
             });
   in.define("experiments", "load(path)",
-            "Opens a dataset (HDF5), a policy checkpoint, a result or a coverage model (JSON) by its content.",
+            "Opens a dataset (HDF5), a policy checkpoint, a result or a coverage model (JSON) by "
+            "its content.",
             [old_load](Interpreter& in, CallArgs& a) {
               a.expect_count(1, 1);
               const std::string path = a.get_string(0, "path");
-              if (!std::filesystem::is_regular_file(path) || !looks_like_model(path)) return old_load->fn(in, a);
+              if (!std::filesystem::is_regular_file(path) || !looks_like_model(path))
+                return old_load->fn(in, a);
               std::ifstream file(path);
               std::stringstream text;
               text << file.rdbuf();
-              return lang::make_native<ModelValue>(guarded("load", [&] { return model_from_json(text.str(), path); }));
+              return lang::make_native<ModelValue>(
+                  guarded("load", [&] { return model_from_json(text.str(), path); }));
             });
 }
 

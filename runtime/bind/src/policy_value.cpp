@@ -22,22 +22,32 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kModelKeys = {"width", "heads", "qformer_layers", "head_layers", "mlp_ratio", "chunk"};
+const std::vector<std::string> kModelKeys = {"width",       "heads",     "qformer_layers",
+                                             "head_layers", "mlp_ratio", "chunk"};
 
 void apply_model(const CallArgs& a, nn::PolicyConfig& cfg) {
   const Value* v = a.keyword("model");
   if (!v || v->is_nil()) return;
-  if (v->type() != Type::Record) a.type_error("model", "a record like {width: 128, head_layers: 4}", *v);
+  if (v->type() != Type::Record)
+    a.type_error("model", "a record like {width: 128, head_layers: 4}", *v);
   for (const auto& [k, value] : v->as<lang::RecordObj>()->fields) {
     if (!value.is_int()) a.type_error("model." + k, "an int", value);
     int x = static_cast<int>(value.as_int());
-    if (k == "width") cfg.width = x;
-    else if (k == "heads") cfg.heads = x;
-    else if (k == "qformer_layers") cfg.qformer_layers = x;
-    else if (k == "head_layers") cfg.head_layers = x;
-    else if (k == "mlp_ratio") cfg.mlp_ratio = x;
-    else if (k == "chunk") cfg.chunk = x;
-    else throw lang::Error(a.function() + "(): model has no setting '" + k + "'" + lang::suggest(k, kModelKeys));
+    if (k == "width")
+      cfg.width = x;
+    else if (k == "heads")
+      cfg.heads = x;
+    else if (k == "qformer_layers")
+      cfg.qformer_layers = x;
+    else if (k == "head_layers")
+      cfg.head_layers = x;
+    else if (k == "mlp_ratio")
+      cfg.mlp_ratio = x;
+    else if (k == "chunk")
+      cfg.chunk = x;
+    else
+      throw lang::Error(a.function() + "(): model has no setting '" + k + "'" +
+                        lang::suggest(k, kModelKeys));
   }
   try {
     cfg.validate();
@@ -47,12 +57,14 @@ void apply_model(const CallArgs& a, nn::PolicyConfig& cfg) {
 }
 
 // The schedule keywords train_policy and finetune share; `describe` collects them for the key.
-nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describe, int default_steps, double default_lr) {
+nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describe,
+                               int default_steps, double default_lr) {
   nn::TrainOptions o;
   o.steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "steps", default_steps));
   o.batch = static_cast<int>(a.get_int(CallArgs::keyword_only, "batch", 64));
   o.lr = a.get_number(CallArgs::keyword_only, "lr", default_lr);
-  o.warmup = static_cast<int>(a.get_int(CallArgs::keyword_only, "warmup", std::min(100, o.steps / 10)));
+  o.warmup =
+      static_cast<int>(a.get_int(CallArgs::keyword_only, "warmup", std::min(100, o.steps / 10)));
   o.ema = a.get_number(CallArgs::keyword_only, "ema", 0.0);
   o.threads = static_cast<int>(a.get_int(CallArgs::keyword_only, "threads", 1));
   o.seed = seed_of(in, a);
@@ -68,14 +80,20 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   o.identity_init = a.get_number(CallArgs::keyword_only, "identity_init", 1.0);
   // How often a training checkpoint is written: it changes only what a killed run redoes, not the
   // result, so it is not part of the key.
-  o.checkpoint_every = static_cast<int>(a.get_int(CallArgs::keyword_only, "checkpoint_every", 1000));
+  o.checkpoint_every =
+      static_cast<int>(a.get_int(CallArgs::keyword_only, "checkpoint_every", 1000));
   std::string time = a.get_string(CallArgs::keyword_only, "time", "uniform");
-  if (time == "beta") o.time = nn::TimeSampling::Beta;
-  else if (time != "uniform") throw lang::Error(a.function() + "(): time must be \"uniform\" or \"beta\"");
-  if (o.steps < 1 || o.batch < 1 || o.threads < 1 || o.warmup < 0 || !(o.lr > 0) || o.ema < 0 || o.ema >= 1 ||
-      o.start_steps < 0 || o.start_repeat < 1 || !(o.identity_init > 0) || o.checkpoint_every < 1)
-    throw lang::Error(a.function() + "(): steps, batch, threads, start_repeat and checkpoint_every must be 1 or more, "
-                      "start_steps 0 or more, lr and identity_init above 0, ema in [0, 1)");
+  if (time == "beta")
+    o.time = nn::TimeSampling::Beta;
+  else if (time != "uniform")
+    throw lang::Error(a.function() + "(): time must be \"uniform\" or \"beta\"");
+  if (o.steps < 1 || o.batch < 1 || o.threads < 1 || o.warmup < 0 || !(o.lr > 0) || o.ema < 0 ||
+      o.ema >= 1 || o.start_steps < 0 || o.start_repeat < 1 || !(o.identity_init > 0) ||
+      o.checkpoint_every < 1)
+    throw lang::Error(
+        a.function() +
+        "(): steps, batch, threads, start_repeat and checkpoint_every must be 1 or more, "
+        "start_steps 0 or more, lr and identity_init above 0, ema in [0, 1)");
   describe["steps"] = o.steps;
   describe["batch"] = o.batch;
   describe["lr"] = o.lr;
@@ -100,13 +118,19 @@ std::string PolicyValue::repr() const {
   return out.str();
 }
 
-std::vector<std::string> PolicyValue::field_names() const { return {"obs", "losses", "steps", "parameters", "key"}; }
+std::vector<std::string> PolicyValue::field_names() const {
+  return {"obs", "losses", "steps", "parameters", "key"};
+}
 
 bool PolicyValue::get_field(const std::string& name, Value& out) const {
-  if (name == "obs") out = lang::make_string(obs);
-  else if (name == "steps") out = Value::integer(static_cast<int64_t>(policy->losses.size()));
-  else if (name == "parameters") out = Value::integer(static_cast<int64_t>(policy->model->params().size()));
-  else if (name == "key") out = lang::make_string(key);
+  if (name == "obs")
+    out = lang::make_string(obs);
+  else if (name == "steps")
+    out = Value::integer(static_cast<int64_t>(policy->losses.size()));
+  else if (name == "parameters")
+    out = Value::integer(static_cast<int64_t>(policy->model->params().size()));
+  else if (name == "key")
+    out = lang::make_string(key);
   else if (name == "losses") {
     std::vector<Value> xs;
     for (float l : policy->losses) xs.push_back(Value::number(l));
@@ -119,7 +143,8 @@ bool PolicyValue::get_field(const std::string& name, Value& out) const {
 
 void check_vocab(Interpreter& in, const PolicyValue& p, const TaskValue& t, const std::string& fn) {
   if (p.vocab != t.vocab(in).slots)
-    throw lang::Error(fn + "(): the policy was trained with other instruction levels than task " + t.name + " gives");
+    throw lang::Error(fn + "(): the policy was trained with other instruction levels than task " +
+                      t.name + " gives");
 }
 
 const PolicyValue& policy_arg(const CallArgs& a, size_t i, std::string_view name) {
@@ -129,76 +154,101 @@ const PolicyValue& policy_arg(const CallArgs& a, size_t i, std::string_view name
   a.type_error(name, "a policy", v);
 }
 
-void save_policy_value(const PolicyValue& p, const std::string& path) { experiment::save_trained_policy(p, path); }
+void save_policy_value(const PolicyValue& p, const std::string& path) {
+  experiment::save_trained_policy(p, path);
+}
 
 Value load_policy_value(const std::string& path) {
-  return guarded("load", [&] { return lang::make_native<PolicyValue>(experiment::load_trained_policy(path)); });
+  return guarded("load", [&] {
+    return lang::make_native<PolicyValue>(experiment::load_trained_policy(path));
+  });
 }
 
 void define_policy_builtins(Interpreter& in) {
   // Datasets this interpreter converted into training data, shared by its train and finetune calls.
   auto converted = std::make_shared<experiment::TrainingDataCache>();
+  in.define(
+      "experiments",
+      "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
+      "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
+      "start_repeat: 16, "
+      "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
+      "encoder_layouts: 8000)",
+      "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss "
+      "curve.",
+      [converted](Interpreter& in, CallArgs& a) {
+        a.expect_count(1, 1);
+        const DatasetValue& d = dataset_arg(a, 0, "data");
+        std::string obs = a.get_string(CallArgs::keyword_only, "obs", "state");
+        if (obs != "state" && obs != "rgb")
+          throw lang::Error("train_policy(): obs must be \"state\" or \"rgb\"");
+        json describe{{"data", d.data->info().key}, {"obs", obs}};
+        // rgb: the pose encoder pretrained on the dataset's frames, or the frozen random one.
+        const std::string encoder = a.get_string(CallArgs::keyword_only, "encoder", "pose");
+        const int encoder_steps =
+            static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 8000));
+        const int encoder_layouts =
+            static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 8000));
+        if (encoder != "pose" && encoder != "random")
+          throw lang::Error("train_policy(): encoder must be \"pose\" or \"random\"" +
+                            lang::suggest(encoder, {"pose", "random"}));
+        auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
+        if (obs != "rgb" &&
+            (given("encoder") || given("encoder_steps") || given("encoder_layouts")))
+          throw lang::Error(
+              "train_policy(): encoder, encoder_steps and encoder_layouts apply to obs: \"rgb\" "
+              "only");
+        if (encoder_steps < 1 || encoder_layouts < 0)
+          throw lang::Error(
+              "train_policy(): encoder_steps must be 1 or more, encoder_layouts 0 or more");
+        const bool pose = obs == "rgb" && encoder == "pose";
+        if (pose)
+          describe["encoder"] = {
+              {"kind", "pose"}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
+        nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
+        return guarded("train_policy", [&] {
+          const experiment::StageContext context = stage_context(in);
+          const experiment::DemosFacts facts = experiment::demos_facts(*d.data);
+          const int entities = facts.entities();
+          experiment::Training t;
+          t.data = d.data->path();
+          t.loaded_data = d.data;
+          t.obs = obs;
+          if (pose) {
+            const nn::EncoderConfig camera = experiment::encoder_for(facts);
+            const experiment::PretrainedEncoder e =
+                experiment::pretrained_pose_encoder(context, *d.data, facts, camera.height,
+                                                    camera.width, encoder_steps, encoder_layouts);
+            t.pose_encoder = e.path;
+            t.loaded_encoder = e.encoder;
+            describe["encoder"]["weights"] = experiment::weights_key(*e.encoder);
+          }
+          std::vector<int> levels;
+          for (const auto& slot : facts.vocab) levels.push_back(static_cast<int>(slot.size()));
+          // The pose encoder estimates the state tokens, so its policy is shaped as a state one.
+          nn::PolicyConfig cfg =
+              obs == "rgb" && !pose
+                  ? nn::rgb_config(nn::FrozenEncoder(experiment::encoder_for(facts)), levels)
+                  : nn::state_config(entities, levels);
+          // Object positions seen from the hand: the same function in every layout.
+          cfg.relative_positions =
+              a.get_bool(CallArgs::keyword_only, "relative", obs == "state" || pose);
+          apply_model(a, cfg);
+          describe["model"] = cfg.describe();
+          t.config = cfg;
+          t.options = opts;
+          t.description = describe.dump();
+          return lang::make_native<PolicyValue>(
+              experiment::trained_policy(context, std::move(t), converted.get()));
+        });
+      });
   in.define("experiments",
-            "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
-            "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, start_repeat: 16, "
-            "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, encoder_layouts: 8000)",
-            "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss curve.",
-            [converted](Interpreter& in, CallArgs& a) {
-              a.expect_count(1, 1);
-              const DatasetValue& d = dataset_arg(a, 0, "data");
-              std::string obs = a.get_string(CallArgs::keyword_only, "obs", "state");
-              if (obs != "state" && obs != "rgb") throw lang::Error("train_policy(): obs must be \"state\" or \"rgb\"");
-              json describe{{"data", d.data->info().key}, {"obs", obs}};
-              // rgb: the pose encoder pretrained on the dataset's frames, or the frozen random one.
-              const std::string encoder = a.get_string(CallArgs::keyword_only, "encoder", "pose");
-              const int encoder_steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 8000));
-              const int encoder_layouts = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 8000));
-              if (encoder != "pose" && encoder != "random")
-                throw lang::Error("train_policy(): encoder must be \"pose\" or \"random\"" + lang::suggest(encoder, {"pose", "random"}));
-              auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
-              if (obs != "rgb" && (given("encoder") || given("encoder_steps") || given("encoder_layouts")))
-                throw lang::Error("train_policy(): encoder, encoder_steps and encoder_layouts apply to obs: \"rgb\" only");
-              if (encoder_steps < 1 || encoder_layouts < 0)
-                throw lang::Error("train_policy(): encoder_steps must be 1 or more, encoder_layouts 0 or more");
-              const bool pose = obs == "rgb" && encoder == "pose";
-              if (pose) describe["encoder"] = {{"kind", "pose"}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
-              nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
-              return guarded("train_policy", [&] {
-                const experiment::StageContext context = stage_context(in);
-                const experiment::DemosFacts facts = experiment::demos_facts(*d.data);
-                const int entities = facts.entities();
-                experiment::Training t;
-                t.data = d.data->path();
-                t.loaded_data = d.data;
-                t.obs = obs;
-                if (pose) {
-                  const nn::EncoderConfig camera = experiment::encoder_for(facts);
-                  const experiment::PretrainedEncoder e = experiment::pretrained_pose_encoder(
-                      context, *d.data, facts, camera.height, camera.width, encoder_steps, encoder_layouts);
-                  t.pose_encoder = e.path;
-                  t.loaded_encoder = e.encoder;
-                  describe["encoder"]["weights"] = experiment::weights_key(*e.encoder);
-                }
-                std::vector<int> levels;
-                for (const auto& slot : facts.vocab) levels.push_back(static_cast<int>(slot.size()));
-                // The pose encoder estimates the state tokens, so its policy is shaped as a state one.
-                nn::PolicyConfig cfg = obs == "rgb" && !pose
-                                           ? nn::rgb_config(nn::FrozenEncoder(experiment::encoder_for(facts)), levels)
-                                           : nn::state_config(entities, levels);
-                // Object positions seen from the hand: the same function in every layout.
-                cfg.relative_positions = a.get_bool(CallArgs::keyword_only, "relative", obs == "state" || pose);
-                apply_model(a, cfg);
-                describe["model"] = cfg.describe();
-                t.config = cfg;
-                t.options = opts;
-                t.description = describe.dump();
-                return lang::make_native<PolicyValue>(experiment::trained_policy(context, std::move(t), converted.get()));
-              });
-            });
-  in.define("experiments",
-            "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: \"uniform\", "
-            "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16, checkpoint_every: 1000)",
-            "Continues training a policy on new data from its weights, optimizer and normalisation (cached).",
+            "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: "
+            "\"uniform\", "
+            "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16, "
+            "checkpoint_every: 1000)",
+            "Continues training a policy on new data from its weights, optimizer and normalisation "
+            "(cached).",
             [converted](Interpreter& in, CallArgs& a) {
               a.expect_count(2, 2);
               const PolicyValue& base = policy_arg(a, 0, "policy");
@@ -206,9 +256,11 @@ void define_policy_builtins(Interpreter& in) {
               json describe{{"policy", base.key}, {"data", d.data->info().key}};
               nn::TrainOptions opts = train_options(in, a, describe, 1000, 1e-3);
               if (const Value* f = a.keyword("freeze"); f && !f->is_nil()) {
-                if (f->type() != Type::List) a.type_error("freeze", "a list of parameter-name prefixes", *f);
+                if (f->type() != Type::List)
+                  a.type_error("freeze", "a list of parameter-name prefixes", *f);
                 for (const Value& v : f->as<lang::ListObj>()->items) {
-                  if (v.type() != Type::String) a.type_error("freeze", "a list of parameter-name prefixes", v);
+                  if (v.type() != Type::String)
+                    a.type_error("freeze", "a list of parameter-name prefixes", v);
                   opts.freeze.push_back(v.as<lang::StringObj>()->text);
                 }
               }

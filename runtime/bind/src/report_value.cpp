@@ -49,7 +49,8 @@ std::vector<Reference> reference_arg(const CallArgs& a, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     const Value& item = v->as<lang::ListObj>()->items[i];
     if (item.is_nil()) continue;
-    if (item.type() != Type::Record) a.type_error("reference", "records like {id: 80.4, ood: 78.2}", item);
+    if (item.type() != Type::Record)
+      a.type_error("reference", "records like {id: 80.4, ood: 78.2}", item);
     auto get = [&](const char* key) {
       const Value* x = item.as<lang::RecordObj>()->find(key);
       if (!x || x->is_nil()) return kNaN;
@@ -61,14 +62,17 @@ std::vector<Reference> reference_arg(const CallArgs& a, size_t n) {
   return out;
 }
 
-void summary_section(report::Page& page, const std::vector<const ResultData*>& rs, const fs::path& dir) {
-  std::vector<std::string> header = {"set", "B", "ID %", "ID sem", "OOD %", "OOD sem", "total %",
-                                     "same-receptacle OOD %", "seen-pair r", "policies", "episodes"};
+void summary_section(report::Page& page, const std::vector<const ResultData*>& rs,
+                     const fs::path& dir) {
+  std::vector<std::string> header = {"set",         "B",        "ID %",    "ID sem",
+                                     "OOD %",       "OOD sem",  "total %", "same-receptacle OOD %",
+                                     "seen-pair r", "policies", "episodes"};
   std::vector<std::vector<std::string>> rows;
   for (size_t i = 0; i < rs.size(); ++i) {
     const ResultData& r = *rs[i];
-    rows.push_back({name_of(r, i), std::to_string(r.budget), fixed(r.id), fixed(r.id_sem), fixed(r.ood), fixed(r.ood_sem),
-                    fixed(r.total), fixed(r.same_receptacle_ood), fixed(r.seen_correlation, 2), std::to_string(r.runs.size()),
+    rows.push_back({name_of(r, i), std::to_string(r.budget), fixed(r.id), fixed(r.id_sem),
+                    fixed(r.ood), fixed(r.ood_sem), fixed(r.total), fixed(r.same_receptacle_ood),
+                    fixed(r.seen_correlation, 2), std::to_string(r.runs.size()),
                     std::to_string(r.episodes)});
   }
   report::write_csv((dir / "summary.csv").string(), header, rows);
@@ -76,8 +80,8 @@ void summary_section(report::Page& page, const std::vector<const ResultData*>& r
   page.table(header, rows, "summary.csv");
 }
 
-void budget_plot(report::Page& page, const std::vector<const ResultData*>& rs, const std::vector<Reference>& refs,
-                 const fs::path& dir) {
+void budget_plot(report::Page& page, const std::vector<const ResultData*>& rs,
+                 const std::vector<Reference>& refs, const fs::path& dir) {
   report::LinePlot plot;
   plot.frame = {"Success by training set", "training set", "success %", 800, 500, 0.0, 100.0};
   report::Series id{"ID", {}, {}, {}, false, report::colors::blue};
@@ -89,7 +93,8 @@ void budget_plot(report::Page& page, const std::vector<const ResultData*>& rs, c
     plot.x_categories.push_back(name_of(r, i) + " (" + std::to_string(r.budget) + ")");
     const double x = static_cast<double>(i);
     for (auto [s, y, e] : {std::tuple{&id, r.id, r.id_sem}, std::tuple{&ood, r.ood, r.ood_sem},
-                           std::tuple{&ref_id, refs[i].id, refs[i].id_sem}, std::tuple{&ref_ood, refs[i].ood, refs[i].ood_sem}}) {
+                           std::tuple{&ref_id, refs[i].id, refs[i].id_sem},
+                           std::tuple{&ref_ood, refs[i].ood, refs[i].ood_sem}}) {
       s->x.push_back(x);
       s->y.push_back(y);
       s->err.push_back(std::isfinite(e) ? e : 0.0);
@@ -104,14 +109,21 @@ void budget_plot(report::Page& page, const std::vector<const ResultData*>& rs, c
   const bool any_ref = has_values(ref_id) || has_values(ref_ood);
   report::line_plot(plot, (dir / "success_vs_budget.png").string());
   page.heading("Success versus training set");
-  page.image("success_vs_budget.png", "ID and OOD success (mean and standard error over policies)" +
-                                          std::string(any_ref ? "; dashed: the paper's published numbers" : ""));
+  page.image("success_vs_budget.png",
+             "ID and OOD success (mean and standard error over policies)" +
+                 std::string(any_ref ? "; dashed: the paper's published numbers" : ""));
 }
 
-void seen_pairs_plot(report::Page& page, const std::vector<const ResultData*>& rs, const fs::path& dir) {
+void seen_pairs_plot(report::Page& page, const std::vector<const ResultData*>& rs,
+                     const fs::path& dir) {
   report::ScatterPlot plot;
-  plot.frame = {"Held-out tuples: seen pairs versus success", "seen pairs (of the tuple's factor pairs)",
-                "OOD success %", 800, 500, 0.0, 100.0};
+  plot.frame = {"Held-out tuples: seen pairs versus success",
+                "seen pairs (of the tuple's factor pairs)",
+                "OOD success %",
+                800,
+                500,
+                0.0,
+                100.0};
   plot.jitter = 0.12;
   plot.mean_line = true;
   plot.integer_x = true;
@@ -128,28 +140,38 @@ void seen_pairs_plot(report::Page& page, const std::vector<const ResultData*>& r
   if (plot.groups.empty()) return;
   report::scatter_plot(plot, (dir / "seen_pairs_vs_success.png").string());
   page.heading("Seen pairs predict held-out success");
-  page.image("seen_pairs_vs_success.png", "each point a held-out tuple; lines through the mean at each count");
+  page.image("seen_pairs_vs_success.png",
+             "each point a held-out tuple; lines through the mean at each count");
 }
 
 // Two-stage tasks: how often the first object went where the second belongs.
-void violations_plot(report::Page& page, const std::vector<const ResultData*>& rs, const fs::path& dir) {
+void violations_plot(report::Page& page, const std::vector<const ResultData*>& rs,
+                     const fs::path& dir) {
   report::BarPlot plot;
-  plot.frame = {"Same-receptacle violations, given a first placement", "training set", "violations %", 800, 500, 0.0,
+  plot.frame = {"Same-receptacle violations, given a first placement",
+                "training set",
+                "violations %",
+                800,
+                500,
+                0.0,
                 std::nullopt};
-  report::BarSeries id{"ID", {}, {}, {}, report::colors::blue}, ood{"OOD", {}, {}, {}, report::colors::vermillion};
+  report::BarSeries id{"ID", {}, {}, {}, report::colors::blue},
+      ood{"OOD", {}, {}, {}, report::colors::vermillion};
   bool any = false;
   for (size_t i = 0; i < rs.size(); ++i) {
     plot.categories.push_back(name_of(*rs[i], i));
     id.values.push_back(rs[i]->same_receptacle_id);
     ood.values.push_back(rs[i]->same_receptacle_ood);
-    any = any || std::isfinite(rs[i]->same_receptacle_id) || std::isfinite(rs[i]->same_receptacle_ood);
+    any = any || std::isfinite(rs[i]->same_receptacle_id) ||
+          std::isfinite(rs[i]->same_receptacle_ood);
   }
   if (!any) return;
   plot.series = {id, ood};
   report::bar_plot(plot, (dir / "same_receptacle.png").string());
   page.heading("Same-receptacle violations");
-  page.image("same_receptacle.png", "episodes whose first object ended in the second object's receptacle, of those "
-                                    "with a first placement");
+  page.image("same_receptacle.png",
+             "episodes whose first object ended in the second object's receptacle, of those "
+             "with a first placement");
 }
 
 // Rows are the first factors' level combinations, columns the last factors'.
@@ -164,7 +186,8 @@ void tuple_grid(report::Page& page, const ResultData& r, size_t index, const fs:
   report::GridPlot plot;
   plot.title = "Per-tuple success: " + name_of(r, index);
   std::string xl, yl;
-  for (size_t f = 0; f < nf; ++f) (f < split ? yl : xl) += (f == 0 || f == split ? "" : ", ") + r.factors[f];
+  for (size_t f = 0; f < nf; ++f)
+    (f < split ? yl : xl) += (f == 0 || f == split ? "" : ", ") + r.factors[f];
   plot.x_label = xl;
   plot.y_label = yl;
   std::map<std::string, int> row_of, col_of;
@@ -184,7 +207,8 @@ void tuple_grid(report::Page& page, const ResultData& r, size_t index, const fs:
   plot.width = std::max(700, std::min(1800, 260 + 70 * static_cast<int>(plot.cols.size())));
   const std::string file = "tuples_" + std::to_string(index + 1) + ".png";
   report::grid_plot(plot, (dir / file).string());
-  page.image(file, name_of(r, index) + ": outlined cells are training tuples; grey ones were not evaluated");
+  page.image(file, name_of(r, index) +
+                       ": outlined cells are training tuples; grey ones were not evaluated");
 }
 
 // How episodes ended, stage by stage: all -> stage 1 reached -> ... -> success, with a branch
@@ -217,14 +241,17 @@ void failure_flow(report::Page& page, const ResultData& r, size_t index, const f
     const bool success = cls == "none";
     plot.nodes.push_back({success ? "success" : cls, success ? stages + 1 : k + 1,
                           success ? report::colors::blue : report::colors::vermillion});
-    plot.links.push_back({reached_node[k], static_cast<int>(plot.nodes.size()) - 1, static_cast<double>(count)});
+    plot.links.push_back(
+        {reached_node[k], static_cast<int>(plot.nodes.size()) - 1, static_cast<double>(count)});
   }
   int columns = 0;
   for (const report::FlowNode& n : plot.nodes) columns = std::max(columns, n.column + 1);
-  for (int c = 1; c < columns; ++c) plot.column_labels.push_back(c <= stages ? "stage " + std::to_string(c) : "end");
+  for (int c = 1; c < columns; ++c)
+    plot.column_labels.push_back(c <= stages ? "stage " + std::to_string(c) : "end");
   const std::string file = "flow_" + std::to_string(index + 1) + ".png";
   report::flow_plot(plot, (dir / file).string());
-  page.image(file, name_of(r, index) + ": episodes flowing through the stages; red branches are failure classes");
+  page.image(file, name_of(r, index) +
+                       ": episodes flowing through the stages; red branches are failure classes");
 }
 
 void per_tuple_csv(const std::vector<const ResultData*>& rs, const fs::path& dir) {
@@ -237,8 +264,9 @@ void per_tuple_csv(const std::vector<const ResultData*>& rs, const fs::path& dir
       if (t.tuple.size() + 6 != header.size()) continue;  // a result of another task
       std::vector<std::string> row = {name_of(*rs[i], i)};
       row.insert(row.end(), t.tuple.begin(), t.tuple.end());
-      row.insert(row.end(), {t.in_train ? "1" : "0", std::to_string(t.seen), std::to_string(t.episodes),
-                             std::to_string(t.successes), fixed(t.success())});
+      row.insert(row.end(),
+                 {t.in_train ? "1" : "0", std::to_string(t.seen), std::to_string(t.episodes),
+                  std::to_string(t.successes), fixed(t.success())});
       rows.push_back(row);
     }
   report::write_csv((dir / "per_tuple.csv").string(), header, rows);
@@ -247,57 +275,64 @@ void per_tuple_csv(const std::vector<const ResultData*>& rs, const fs::path& dir
 }  // namespace
 
 void define_report_builtins(Interpreter& in) {
-  in.define("experiments", "report(results, path, title: \"tessera report\", reference: nil, predictions: nil)",
-            "Writes an HTML page with PNG plots and CSV tables of a list of results into folder path "
-            "(relative paths are under --out); returns the page's path. predictions (from predict, one per result) add "
-            "predicted against measured success.",
-            [](Interpreter& in, CallArgs& a) {
-              a.expect_count(2, 2);
-              const Value& list = a.get(0, "results");
-              std::vector<const ResultData*> rs;
-              if (list.type() == Type::Native && dynamic_cast<ResultValue*>(list.as<lang::NativeObject>())) {
-                rs.push_back(&dynamic_cast<ResultValue*>(list.as<lang::NativeObject>())->data);
-              } else {
-                if (list.type() != Type::List) a.type_error("results", "a list of results", list);
-                for (const Value& v : list.as<lang::ListObj>()->items) {
-                  auto* r = v.type() == Type::Native ? dynamic_cast<ResultValue*>(v.as<lang::NativeObject>()) : nullptr;
-                  if (!r) a.type_error("results", "a list of results", v);
-                  rs.push_back(&r->data);
-                }
-              }
-              if (rs.empty()) throw lang::Error("report(): no results to report");
-              std::vector<Reference> refs = reference_arg(a, rs.size());
-              std::vector<const PredictionValue*> predictions = predictions_arg(a, rs.size());
-              fs::path dir = a.get_string(1, "path");
-              if (dir.is_relative()) dir = fs::path(in.options().out_dir) / dir;
-              const std::string title = a.get_string(CallArgs::keyword_only, "title", "tessera report");
-              return guarded("report", [&] {
-                fs::create_directories(dir);
-                report::Page page(title);
-                summary_section(page, rs, dir);
-                budget_plot(page, rs, refs, dir);
-                seen_pairs_plot(page, rs, dir);
-                prediction_section(page, rs, predictions, dir);
-                violations_plot(page, rs, dir);
-                page.heading("Per-tuple success");
-                for (size_t i = 0; i < rs.size(); ++i) tuple_grid(page, *rs[i], i, dir);
-                page.heading("Failure flows");
-                for (size_t i = 0; i < rs.size(); ++i) failure_flow(page, *rs[i], i, dir);
-                per_tuple_csv(rs, dir);
-                page.paragraph("Per-tuple numbers: per_tuple.csv.");
-                std::vector<report::Link> videos;
-                for (size_t i = 0; i < rs.size(); ++i)
-                  for (const std::string& v : rs[i]->videos)
-                    videos.push_back({name_of(*rs[i], i) + ": " + fs::path(v).stem().string(), fs::absolute(v).string()});
-                if (!videos.empty()) {
-                  page.heading("Rollout videos");
-                  page.links(videos);
-                }
-                const fs::path index = dir / "index.html";
-                page.write(index.string());
-                return lang::make_string(index.string());
-              });
-            });
+  in.define(
+      "experiments",
+      "report(results, path, title: \"tessera report\", reference: nil, predictions: nil)",
+      "Writes an HTML page with PNG plots and CSV tables of a list of results into folder path "
+      "(relative paths are under --out); returns the page's path. predictions (from predict, one "
+      "per result) add "
+      "predicted against measured success.",
+      [](Interpreter& in, CallArgs& a) {
+        a.expect_count(2, 2);
+        const Value& list = a.get(0, "results");
+        std::vector<const ResultData*> rs;
+        if (list.type() == Type::Native &&
+            dynamic_cast<ResultValue*>(list.as<lang::NativeObject>())) {
+          rs.push_back(&dynamic_cast<ResultValue*>(list.as<lang::NativeObject>())->data);
+        } else {
+          if (list.type() != Type::List) a.type_error("results", "a list of results", list);
+          for (const Value& v : list.as<lang::ListObj>()->items) {
+            auto* r = v.type() == Type::Native
+                          ? dynamic_cast<ResultValue*>(v.as<lang::NativeObject>())
+                          : nullptr;
+            if (!r) a.type_error("results", "a list of results", v);
+            rs.push_back(&r->data);
+          }
+        }
+        if (rs.empty()) throw lang::Error("report(): no results to report");
+        std::vector<Reference> refs = reference_arg(a, rs.size());
+        std::vector<const PredictionValue*> predictions = predictions_arg(a, rs.size());
+        fs::path dir = a.get_string(1, "path");
+        if (dir.is_relative()) dir = fs::path(in.options().out_dir) / dir;
+        const std::string title = a.get_string(CallArgs::keyword_only, "title", "tessera report");
+        return guarded("report", [&] {
+          fs::create_directories(dir);
+          report::Page page(title);
+          summary_section(page, rs, dir);
+          budget_plot(page, rs, refs, dir);
+          seen_pairs_plot(page, rs, dir);
+          prediction_section(page, rs, predictions, dir);
+          violations_plot(page, rs, dir);
+          page.heading("Per-tuple success");
+          for (size_t i = 0; i < rs.size(); ++i) tuple_grid(page, *rs[i], i, dir);
+          page.heading("Failure flows");
+          for (size_t i = 0; i < rs.size(); ++i) failure_flow(page, *rs[i], i, dir);
+          per_tuple_csv(rs, dir);
+          page.paragraph("Per-tuple numbers: per_tuple.csv.");
+          std::vector<report::Link> videos;
+          for (size_t i = 0; i < rs.size(); ++i)
+            for (const std::string& v : rs[i]->videos)
+              videos.push_back({name_of(*rs[i], i) + ": " + fs::path(v).stem().string(),
+                                fs::absolute(v).string()});
+          if (!videos.empty()) {
+            page.heading("Rollout videos");
+            page.links(videos);
+          }
+          const fs::path index = dir / "index.html";
+          page.write(index.string());
+          return lang::make_string(index.string());
+        });
+      });
 }
 
 }  // namespace tess::runtime

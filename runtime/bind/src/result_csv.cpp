@@ -12,7 +12,8 @@ namespace tess::runtime {
 
 namespace {
 
-int integer_cell(const std::string& text, const std::string& column, const std::string& path, size_t row) {
+int integer_cell(const std::string& text, const std::string& column, const std::string& path,
+                 size_t row) {
   try {
     size_t used = 0;
     int v = std::stoi(text, &used);
@@ -36,11 +37,14 @@ double mean_success(const ResultData& r, bool which) {
 
 std::vector<ResultData> results_from_csv(const std::string& path) {
   const report::CsvTable table = report::read_csv(path);
-  const int set = table.column("set"), in_train = table.column("in_train"), seen = table.column("seen_pairs"),
-            episodes = table.column("episodes"), successes = table.column("successes");
+  const int set = table.column("set"), in_train = table.column("in_train"),
+            seen = table.column("seen_pairs"), episodes = table.column("episodes"),
+            successes = table.column("successes");
   if (set != 0 || in_train < 2)
-    throw std::runtime_error(path + ": expected the columns set, the factors, in_train, seen_pairs, episodes, "
-                             "successes (a report's per_tuple.csv)");
+    throw std::runtime_error(
+        path +
+        ": expected the columns set, the factors, in_train, seen_pairs, episodes, "
+        "successes (a report's per_tuple.csv)");
   std::vector<std::string> factors(table.header.begin() + 1, table.header.begin() + in_train);
   std::vector<ResultData> out;
   std::map<std::string, size_t> index;
@@ -62,7 +66,8 @@ std::vector<ResultData> results_from_csv(const std::string& path) {
     t.episodes = integer_cell(row[episodes], "episodes", path, i);
     t.successes = integer_cell(row[successes], "successes", path, i);
     if (t.successes > t.episodes)
-      throw std::runtime_error(path + ": row " + std::to_string(i + 2) + " has more successes than episodes");
+      throw std::runtime_error(path + ": row " + std::to_string(i + 2) +
+                               " has more successes than episodes");
     r.budget += t.in_train;
     r.episodes += t.episodes;
     r.tuples.push_back(t);

@@ -28,7 +28,9 @@ std::vector<const PolicyValue*> policies_arg(const CallArgs& a) {
   } else if (pv.type() == Type::List) {
     for (size_t i = 0; i < pv.as<lang::ListObj>()->items.size(); ++i) {
       const Value& item = pv.as<lang::ListObj>()->items[i];
-      auto* p = item.type() == Type::Native ? dynamic_cast<PolicyValue*>(item.as<lang::NativeObject>()) : nullptr;
+      auto* p = item.type() == Type::Native
+                    ? dynamic_cast<PolicyValue*>(item.as<lang::NativeObject>())
+                    : nullptr;
       if (!p) a.type_error("policy", "a policy, a list of policies or \"oracle\"", item);
       policies.push_back(p);
     }
@@ -66,7 +68,8 @@ experiment::Evaluation eval_request(Interpreter& in, const CallArgs& a) {
     throw lang::Error("evaluate(): trials must be 1 or more, video 0 to trials");
   experiment::AgentOptions& agent = r.agent;
   agent.execute = static_cast<int>(a.get_int(CallArgs::keyword_only, "execute", agent.execute));
-  agent.sample.steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "sample_steps", agent.sample.steps));
+  agent.sample.steps =
+      static_cast<int>(a.get_int(CallArgs::keyword_only, "sample_steps", agent.sample.steps));
   if (const Value* e = a.keyword("ensemble"); e && !e->is_nil()) {
     agent.ensemble = a.get_number(CallArgs::keyword_only, "ensemble", 0);
     if (!(agent.ensemble >= 0) || !std::isfinite(agent.ensemble))
@@ -74,8 +77,9 @@ experiment::Evaluation eval_request(Interpreter& in, const CallArgs& a) {
   }
   for (const PolicyValue* p : policies)
     if (agent.execute < 1 || agent.execute > p->policy->config.chunk)
-      throw lang::Error("evaluate(): execute must be 1 to the policy's chunk (" + std::to_string(p->policy->config.chunk) +
-                        "), got " + std::to_string(agent.execute));
+      throw lang::Error("evaluate(): execute must be 1 to the policy's chunk (" +
+                        std::to_string(p->policy->config.chunk) + "), got " +
+                        std::to_string(agent.execute));
   if (agent.sample.steps < 1) throw lang::Error("evaluate(): sample_steps must be 1 or more");
 
   design::CoverageReport cov = design::coverage(train, test, 2);
@@ -87,7 +91,8 @@ experiment::Evaluation eval_request(Interpreter& in, const CallArgs& a) {
   b.trials = s.trials;
   for (size_t i = 0; i < test.rows.size(); ++i) {
     experiment::EvalTuple et;
-    for (size_t f = 0; f < test.rows[i].size(); ++f) et.levels.push_back(t.space->factors[f].levels[test.rows[i][f]].name);
+    for (size_t f = 0; f < test.rows[i].size(); ++f)
+      et.levels.push_back(t.space->factors[f].levels[test.rows[i][f]].name);
     et.task = t.stages(in, test.rows[i], "evaluate");
     et.instruction = t.instruction_levels(in, test.rows[i], "evaluate");
     et.in_train = train.contains(test.rows[i]);
@@ -121,20 +126,23 @@ std::string percent(double x) {
 std::string ResultValue::repr() const {
   const ResultData& r = data;
   std::ostringstream out;
-  out << "result " << (r.label.empty() ? r.task : r.label) << ": " << r.tuples.size() << " tuples x " << r.trials
-      << " trials";
+  out << "result " << (r.label.empty() ? r.task : r.label) << ": " << r.tuples.size()
+      << " tuples x " << r.trials << " trials";
   if (r.runs.size() > 1) out << " x " << r.runs.size() << " policies";
-  out << ", budget " << r.budget << "\n  total " << percent(r.total) << "  ID " << percent(r.id) << "  OOD "
-      << percent(r.ood);
-  if (r.runs.size() > 1) out << "  (sem " << percent(r.total_sem) << " / " << percent(r.id_sem) << " / " << percent(r.ood_sem) << ")";
+  out << ", budget " << r.budget << "\n  total " << percent(r.total) << "  ID " << percent(r.id)
+      << "  OOD " << percent(r.ood);
+  if (r.runs.size() > 1)
+    out << "  (sem " << percent(r.total_sem) << " / " << percent(r.id_sem) << " / "
+        << percent(r.ood_sem) << ")";
   out << "\n  failures:";
   for (const auto& [cls, n] : r.failures) out << " " << cls << " " << n;
   return out.str();
 }
 
 // The summary numbers come from experiment::kResultNumbers; these are the other fields.
-const std::vector<std::string> kOtherFields = {"runs",   "id_tuples", "ood_tuples", "per_tuple", "per_stage", "failures",
-                                               "budget", "episodes",  "videos",     "label",     "task"};
+const std::vector<std::string> kOtherFields = {"runs",      "id_tuples", "ood_tuples", "per_tuple",
+                                               "per_stage", "failures",  "budget",     "episodes",
+                                               "videos",    "label",     "task"};
 
 std::vector<std::string> ResultValue::field_names() const {
   std::vector<std::string> names;
@@ -156,13 +164,20 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
       out = number_value(r.*f.member);
       return true;
     }
-  if (name == "budget") out = Value::integer(r.budget);
-  else if (name == "episodes") out = Value::integer(r.episodes);
-  else if (name == "label") out = lang::make_string(r.label);
-  else if (name == "task") out = lang::make_string(r.task);
-  else if (name == "videos") out = string_list(r.videos);
-  else if (name == "id_tuples") out = tuple_list(true);
-  else if (name == "ood_tuples") out = tuple_list(false);
+  if (name == "budget")
+    out = Value::integer(r.budget);
+  else if (name == "episodes")
+    out = Value::integer(r.episodes);
+  else if (name == "label")
+    out = lang::make_string(r.label);
+  else if (name == "task")
+    out = lang::make_string(r.task);
+  else if (name == "videos")
+    out = string_list(r.videos);
+  else if (name == "id_tuples")
+    out = tuple_list(true);
+  else if (name == "ood_tuples")
+    out = tuple_list(false);
   else if (name == "runs") {
     std::vector<Value> items;
     for (const RunSummary& s : r.runs) {
@@ -191,7 +206,8 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
     for (size_t k = 0; k < r.stage_names.size(); ++k) {
       Value rec = lang::make_record();
       rec.as<lang::RecordObj>()->set("stage", lang::make_string(r.stage_names[k]));
-      rec.as<lang::RecordObj>()->set("reached", Value::number(r.episodes ? 100.0 * r.stage_reached[k] / r.episodes : 0.0));
+      rec.as<lang::RecordObj>()->set(
+          "reached", Value::number(r.episodes ? 100.0 * r.stage_reached[k] / r.episodes : 0.0));
       items.push_back(rec);
     }
     out = lang::make_list(std::move(items));
@@ -205,18 +221,23 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
 }
 
 void define_result_builtins(Interpreter& in) {
-  in.define("experiments",
-            "evaluate(policy, T, D, train: nil, trials: 10, seed: nil, horizon: 500, video: 0, label: \"\", "
-            "execute: 8, sample_steps: 10, ensemble: nil)",
-            "Rolls out every tuple of D trials times (in worker processes); the result has total, id, ood, "
-            "per_tuple, per_stage, failures, same_receptacle, seen_correlation (cached). A policy runs `execute` "
-            "actions of each chunk; ensemble: k samples a chunk every step and averages them (ACT).",
-            [](Interpreter& in, CallArgs& a) {
-              a.expect_count(3, 3);
-              experiment::Evaluation r = eval_request(in, a);
-              return lang::make_native<ResultValue>(
-                  guarded("evaluate", [&] { return experiment::evaluation_result(stage_context(in), std::move(r)); }));
-            });
+  in.define(
+      "experiments",
+      "evaluate(policy, T, D, train: nil, trials: 10, seed: nil, horizon: 500, video: 0, label: "
+      "\"\", "
+      "execute: 8, sample_steps: 10, ensemble: nil)",
+      "Rolls out every tuple of D trials times (in worker processes); the result has total, id, "
+      "ood, "
+      "per_tuple, per_stage, failures, same_receptacle, seen_correlation (cached). A policy runs "
+      "`execute` "
+      "actions of each chunk; ensemble: k samples a chunk every step and averages them (ACT).",
+      [](Interpreter& in, CallArgs& a) {
+        a.expect_count(3, 3);
+        experiment::Evaluation r = eval_request(in, a);
+        return lang::make_native<ResultValue>(guarded("evaluate", [&] {
+          return experiment::evaluation_result(stage_context(in), std::move(r));
+        }));
+      });
 }
 
 }  // namespace tess::runtime

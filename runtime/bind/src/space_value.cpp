@@ -44,11 +44,23 @@ std::vector<std::string> factor_names(const design::Space& s) {
 design::Level to_level(const Value& v) {
   design::Level l;
   switch (v.type()) {
-    case Type::String: l.name = v.as<lang::StringObj>()->text; break;
-    case Type::Int: l.name = std::to_string(v.as_int()); l.number = static_cast<double>(v.as_int()); break;
-    case Type::Float: l.name = lang::format_float(v.as_float()); l.number = v.as_float(); break;
-    case Type::Bool: l.name = v.as_bool() ? "true" : "false"; break;
-    default: l.name = lang::str(v); break;
+    case Type::String:
+      l.name = v.as<lang::StringObj>()->text;
+      break;
+    case Type::Int:
+      l.name = std::to_string(v.as_int());
+      l.number = static_cast<double>(v.as_int());
+      break;
+    case Type::Float:
+      l.name = lang::format_float(v.as_float());
+      l.number = v.as_float();
+      break;
+    case Type::Bool:
+      l.name = v.as_bool() ? "true" : "false";
+      break;
+    default:
+      l.name = lang::str(v);
+      break;
   }
   return l;
 }
@@ -61,10 +73,12 @@ class ConstraintBuilder {
     using K = SpaceSpec::Cond::Kind;
     design::Constraint out;
     switch (c.kind) {
-      case K::And: case K::Or: case K::Implies: {
-        out.kind = c.kind == K::And ? design::Constraint::Kind::And
-                 : c.kind == K::Or ? design::Constraint::Kind::Or
-                                   : design::Constraint::Kind::Implies;
+      case K::And:
+      case K::Or:
+      case K::Implies: {
+        out.kind = c.kind == K::And  ? design::Constraint::Kind::And
+                   : c.kind == K::Or ? design::Constraint::Kind::Or
+                                     : design::Constraint::Kind::Implies;
         out.kids.push_back(build(c.kids[0]));
         out.kids.push_back(build(c.kids[1]));
         return out;
@@ -79,13 +93,17 @@ class ConstraintBuilder {
           out.value = c.literal.as_bool();
           return out;
         }
-        fail_at(c.pos, "a constraint must be a comparison, got the constant " + lang::repr(c.literal));
+        fail_at(c.pos,
+                "a constraint must be a comparison, got the constant " + lang::repr(c.literal));
       case K::Name:
-        fail_at(c.pos, "a constraint must be a comparison such as '" + c.name + " != x', got the bare name '" +
-                           c.name + "'");
-      case K::List: fail_at(c.pos, "a list is not a constraint");
-      case K::In: return membership(c);
-      case K::Compare: return comparison(c);
+        fail_at(c.pos, "a constraint must be a comparison such as '" + c.name +
+                           " != x', got the bare name '" + c.name + "'");
+      case K::List:
+        fail_at(c.pos, "a list is not a constraint");
+      case K::In:
+        return membership(c);
+      case K::Compare:
+        return comparison(c);
     }
     fail_at(c.pos, "bad constraint");
   }
@@ -99,7 +117,8 @@ class ConstraintBuilder {
   design::Term constant(const SpaceSpec::Cond& c, int other) {
     using K = SpaceSpec::Cond::Kind;
     design::Term t;
-    if (c.kind != K::Name && c.kind != K::Literal) fail_at(c.pos, "expected a factor or a level here");
+    if (c.kind != K::Name && c.kind != K::Literal)
+      fail_at(c.pos, "expected a factor or a level here");
     const design::Factor* f = other >= 0 ? &s_.factors[other] : nullptr;
     if (c.kind == K::Literal && c.literal.is_number()) {
       t.kind = design::Term::Kind::Number;
@@ -142,13 +161,14 @@ class ConstraintBuilder {
     out.kind = design::Constraint::Kind::Compare;
     static const std::pair<const char*, design::CmpOp> ops[] = {
         {"==", design::CmpOp::Eq}, {"!=", design::CmpOp::Ne}, {"<", design::CmpOp::Lt},
-        {"<=", design::CmpOp::Le}, {">", design::CmpOp::Gt}, {">=", design::CmpOp::Ge}};
+        {"<=", design::CmpOp::Le}, {">", design::CmpOp::Gt},  {">=", design::CmpOp::Ge}};
     for (auto& [text, op] : ops)
       if (c.op == text) out.cmp = op;
     int a = factor_of(c.kids[0]), b = factor_of(c.kids[1]);
     if (a < 0 && b < 0) {
       const auto& side = c.kids[0].kind == SpaceSpec::Cond::Kind::Name ? c.kids[0] : c.kids[1];
-      std::string shown = side.kind == SpaceSpec::Cond::Kind::Name ? side.name : lang::repr(side.literal);
+      std::string shown =
+          side.kind == SpaceSpec::Cond::Kind::Name ? side.name : lang::repr(side.literal);
       fail_at(side.pos, "unknown factor '" + shown + "'" + lang::suggest(shown, factor_names(s_)) +
                             "; a constraint must name a factor of space " + s_.name);
     }
@@ -170,7 +190,9 @@ class ConstraintBuilder {
     out.kind = design::Constraint::Kind::In;
     int f = factor_of(c.kids[0]);
     if (f < 0) {
-      std::string shown = c.kids[0].kind == SpaceSpec::Cond::Kind::Name ? c.kids[0].name : lang::repr(c.kids[0].literal);
+      std::string shown = c.kids[0].kind == SpaceSpec::Cond::Kind::Name
+                              ? c.kids[0].name
+                              : lang::repr(c.kids[0].literal);
       fail_at(c.kids[0].pos, "'in' needs a factor on its left, got '" + shown + "'" +
                                  lang::suggest(shown, factor_names(s_)));
     }
@@ -190,7 +212,8 @@ class ConstraintBuilder {
 Value level_value(const design::Level& level) {
   if (level.number) {
     double d = *level.number;
-    if (d == static_cast<double>(static_cast<int64_t>(d)) && level.name.find('.') == std::string::npos)
+    if (d == static_cast<double>(static_cast<int64_t>(d)) &&
+        level.name.find('.') == std::string::npos)
       return Value::integer(static_cast<int64_t>(d));
     return Value::number(d);
   }
@@ -210,7 +233,8 @@ Value make_space(lang::Interpreter&, const SpaceSpec& spec) {
     for (size_t i = 0; i < f.levels.size(); ++i) {
       design::Level level = to_level(f.levels[i]);
       if (!seen.insert(level.name).second)
-        fail_at(f.level_pos[i], "level '" + level.name + "' appears twice in factor '" + f.name + "'");
+        fail_at(f.level_pos[i],
+                "level '" + level.name + "' appears twice in factor '" + f.name + "'");
       factor.levels.push_back(level);
     }
     space->factors.push_back(std::move(factor));
@@ -237,7 +261,10 @@ std::string SpaceValue::repr() const {
 }
 
 bool SpaceValue::get_field(const std::string& name, Value& out) const {
-  if (name == "name") { out = lang::make_string(space->name); return true; }
+  if (name == "name") {
+    out = lang::make_string(space->name);
+    return true;
+  }
   if (name == "factors") {
     std::vector<Value> names;
     for (const auto& f : space->factors) names.push_back(lang::make_string(f.name));
@@ -295,7 +322,10 @@ std::string FactorValue::repr() const {
 
 bool FactorValue::get_field(const std::string& name, Value& out) const {
   const auto& f = space->factors[factor];
-  if (name == "name") { out = lang::make_string(f.name); return true; }
+  if (name == "name") {
+    out = lang::make_string(f.name);
+    return true;
+  }
   if (name == "levels") {
     std::vector<Value> levels;
     for (const auto& l : f.levels) levels.push_back(level_value(l));
@@ -312,7 +342,8 @@ bool FactorValue::length(int64_t& out) const {
 
 bool FactorValue::index(lang::Interpreter&, const Value& key, Value& out) const {
   const auto& levels = space->factors[factor].levels;
-  if (!key.is_int()) throw lang::Error("a factor's index must be an int, got " + lang::type_name(key));
+  if (!key.is_int())
+    throw lang::Error("a factor's index must be an int, got " + lang::type_name(key));
   int64_t i = key.as_int() < 0 ? key.as_int() + static_cast<int64_t>(levels.size()) : key.as_int();
   if (i < 0 || i >= static_cast<int64_t>(levels.size()))
     throw lang::Error("factor index " + std::to_string(key.as_int()) + " out of range (size " +
@@ -334,16 +365,16 @@ design::Tuple to_tuple(const design::Space& s, const Value& v, const std::string
     std::string text = to_level(level).name;
     int l = s.factors[f].find(text);
     if (l < 0)
-      throw lang::Error(function + "(): '" + text + "' is not a level of factor '" + s.factors[f].name +
-                        "'" + lang::suggest(text, level_names(s.factors[f])));
+      throw lang::Error(function + "(): '" + text + "' is not a level of factor '" +
+                        s.factors[f].name + "'" + lang::suggest(text, level_names(s.factors[f])));
     t[f] = l;
   };
   if (v.type() == Type::List) {
     const auto& items = v.as<lang::ListObj>()->items;
     if (items.size() != s.factors.size())
       throw lang::Error(function + "(): a tuple of space " + s.name + " has " +
-                        std::to_string(s.factors.size()) + " levels (" + joined(factor_names(s)) + "), got " +
-                        std::to_string(items.size()));
+                        std::to_string(s.factors.size()) + " levels (" + joined(factor_names(s)) +
+                        "), got " + std::to_string(items.size()));
     for (size_t f = 0; f < items.size(); ++f) assign(f, items[f]);
     return t;
   }
@@ -357,7 +388,8 @@ design::Tuple to_tuple(const design::Space& s, const Value& v, const std::string
     }
     for (size_t f = 0; f < t.size(); ++f)
       if (t[f] == design::kUnset)
-        throw lang::Error(function + "(): the tuple gives no level for factor '" + s.factors[f].name + "'");
+        throw lang::Error(function + "(): the tuple gives no level for factor '" +
+                          s.factors[f].name + "'");
     return t;
   }
   throw lang::Error(function + "(): a tuple is a list of levels or a record {factor: level}, got " +
@@ -365,13 +397,14 @@ design::Tuple to_tuple(const design::Space& s, const Value& v, const std::string
 }
 
 void define_space_builtins(lang::Interpreter& in) {
-  in.define("designs", "check(S, tuple)",
-            "Whether a full tuple (list of levels, or record factor: level) satisfies S's constraints.",
-            [](lang::Interpreter&, CallArgs& a) {
-              a.expect_count(2, 2);
-              auto s = space_arg(a, 0, "S");
-              return Value::boolean(s->valid(to_tuple(*s, a.get(1, "tuple"), a.function())));
-            });
+  in.define(
+      "designs", "check(S, tuple)",
+      "Whether a full tuple (list of levels, or record factor: level) satisfies S's constraints.",
+      [](lang::Interpreter&, CallArgs& a) {
+        a.expect_count(2, 2);
+        auto s = space_arg(a, 0, "S");
+        return Value::boolean(s->valid(to_tuple(*s, a.get(1, "tuple"), a.function())));
+      });
 }
 
 }  // namespace tess::runtime

@@ -38,15 +38,28 @@ std::vector<int> InstructionVocab::sizes() const {
 
 std::string TaskValue::repr() const {
   std::string out = "task " + name + " over space " + space->name + " (";
-  for (size_t i = 0; i < space->factors.size(); ++i) out += (i ? " x " : "") + std::to_string(space->factors[i].levels.size());
+  for (size_t i = 0; i < space->factors.size(); ++i)
+    out += (i ? " x " : "") + std::to_string(space->factors[i].levels.size());
   return out + ")";
 }
 
 bool TaskValue::get_field(const std::string& field, Value& out) const {
-  if (field == "name") { out = lang::make_string(name); return true; }
-  if (field == "space") { out = lang::make_native<SpaceValue>(space); return true; }
-  if (field == "stages") { out = stages_fn; return true; }
-  if (field == "instruction") { out = instruction_fn; return true; }
+  if (field == "name") {
+    out = lang::make_string(name);
+    return true;
+  }
+  if (field == "space") {
+    out = lang::make_native<SpaceValue>(space);
+    return true;
+  }
+  if (field == "stages") {
+    out = stages_fn;
+    return true;
+  }
+  if (field == "instruction") {
+    out = instruction_fn;
+    return true;
+  }
   return false;
 }
 
@@ -58,11 +71,15 @@ void TaskValue::clear_children() {
 sim::Task TaskValue::stages(Interpreter& in, const design::Tuple& t, const std::string& fn) const {
   Value list = in.call(stages_fn, {tuple_value(*space, t)});
   if (list.type() != Type::List)
-    throw lang::Error(fn + "(): the task's stages function must return a list of stages, got " + lang::type_name(list));
+    throw lang::Error(fn + "(): the task's stages function must return a list of stages, got " +
+                      lang::type_name(list));
   sim::Task task;
   for (const Value& v : list.as<lang::ListObj>()->items) {
-    auto* s = v.type() == Type::Native ? dynamic_cast<StageValue*>(v.as<lang::NativeObject>()) : nullptr;
-    if (!s) throw lang::Error(fn + "(): stages are pick(o), place(o, r) or press(b), got " + lang::type_name(v));
+    auto* s =
+        v.type() == Type::Native ? dynamic_cast<StageValue*>(v.as<lang::NativeObject>()) : nullptr;
+    if (!s)
+      throw lang::Error(fn + "(): stages are pick(o), place(o, r) or press(b), got " +
+                        lang::type_name(v));
     task.push_back(s->stage);
   }
   if (task.empty()) throw lang::Error(fn + "(): the task has no stages");
@@ -73,8 +90,9 @@ std::vector<std::string> TaskValue::instruction_names(Interpreter& in, const des
                                                       const std::string& fn) const {
   Value list = in.call(instruction_fn, {tuple_value(*space, t)});
   if (list.type() != Type::List || list.as<lang::ListObj>()->items.empty())
-    throw lang::Error(fn + "(): the task's instruction function must return a non-empty list of levels, got " +
-                      lang::type_name(list));
+    throw lang::Error(
+        fn + "(): the task's instruction function must return a non-empty list of levels, got " +
+        lang::type_name(list));
   std::vector<std::string> names;
   for (const Value& v : list.as<lang::ListObj>()->items)
     names.push_back(v.type() == Type::String ? v.as<lang::StringObj>()->text : lang::repr(v));
@@ -88,8 +106,9 @@ const InstructionVocab& TaskValue::vocab(Interpreter& in) const {
     std::vector<std::string> names = instruction_names(in, t, "task");
     if (vocab->slots.empty()) vocab->slots.resize(names.size());
     if (names.size() != vocab->slots.size())
-      throw lang::Error("task(): the instruction function gave " + std::to_string(names.size()) + " levels for " +
-                        space->tuple_text(t) + " but " + std::to_string(vocab->slots.size()) + " for another tuple");
+      throw lang::Error("task(): the instruction function gave " + std::to_string(names.size()) +
+                        " levels for " + space->tuple_text(t) + " but " +
+                        std::to_string(vocab->slots.size()) + " for another tuple");
     for (size_t i = 0; i < names.size(); ++i) {
       auto& slot = vocab->slots[i];
       if (std::find(slot.begin(), slot.end(), names[i]) == slot.end()) slot.push_back(names[i]);
@@ -99,7 +118,8 @@ const InstructionVocab& TaskValue::vocab(Interpreter& in) const {
   return *vocab_;
 }
 
-std::vector<int> TaskValue::instruction_levels(Interpreter& in, const design::Tuple& t, const std::string& fn) const {
+std::vector<int> TaskValue::instruction_levels(Interpreter& in, const design::Tuple& t,
+                                               const std::string& fn) const {
   const InstructionVocab& v = vocab(in);
   try {
     return experiment::vocabulary_levels(v.slots, instruction_names(in, t, fn));
@@ -122,7 +142,6 @@ const std::string& name_arg(const CallArgs& a, size_t i, std::string_view what) 
   if (v.type() != Type::String) a.type_error(what, "a level name", v);
   return v.as<lang::StringObj>()->text;
 }
-
 
 std::vector<std::string> string_items(const CallArgs& a, const Value& v, const std::string& what) {
   std::vector<std::string> out;
@@ -155,7 +174,8 @@ sim::SceneSpec scene_arg(const CallArgs& a) {
                         lang::suggest(key, {"objects", "receptacles", "buttons", "camera"}));
   sim::SceneSpec spec;
   try {
-    spec = sim::select_scene(names("objects", defaults.objects), names("receptacles", defaults.receptacles),
+    spec = sim::select_scene(names("objects", defaults.objects),
+                             names("receptacles", defaults.receptacles),
                              names("buttons", defaults.buttons));
     if (const Value* cam = r->find("camera")) {
       if (!cam->is_int()) a.type_error("scene.camera", "an int (pixels)", *cam);
@@ -199,7 +219,8 @@ uint64_t seed_of(Interpreter& in, const CallArgs& a) {
 }
 
 int horizon_arg(const CallArgs& a) {
-  const int64_t horizon = a.get_int(CallArgs::keyword_only, "horizon", sim::EpisodeOptions{}.horizon);
+  const int64_t horizon =
+      a.get_int(CallArgs::keyword_only, "horizon", sim::EpisodeOptions{}.horizon);
   if (horizon < 1 || horizon > kMaxHorizon)
     throw lang::Error(a.function() + "(): horizon must be 1 to " + std::to_string(kMaxHorizon));
   return static_cast<int>(horizon);
@@ -219,7 +240,8 @@ namespace {
 design::Tuple rollout_tuple(const CallArgs& a, const TaskValue& t) {
   design::Tuple tuple = to_tuple(*t.space, a.get(1, "tuple"), "rollout");
   if (!t.space->valid(tuple))
-    throw lang::Error("rollout(): " + t.space->tuple_text(tuple) + " violates the constraints of space " + t.space->name);
+    throw lang::Error("rollout(): " + t.space->tuple_text(tuple) +
+                      " violates the constraints of space " + t.space->name);
   return tuple;
 }
 
@@ -233,24 +255,30 @@ struct RolloutPolicy {
 RolloutPolicy rollout_policy(Interpreter& in, const CallArgs& a, const TaskValue& t) {
   const Value* pv = a.keyword("policy");
   RolloutPolicy policy;
-  if (pv && pv->type() == Type::String) policy.name = pv->as<lang::StringObj>()->text;
-  else if (pv && !pv->is_nil()) policy.trained = &policy_arg(a, CallArgs::keyword_only, "policy");
+  if (pv && pv->type() == Type::String)
+    policy.name = pv->as<lang::StringObj>()->text;
+  else if (pv && !pv->is_nil())
+    policy.trained = &policy_arg(a, CallArgs::keyword_only, "policy");
   if (!policy.trained && policy.name != "oracle" && policy.name != "planner")
-    throw lang::Error("rollout(): policy must be \"oracle\", \"planner\" or a trained policy, not \"" + policy.name +
-                      "\"" + lang::suggest(policy.name, {"oracle", "planner"}));
+    throw lang::Error(
+        "rollout(): policy must be \"oracle\", \"planner\" or a trained policy, not \"" +
+        policy.name + "\"" + lang::suggest(policy.name, {"oracle", "planner"}));
   if (policy.trained) check_vocab(in, *policy.trained, t, "rollout");
   return policy;
 }
 
 // perform: a deliberately wrong oracle does these stages while the task's are judged.
-sim::Task performed_stages(const CallArgs& a, const sim::Task& judged, const RolloutPolicy& policy) {
+sim::Task performed_stages(const CallArgs& a, const sim::Task& judged,
+                           const RolloutPolicy& policy) {
   sim::Task performed = judged;
   if (const Value* p = a.keyword("perform"); p && !p->is_nil()) {
-    if (policy.trained || policy.name != "oracle") throw lang::Error("rollout(): perform: works with policy: \"oracle\" only");
+    if (policy.trained || policy.name != "oracle")
+      throw lang::Error("rollout(): perform: works with policy: \"oracle\" only");
     if (p->type() != Type::List) a.type_error("perform", "a list of stages", *p);
     performed.clear();
     for (const Value& v : p->as<lang::ListObj>()->items) {
-      auto* s = v.type() == Type::Native ? dynamic_cast<StageValue*>(v.as<lang::NativeObject>()) : nullptr;
+      auto* s = v.type() == Type::Native ? dynamic_cast<StageValue*>(v.as<lang::NativeObject>())
+                                         : nullptr;
       if (!s) a.type_error("perform", "a list of stages", v);
       performed.push_back(s->stage);
     }
@@ -268,9 +296,9 @@ sim::EpisodeOptions rollout_options(const CallArgs& a) {
 
 // Runs the episode with the chosen policy; a renderer is made only when the video or the
 // policy needs images.
-sim::Outcome run_rollout(Interpreter& in, const TaskValue& t, const design::Tuple& tuple, const sim::Task& judged,
-                         const sim::Task& performed, const RolloutPolicy& policy, sim::EpisodeOptions& options,
-                         uint64_t seed) {
+sim::Outcome run_rollout(Interpreter& in, const TaskValue& t, const design::Tuple& tuple,
+                         const sim::Task& judged, const sim::Task& performed,
+                         const RolloutPolicy& policy, sim::EpisodeOptions& options, uint64_t seed) {
   std::unique_ptr<sim::Renderer> renderer;
   std::unique_ptr<experiment::Agent> agent;
   if (policy.trained) {
@@ -279,15 +307,19 @@ sim::Outcome run_rollout(Interpreter& in, const TaskValue& t, const design::Tupl
     options.render = agent->needs_images();
   }
   if (!options.video_path.empty() || options.render)
-    renderer = std::make_unique<sim::Renderer>(std::max(t.scene.video.width, t.scene.camera.width),
-                                               std::max(t.scene.video.height, t.scene.camera.height));
+    renderer =
+        std::make_unique<sim::Renderer>(std::max(t.scene.video.width, t.scene.camera.width),
+                                        std::max(t.scene.video.height, t.scene.camera.height));
   sim::Outcome o;
   if (agent) {
     sim::World world(t.scene, seed);
-    sim::Controller act = [&](const sim::Observation& obs) { return agent->act({0}, {&obs}).at(0); };
+    sim::Controller act = [&](const sim::Observation& obs) {
+      return agent->act({0}, {&obs}).at(0);
+    };
     o = sim::run_episode(world, judged, act, options, renderer.get());
   } else if (policy.name == "planner") {
-    o = planner::run_planned_episode(t.scene, seed, judged, planner::PlannerSettings{}, options, renderer.get());
+    o = planner::run_planned_episode(t.scene, seed, judged, planner::PlannerSettings{}, options,
+                                     renderer.get());
   } else {
     o = sim::run_oracle_episode(t.scene, seed, judged, performed, options, renderer.get());
   }
@@ -297,21 +329,26 @@ sim::Outcome run_rollout(Interpreter& in, const TaskValue& t, const design::Tupl
 }  // namespace
 
 void define_task_builtins(Interpreter& in) {
-  def(in, "pick(object)", "The stage of grasping an object and lifting it.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    return lang::make_native<StageValue>(sim::pick(name_arg(a, 0, "object")));
-  });
-  def(in, "place(object, receptacle)", "The stage of putting a held object into a receptacle and letting go.",
+  def(in, "pick(object)", "The stage of grasping an object and lifting it.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        return lang::make_native<StageValue>(sim::pick(name_arg(a, 0, "object")));
+      });
+  def(in, "place(object, receptacle)",
+      "The stage of putting a held object into a receptacle and letting go.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(2, 2);
-        return lang::make_native<StageValue>(sim::place(name_arg(a, 0, "object"), name_arg(a, 1, "receptacle")));
+        return lang::make_native<StageValue>(
+            sim::place(name_arg(a, 0, "object"), name_arg(a, 1, "receptacle")));
       });
-  def(in, "press(button)", "The stage of pushing a button until its lamp lights.", [](Interpreter&, CallArgs& a) {
-    a.expect_count(1, 1);
-    return lang::make_native<StageValue>(sim::press(name_arg(a, 0, "button")));
-  });
+  def(in, "press(button)", "The stage of pushing a button until its lamp lights.",
+      [](Interpreter&, CallArgs& a) {
+        a.expect_count(1, 1);
+        return lang::make_native<StageValue>(sim::press(name_arg(a, 0, "button")));
+      });
   def(in, "task(name: \"\", space: nil, stages: nil, instruction: nil, scene: nil)",
-      "A task: a space, the stages a tuple asks for (t => [...]) and what the policy is told (t => [...]).",
+      "A task: a space, the stages a tuple asks for (t => [...]) and what the policy is told (t => "
+      "[...]).",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(0, 0);
         auto t = new TaskValue();
@@ -334,8 +371,10 @@ void define_task_builtins(Interpreter& in) {
         t->vocab(in);  // the instruction function gives the same number of levels for every tuple
         return result;
       });
-  def(in, "rollout(T, tuple, policy: \"oracle\", seed: nil, video: nil, horizon: 500, perform: nil)",
-      "One simulated episode of a tuple; the outcome has success, stages (with steps), failure, steps.",
+  def(in,
+      "rollout(T, tuple, policy: \"oracle\", seed: nil, video: nil, horizon: 500, perform: nil)",
+      "One simulated episode of a tuple; the outcome has success, stages (with steps), failure, "
+      "steps.",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(2, 2);
         const TaskValue& t = task_arg(a, 0);
@@ -346,7 +385,8 @@ void define_task_builtins(Interpreter& in) {
         sim::EpisodeOptions options = rollout_options(a);
         uint64_t seed = seed_of(in, a);
         return guarded("rollout", [&] {
-          return outcome_value(judged, run_rollout(in, t, tuple, judged, performed, policy, options, seed));
+          return outcome_value(judged,
+                               run_rollout(in, t, tuple, judged, performed, policy, options, seed));
         });
       });
   def(in, "render(T, tuple, seed: nil, path: \"render.png\")",

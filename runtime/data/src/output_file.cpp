@@ -79,10 +79,10 @@ OutputFile::OutputFile(std::string path, DatasetInfo info, WriteOptions options)
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
   H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
-  file_ = Handle(H5Fcreate(temp_.temp().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), temp_.temp(), "",
-                 "cannot create the file");
-  data_ = Handle(H5Gcreate2(file_, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), temp_.temp(), "data",
-                 "cannot create");
+  file_ = Handle(H5Fcreate(temp_.temp().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), temp_.temp(),
+                 "", "cannot create the file");
+  data_ = Handle(H5Gcreate2(file_, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), temp_.temp(),
+                 "data", "cannot create");
 }
 
 OutputFile::~OutputFile() {
@@ -111,8 +111,8 @@ void OutputFile::commit(int demos, long total, long demo_attempts) {
   for (const auto& [name, value] : info_.attributes) write_string(data_, name, value, w);
 
   const Where mw{temp_.temp(), "mask"};
-  Handle mask(H5Gcreate2(file_, "mask", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), temp_.temp(), "mask",
-              "cannot create");
+  Handle mask(H5Gcreate2(file_, "mask", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), temp_.temp(),
+              "mask", "cannot create");
   Split split = split_demos(demos, options_.valid_fraction, options_.mask_seed);
   write_mask(mask, "train", split.train, mw);
   write_mask(mask, "valid", split.valid, mw);

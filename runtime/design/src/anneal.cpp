@@ -30,7 +30,8 @@ struct Annealer : CoveringWork {
     trial = row;
     changed.clear();
     for (size_t j = 0; j < columns.size(); ++j)
-      if (row[columns[j]] != values[j]) trial[columns[j]] = values[j], changed.push_back(columns[j]);
+      if (row[columns[j]] != values[j])
+        trial[columns[j]] = values[j], changed.push_back(columns[j]);
     if (!s.constraints.empty() && !s.valid(trial)) return std::numeric_limits<int>::max();
     int d = 0;
     for (size_t a = 0; a < changed.size(); ++a)
@@ -69,8 +70,8 @@ struct Annealer : CoveringWork {
 
 }  // namespace
 
-bool anneal(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size_t fixed, const AnnealLimits& limits,
-            const SearchLimit& limit, Rng& rng) {
+bool anneal(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size_t fixed,
+            const AnnealLimits& limits, const SearchLimit& limit, Rng& rng) {
   table.track_uncovered();
   Annealer a{{s, table, rows, fixed, rng, limit}, {}, {}};
   std::vector<Tuple> best = rows;
@@ -81,10 +82,16 @@ bool anneal(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size
     rows.erase(rows.begin() + static_cast<long>(drop));
     bool repaired = false;
     for (long move = 0; move < limits.patience; ++move) {
-      if (table.uncovered() == 0) { repaired = true; break; }
+      if (table.uncovered() == 0) {
+        repaired = true;
+        break;
+      }
       if ((move & 1023) == 0) {
         limit.check(nullptr);
-        if (limit.out_of_time()) { time_hit = true; break; }
+        if (limit.out_of_time()) {
+          time_hit = true;
+          break;
+        }
       }
       long id = table.uncovered_list()[rng.below(table.uncovered_list().size())];
       const std::vector<int>& columns = table.subset(table.subset_of(id));
@@ -97,7 +104,8 @@ bool anneal(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size
         if (d_other < d) d = d_other, pick = other;
       }
       if (d == std::numeric_limits<int>::max()) continue;
-      double temperature = kStartTemperature * (1.0 - static_cast<double>(move) / limits.patience) + 0.01;
+      double temperature =
+          kStartTemperature * (1.0 - static_cast<double>(move) / limits.patience) + 0.01;
       if (d <= 0 || rng.uniform() < std::exp(-d / temperature)) a.write(pick, columns, values);
     }
     if (table.uncovered() == 0) repaired = true;

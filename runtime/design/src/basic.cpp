@@ -72,8 +72,9 @@ Design diagonal(const Space& s) {
   size_t n = s.factors[0].levels.size();
   for (const Factor& f : s.factors)
     if (f.levels.size() != n)
-      throw DesignError("diagonal needs factors of one size: '" + s.factors[0].name + "' has " + std::to_string(n) +
-                        " levels but '" + f.name + "' has " + std::to_string(f.levels.size()) +
+      throw DesignError("diagonal needs factors of one size: '" + s.factors[0].name + "' has " +
+                        std::to_string(n) + " levels but '" + f.name + "' has " +
+                        std::to_string(f.levels.size()) +
                         "; use sample(S, n, cover: \"marginals\") instead");
   int dropped = 0;
   for (size_t l = 0; l < n; ++l) {
@@ -84,7 +85,8 @@ Design diagonal(const Space& s) {
       ++dropped;
   }
   if (dropped)
-    d.notes.push_back(std::to_string(dropped) + " diagonal tuple(s) violate the constraints and were left out");
+    d.notes.push_back(std::to_string(dropped) +
+                      " diagonal tuple(s) violate the constraints and were left out");
   return d;
 }
 
@@ -98,8 +100,8 @@ Design design(const Space& s, const std::vector<Tuple>& rows) {
     check_row(s, t, which);
     auto [it, fresh] = seen.emplace(t, r);
     if (!fresh)
-      throw DesignError(which + " " + s.tuple_text(t) + " repeats row " + std::to_string(it->second) +
-                        "; a design holds each tuple once");
+      throw DesignError(which + " " + s.tuple_text(t) + " repeats row " +
+                        std::to_string(it->second) + "; a design holds each tuple once");
     d.rows.push_back(t);
   }
   return d;
@@ -111,7 +113,8 @@ Design design(const Space& s, const std::vector<std::vector<std::string>>& rows)
   for (size_t r = 0; r < rows.size(); ++r) {
     if (rows[r].size() != s.factors.size())
       throw DesignError("row " + std::to_string(r) + " has " + std::to_string(rows[r].size()) +
-                        " values but the space has " + std::to_string(s.factors.size()) + " factors");
+                        " values but the space has " + std::to_string(s.factors.size()) +
+                        " factors");
     Tuple t;
     for (size_t f = 0; f < rows[r].size(); ++f) {
       const Factor& factor = s.factors[f];
@@ -119,8 +122,9 @@ Design design(const Space& s, const std::vector<std::vector<std::string>>& rows)
       if (l < 0) {
         std::vector<std::string> names;
         for (const Level& level : factor.levels) names.push_back(level.name);
-        throw DesignError("row " + std::to_string(r) + ": '" + rows[r][f] + "' is not a level of factor '" +
-                          factor.name + "'" + did_you_mean(rows[r][f], names));
+        throw DesignError("row " + std::to_string(r) + ": '" + rows[r][f] +
+                          "' is not a level of factor '" + factor.name + "'" +
+                          did_you_mean(rows[r][f], names));
       }
       t.push_back(l);
     }
@@ -182,7 +186,8 @@ Design project(const Design& d, const std::vector<std::string>& factor_names) {
   std::vector<int> keep;
   for (const std::string& name : factor_names) {
     int f = s.find_factor(name);
-    if (f < 0) throw DesignError("project: unknown factor '" + name + "'" + did_you_mean(name, all));
+    if (f < 0)
+      throw DesignError("project: unknown factor '" + name + "'" + did_you_mean(name, all));
     for (int k : keep)
       if (k == f) throw DesignError("project: factor '" + name + "' is listed twice");
     keep.push_back(f);

@@ -12,7 +12,9 @@ namespace tess::design {
 
 namespace {
 
-double sigmoid(double z) { return z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z)); }
+double sigmoid(double z) {
+  return z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z));
+}
 
 // log(1 + e^z) without overflow.
 double softplus(double z) { return z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z)); }
@@ -52,7 +54,8 @@ CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets, const Fi
   Eigen::MatrixXd X(N, F);
   for (long r = 0; r < N; ++r)
     for (size_t c = 0; c < F; ++c) X(r, c) = rows[r][c];
-  Eigen::VectorXd nv = Eigen::Map<Eigen::VectorXd>(n.data(), N), yv = Eigen::Map<Eigen::VectorXd>(y.data(), N);
+  Eigen::VectorXd nv = Eigen::Map<Eigen::VectorXd>(n.data(), N),
+                  yv = Eigen::Map<Eigen::VectorXd>(y.data(), N);
   Eigen::VectorXd penalty = Eigen::VectorXd::Constant(F, options.ridge);
   penalty(0) = 0;
   // A tiny floor keeps the Hessian invertible when a feature is constant (e.g. no level is
@@ -102,7 +105,8 @@ CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets, const Fi
     }
   }
   if (!converged)
-    throw DesignError("fit: Newton's method did not converge in " + std::to_string(options.max_iterations) +
+    throw DesignError("fit: Newton's method did not converge in " +
+                      std::to_string(options.max_iterations) +
                       " iterations; raise ridge (the data may separate successes from failures)");
   // The covariance at the optimum.
   {
@@ -133,19 +137,22 @@ std::string summary(const CoverageModel& m) {
   out << "coverage model over (";
   for (size_t f = 0; f < m.factors.size(); ++f) out << (f ? ", " : "") << m.factors[f];
   char line[160];
-  std::snprintf(line, sizeof line, "): %d sets, %d tuples, %ld episodes (%.1f%% success), ridge %g\n", m.sets,
+  std::snprintf(line, sizeof line,
+                "): %d sets, %d tuples, %ld episodes (%.1f%% success), ridge %g\n", m.sets,
                 m.tuples, m.episodes, m.episodes ? 100.0 * m.successes / m.episodes : 0.0, m.ridge);
   out << line;
-  std::snprintf(line, sizeof line, "  log-likelihood %.2f after %d Newton steps\n", m.log_likelihood, m.iterations);
+  std::snprintf(line, sizeof line, "  log-likelihood %.2f after %d Newton steps\n",
+                m.log_likelihood, m.iterations);
   out << line;
   size_t width = 7;
   for (const std::string& n : m.names) width = std::max(width, n.size());
-  std::snprintf(line, sizeof line, "  %-*s %8s %8s %7s\n", static_cast<int>(width), "feature", "weight", "se", "z");
+  std::snprintf(line, sizeof line, "  %-*s %8s %8s %7s\n", static_cast<int>(width), "feature",
+                "weight", "se", "z");
   out << line;
   for (size_t i = 0; i < m.weights.size(); ++i) {
     double se = m.se(i);
-    std::snprintf(line, sizeof line, "  %-*s %8.3f %8.3f %7.2f\n", static_cast<int>(width), m.names[i].c_str(),
-                  m.weights[i], se, se > 0 ? m.weights[i] / se : 0.0);
+    std::snprintf(line, sizeof line, "  %-*s %8.3f %8.3f %7.2f\n", static_cast<int>(width),
+                  m.names[i].c_str(), m.weights[i], se, se > 0 ? m.weights[i] / se : 0.0);
     out << line;
   }
   return out.str();

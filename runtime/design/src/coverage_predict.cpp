@@ -13,7 +13,9 @@ namespace {
 constexpr double kZ95 = 1.959963984540054;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double sigmoid(double z) { return z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z)); }
+double sigmoid(double z) {
+  return z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z));
+}
 
 // Wilson's 95% score interval of a binomial proportion.
 std::pair<double, double> wilson(int successes, int n) {
@@ -84,11 +86,14 @@ void check_model_space(const CoverageModel& m, const Space& s, const std::string
   };
   std::vector<std::string> names;
   for (const Factor& f : s.factors) names.push_back(f.name);
-  throw DesignError(what + ": the model was fitted on factors " + list(m.factors) + " but the space has " + list(names) +
-                    "; fit a model on results of this space, or pass model: nil for the seen-pair prior");
+  throw DesignError(
+      what + ": the model was fitted on factors " + list(m.factors) + " but the space has " +
+      list(names) +
+      "; fit a model on results of this space, or pass model: nil for the seen-pair prior");
 }
 
-TuplePrediction predict_tuple(const CoverageModel* model, size_t pair_count, const TupleFeatures& f) {
+TuplePrediction predict_tuple(const CoverageModel* model, size_t pair_count,
+                              const TupleFeatures& f) {
   TuplePrediction out;
   out.in_train = f.in_train;
   out.seen = f.seen;
@@ -144,7 +149,8 @@ Prediction predict(const CoverageModel* model, const Space& s, const std::vector
     const size_t F = gradient.size();
     double var = 0;
     for (size_t i = 0; i < F; ++i)
-      for (size_t j = 0; j < F; ++j) var += gradient[i] * model->covariance[i * F + j] * gradient[j];
+      for (size_t j = 0; j < F; ++j)
+        var += gradient[i] * model->covariance[i * F + j] * gradient[j];
     double half = kZ95 * std::sqrt(std::max(0.0, var)) / ood_n;
     out.ood_lo = std::max(0.0, out.ood - half), out.ood_hi = std::min(1.0, out.ood + half);
   } else {

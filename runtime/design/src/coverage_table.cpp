@@ -64,7 +64,8 @@ CoverageTable::CoverageTable(const Space& s, int strength, const SearchLimit* li
       Tuple key;
       for (int f : constrained) key.push_back(partial[f]);
       auto it = memo.find(key);
-      bool ok = it != memo.end() ? it->second : memo.emplace(key, extendable(s, partial)).first->second;
+      bool ok =
+          it != memo.end() ? it->second : memo.emplace(key, extendable(s, partial)).first->second;
       if (!ok) {
         required_[id] = 0;
         --required_count_;
@@ -85,7 +86,8 @@ long CoverageTable::index(size_t i, const Tuple& row) const {
 }
 
 size_t CoverageTable::subset_of(long id) const {
-  return static_cast<size_t>(std::upper_bound(offset_.begin(), offset_.end(), id) - offset_.begin() - 1);
+  return static_cast<size_t>(std::upper_bound(offset_.begin(), offset_.end(), id) -
+                             offset_.begin() - 1);
 }
 
 std::vector<int> CoverageTable::values_of(long id) const {

@@ -14,10 +14,11 @@
 namespace tess::design {
 
 // When a covering search must stop: its wall-clock deadline, or Ctrl-C (a flag the caller's
-// signal handler sets). Checked every few thousand steps, so it stops within a fraction of a second.
+// signal handler sets). Checked every few thousand steps, so it stops within a fraction of a
+// second.
 struct SearchLimit {
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  double seconds = 0;                       // the limit as given, for messages
+  double seconds = 0;  // the limit as given, for messages
   const std::atomic<bool>* interrupt = nullptr;
 
   bool out_of_time() const { return std::chrono::steady_clock::now() > deadline; }
@@ -65,8 +66,8 @@ class CoverageTable {
 
   int t_;
   std::vector<std::vector<int>> subsets_;
-  std::vector<std::vector<long>> radix_;   // per subset: multiplier of each column's value
-  std::vector<long> offset_;               // per subset: first flat index; one extra at the end
+  std::vector<std::vector<long>> radix_;  // per subset: multiplier of each column's value
+  std::vector<long> offset_;              // per subset: first flat index; one extra at the end
   std::vector<std::vector<int>> by_column_;
   std::vector<int> sizes_;
   std::vector<uint8_t> required_;
@@ -75,7 +76,7 @@ class CoverageTable {
   long uncovered_ = 0;
   bool tracking_ = false;
   std::vector<long> uncovered_list_;
-  std::vector<int32_t> position_;          // index in uncovered_list_, or -1
+  std::vector<int32_t> position_;  // index in uncovered_list_, or -1
 };
 
 // What the construction and the improvement both work on: the space, the coverage counts, the

@@ -94,22 +94,28 @@ std::vector<Tuple> checked_include(const Space& s, const std::vector<Tuple>& inc
 CoveringResult covering_report(const Space& s, const CoveringOptions& options) {
   check_space(s);
   int k = static_cast<int>(s.factors.size()), t = options.strength;
-  if (t < 1 || t > 4) throw DesignError("covering: strength must be 1 to 4 (got " + std::to_string(t) + ")");
+  if (t < 1 || t > 4)
+    throw DesignError("covering: strength must be 1 to 4 (got " + std::to_string(t) + ")");
   if (t > k)
-    throw DesignError("covering: strength " + std::to_string(t) + " needs at least " + std::to_string(t) +
-                      " factors but the space has " + std::to_string(k) + "; use full(S)");
-  if (!(options.time_limit >= 0)) throw DesignError("covering: the time bound must be a number of seconds >= 0");
+    throw DesignError("covering: strength " + std::to_string(t) + " needs at least " +
+                      std::to_string(t) + " factors but the space has " + std::to_string(k) +
+                      "; use full(S)");
+  if (!(options.time_limit >= 0))
+    throw DesignError("covering: the time bound must be a number of seconds >= 0");
   if (!extendable(s, Tuple(k, kUnset)))
-    throw DesignError("covering: no tuple of the space satisfies every constraint; check the require clauses");
+    throw DesignError(
+        "covering: no tuple of the space satisfies every constraint; check the require clauses");
   // The coverage table holds one counter per t-tuple: sum over t-subsets of level products.
   std::vector<double> e(t + 1, 0.0);
   e[0] = 1;
   for (int v : s.factor_sizes())
     for (int j = t; j >= 1; --j) e[j] += e[j - 1] * v;
   if (e[t] > kMaxTuples)
-    throw DesignError("covering: strength " + std::to_string(t) + " over these " + std::to_string(k) + " factors means " +
-                      std::to_string(static_cast<long long>(e[t])) + " t-tuples to track (at most " +
-                      std::to_string(static_cast<long long>(kMaxTuples)) + "); lower the strength or use sample(S, n)");
+    throw DesignError(
+        "covering: strength " + std::to_string(t) + " over these " + std::to_string(k) +
+        " factors means " + std::to_string(static_cast<long long>(e[t])) +
+        " t-tuples to track (at most " + std::to_string(static_cast<long long>(kMaxTuples)) +
+        "); lower the strength or use sample(S, n)");
   SearchLimit limit;
   limit.seconds = options.time_limit;
   limit.deadline = std::chrono::steady_clock::now() +
@@ -128,7 +134,8 @@ CoveringResult covering_report(const Space& s, const CoveringOptions& options) {
   Rng rng(options.seed);
 
   Array known;
-  if (options.constructions && s.constraints.empty() && fixed == 0) known = optimal_array(sizes, t, result.method);
+  if (options.constructions && s.constraints.empty() && fixed == 0)
+    known = optimal_array(sizes, t, result.method);
   if (!known.empty()) {
     for (const auto& row : known) rows.push_back(row);
   } else {
@@ -152,7 +159,8 @@ CoveringResult covering_report(const Space& s, const CoveringOptions& options) {
       limits.lower_bound = 1;
       for (int j = 0; j < t; ++j) limits.lower_bound *= sorted[j];
     }
-    limits.patience = options.patience > 0 ? options.patience : 1000000 + 200 * table.required_count();
+    limits.patience =
+        options.patience > 0 ? options.patience : 1000000 + 200 * table.required_count();
     result.time_bound_hit = anneal(s, table, rows, fixed, limits, limit, rng);
   }
   if (result.constructed == 0) result.constructed = rows.size();
@@ -162,16 +170,21 @@ CoveringResult covering_report(const Space& s, const CoveringOptions& options) {
   d.space = std::make_shared<const Space>(s);
   d.rows = rows;
   d.notes.push_back("strength " + std::to_string(t) + " covering array by " + result.method + ": " +
-                    std::to_string(rows.size()) + " rows" + (fixed ? ", " + std::to_string(fixed) + " included" : ""));
+                    std::to_string(rows.size()) + " rows" +
+                    (fixed ? ", " + std::to_string(fixed) + " included" : ""));
   if (result.excluded)
-    d.notes.push_back(std::to_string(result.excluded) + " of " + std::to_string(result.required + result.excluded) +
-                      " " + std::to_string(t) + "-tuples excluded: no valid tuple contains them");
+    d.notes.push_back(std::to_string(result.excluded) + " of " +
+                      std::to_string(result.required + result.excluded) + " " + std::to_string(t) +
+                      "-tuples excluded: no valid tuple contains them");
   if (result.time_bound_hit)
-    d.notes.push_back("the time bound ended the improvement; a longer bound may give fewer rows, and the result "
-                      "may then depend on machine speed");
+    d.notes.push_back(
+        "the time bound ended the improvement; a longer bound may give fewer rows, and the result "
+        "may then depend on machine speed");
   return result;
 }
 
-Design covering(const Space& s, const CoveringOptions& options) { return covering_report(s, options).design; }
+Design covering(const Space& s, const CoveringOptions& options) {
+  return covering_report(s, options).design;
+}
 
 }  // namespace tess::design

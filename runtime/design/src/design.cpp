@@ -10,12 +10,14 @@ const Tuple& Design::at(long index) const {
   long n = static_cast<long>(rows.size());
   long i = index < 0 ? index + n : index;
   if (i < 0 || i >= n)
-    throw DesignError("design index " + std::to_string(index) + " is out of range (the design has " +
-                      std::to_string(n) + " tuples)");
+    throw DesignError("design index " + std::to_string(index) +
+                      " is out of range (the design has " + std::to_string(n) + " tuples)");
   return rows[i];
 }
 
-bool Design::contains(const Tuple& t) const { return std::find(rows.begin(), rows.end(), t) != rows.end(); }
+bool Design::contains(const Tuple& t) const {
+  return std::find(rows.begin(), rows.end(), t) != rows.end();
+}
 
 void check_space(const Space& s) {
   std::string where = s.name.empty() ? "the space" : "space '" + s.name + "'";
@@ -38,16 +40,20 @@ void check_same_space(const Design& a, const Design& b, const std::string& what)
   const Space& y = *b.space;
   if (x.factors.size() != y.factors.size())
     throw DesignError(what + ": the designs have " + std::to_string(x.factors.size()) + " and " +
-                      std::to_string(y.factors.size()) + " factors; project them onto the same factors first");
+                      std::to_string(y.factors.size()) +
+                      " factors; project them onto the same factors first");
   for (size_t f = 0; f < x.factors.size(); ++f) {
     const Factor& fx = x.factors[f];
     const Factor& fy = y.factors[f];
     if (fx.name != fy.name)
-      throw DesignError(what + ": factor " + std::to_string(f + 1) + " is '" + fx.name + "' in one design and '" +
-                        fy.name + "' in the other");
+      throw DesignError(what + ": factor " + std::to_string(f + 1) + " is '" + fx.name +
+                        "' in one design and '" + fy.name + "' in the other");
     bool same = fx.levels.size() == fy.levels.size();
-    for (size_t l = 0; same && l < fx.levels.size(); ++l) same = fx.levels[l].name == fy.levels[l].name;
-    if (!same) throw DesignError(what + ": factor '" + fx.name + "' has different levels in the two designs");
+    for (size_t l = 0; same && l < fx.levels.size(); ++l)
+      same = fx.levels[l].name == fy.levels[l].name;
+    if (!same)
+      throw DesignError(what + ": factor '" + fx.name +
+                        "' has different levels in the two designs");
   }
 }
 
@@ -63,8 +69,9 @@ void check_row(const Space& s, const Tuple& t, const std::string& which) {
                       std::to_string(s.factors.size()) + " factors");
   for (size_t f = 0; f < t.size(); ++f)
     if (t[f] < 0 || t[f] >= static_cast<int>(s.factors[f].levels.size()))
-      throw DesignError(which + ": level index " + std::to_string(t[f]) + " of factor '" + s.factors[f].name +
-                        "' is out of range (it has " + std::to_string(s.factors[f].levels.size()) + " levels)");
+      throw DesignError(which + ": level index " + std::to_string(t[f]) + " of factor '" +
+                        s.factors[f].name + "' is out of range (it has " +
+                        std::to_string(s.factors[f].levels.size()) + " levels)");
   if (const Constraint* c = violated_constraint(s, t))
     throw DesignError(which + " " + s.tuple_text(t) + " violates constraint '" + c->source + "'");
 }

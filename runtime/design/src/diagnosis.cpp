@@ -26,7 +26,8 @@ Tuple without(const Tuple& t, int factor) {
 
 void require_rows(const Design& d, const std::string& what, const std::string& role) {
   if (d.rows.empty())
-    throw DesignError(what + ": the " + role + " design is empty, so its distribution is undefined");
+    throw DesignError(what + ": the " + role +
+                      " design is empty, so its distribution is undefined");
 }
 
 }  // namespace
@@ -35,8 +36,8 @@ CoverageReport coverage(const Design& train, const Design& test, int strength) {
   check_same_space(train, test, "coverage");
   int k = static_cast<int>(train.space->factors.size());
   if (strength < 1 || strength > k)
-    throw DesignError("coverage: strength must be between 1 and the number of factors (" + std::to_string(k) +
-                      "), got " + std::to_string(strength));
+    throw DesignError("coverage: strength must be between 1 and the number of factors (" +
+                      std::to_string(k) + "), got " + std::to_string(strength));
   CoverageReport r;
   r.space = test.space;
   r.strength = strength;
@@ -97,7 +98,8 @@ ShiftReport shift(const Design& train, const Design& test) {
       }
       // Designs hold distinct tuples, so each conditional is uniform over its rests.
       double wp = 1.0 / p_rest[l].size(), wq = 1.0 / q_rest[l].size();
-      std::set<Tuple> in_p(p_rest[l].begin(), p_rest[l].end()), in_q(q_rest[l].begin(), q_rest[l].end());
+      std::set<Tuple> in_p(p_rest[l].begin(), p_rest[l].end()),
+          in_q(q_rest[l].begin(), q_rest[l].end());
       double distance = 0;
       for (const Tuple& rest : in_p) distance += in_q.count(rest) ? std::fabs(wq - wp) : wp;
       for (const Tuple& rest : in_q)

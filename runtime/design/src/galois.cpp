@@ -56,7 +56,8 @@ int GaloisField::next_prime_power(int n) {
 
 GaloisField::GaloisField(int q) : q_(q) {
   if (q > 256 || !is_prime_power(q, &p_, &m_))
-    throw DesignError("GF(" + std::to_string(q) + ") does not exist here: the order must be a prime power from 2 to 256");
+    throw DesignError("GF(" + std::to_string(q) +
+                      ") does not exist here: the order must be a prime power from 2 to 256");
   add_.resize(q * q);
   for (int a = 0; a < q; ++a)
     for (int b = 0; b < q; ++b) {
@@ -77,7 +78,10 @@ GaloisField::GaloisField(int q) : q_(q) {
     int e = 1;
     bool ok = true;
     for (int k = 0; k < q - 1; ++k) {
-      if (k > 0 && e == 1) { ok = false; break; }
+      if (k > 0 && e == 1) {
+        ok = false;
+        break;
+      }
       powers.push_back(e);
       e = times_x(e, c, p_);
     }
@@ -91,7 +95,8 @@ GaloisField::GaloisField(int q) : q_(q) {
   for (int k = 0; k < q - 1; ++k) log_table[exp_table[k]] = k;
   mul_.assign(q * q, 0);
   for (int a = 1; a < q; ++a)
-    for (int b = 1; b < q; ++b) mul_[a * q + b] = exp_table[(log_table[a] + log_table[b]) % (q - 1)];
+    for (int b = 1; b < q; ++b)
+      mul_[a * q + b] = exp_table[(log_table[a] + log_table[b]) % (q - 1)];
   inv_.assign(q, 0);
   for (int a = 1; a < q; ++a) inv_[a] = exp_table[(q - 1 - log_table[a]) % (q - 1)];
 }

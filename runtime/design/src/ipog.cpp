@@ -72,7 +72,8 @@ struct Builder : CoveringWork {
       return;
     }
     rows.push_back(Tuple(s.factors.size(), kUnset));
-    for (size_t j = 0; j < columns.size(); ++j) table.change_cell(rows.back(), columns[j], values[j]);
+    for (size_t j = 0; j < columns.size(); ++j)
+      table.change_cell(rows.back(), columns[j], values[j]);
   }
 
   void vertical(int c, const std::vector<bool>& done) {
@@ -113,8 +114,9 @@ void ipog(const Space& s, CoverageTable& table, std::vector<Tuple>& rows, size_t
   int k = static_cast<int>(s.factors.size());
   std::vector<int> order(k);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return s.factors[a].levels.size() > s.factors[b].levels.size(); });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return s.factors[a].levels.size() > s.factors[b].levels.size();
+  });
   Builder b{{s, table, rows, fixed, rng, limit}};
   std::vector<bool> done(k, false);
   for (int p = 0; p < k; ++p) {

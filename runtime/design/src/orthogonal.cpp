@@ -32,13 +32,14 @@ std::vector<std::vector<int>> all_vectors(int q, int n) {
 
 std::string levels_text(const Space& s) {
   std::string out;
-  for (size_t f = 0; f < s.factors.size(); ++f) out += (f ? " x " : "") + std::to_string(s.factors[f].levels.size());
+  for (size_t f = 0; f < s.factors.size(); ++f)
+    out += (f ? " x " : "") + std::to_string(s.factors[f].levels.size());
   return out;
 }
 
 std::string no_array(const Space& s, int t, const std::string& why) {
-  return "no orthogonal array of strength " + std::to_string(t) + " for levels " + levels_text(s) + ": " + why +
-         "; use covering(S, strength: " + std::to_string(t) + ")";
+  return "no orthogonal array of strength " + std::to_string(t) + " for levels " + levels_text(s) +
+         ": " + why + "; use covering(S, strength: " + std::to_string(t) + ")";
 }
 
 }  // namespace
@@ -75,7 +76,9 @@ Array rao_hamming(int q, int n) {
 
 Array bush(int q, int t) {
   GaloisField gf(q);
-  if (t > q) throw DesignError("Bush's construction needs strength <= q (strength " + std::to_string(t) + ", q " + std::to_string(q) + ")");
+  if (t > q)
+    throw DesignError("Bush's construction needs strength <= q (strength " + std::to_string(t) +
+                      ", q " + std::to_string(q) + ")");
   Array rows;
   for (const auto& coef : all_vectors(q, t)) {  // coef[0] is the leading coefficient
     std::vector<int> row;
@@ -107,10 +110,12 @@ Array zero_sum(int v, int t) {
 Design orthogonal(const Space& s, int t, int min_symbols) {
   check_space(s);
   int k = static_cast<int>(s.factors.size());
-  if (t < 1) throw DesignError("orthogonal: strength must be at least 1 (got " + std::to_string(t) + ")");
+  if (t < 1)
+    throw DesignError("orthogonal: strength must be at least 1 (got " + std::to_string(t) + ")");
   if (t > k)
-    throw DesignError("orthogonal: strength " + std::to_string(t) + " needs at least " + std::to_string(t) +
-                      " factors but the space has " + std::to_string(k) + "; use full(S)");
+    throw DesignError("orthogonal: strength " + std::to_string(t) + " needs at least " +
+                      std::to_string(t) + " factors but the space has " + std::to_string(k) +
+                      "; use full(S)");
   std::vector<int> sizes = s.factor_sizes();
   int vmax = *std::max_element(sizes.begin(), sizes.end());
   if (t == k) {
@@ -119,7 +124,8 @@ Design orthogonal(const Space& s, int t, int min_symbols) {
     for (int v : sizes) all *= v;
     if (static_cast<long>(d.size()) != all)
       throw DesignError(no_array(s, t, "the constraints remove tuples the full factorial needs"));
-    d.notes.push_back("strength equals the number of factors: the orthogonal array is the full factorial");
+    d.notes.push_back(
+        "strength equals the number of factors: the orthogonal array is the full factorial");
     return d;
   }
 
@@ -136,14 +142,16 @@ Design orthogonal(const Space& s, int t, int min_symbols) {
       int n = 2;
       while ((power(q, n) - 1) / (q - 1) < k) ++n;
       if (power(q, n) > 1'000'000)
-        why = "the Rao-Hamming array over GF(" + std::to_string(q) + ") would need " + std::to_string(power(q, n)) + " rows";
+        why = "the Rao-Hamming array over GF(" + std::to_string(q) + ") would need " +
+              std::to_string(power(q, n)) + " rows";
       else
         base = rao_hamming(q, n), symbols = q;
     } else if (t > q) {
-      why = "Bush's construction over GF(" + std::to_string(q) + ") reaches strength at most " + std::to_string(q);
+      why = "Bush's construction over GF(" + std::to_string(q) + ") reaches strength at most " +
+            std::to_string(q);
     } else if (k > static_cast<int>(bush_columns(q, t))) {
-      why = "Bush's construction over GF(" + std::to_string(q) + ") gives at most " + std::to_string(bush_columns(q, t)) +
-            " factors";
+      why = "Bush's construction over GF(" + std::to_string(q) + ") gives at most " +
+            std::to_string(bush_columns(q, t)) + " factors";
     } else {
       base = bush(q, t), symbols = q;
     }
@@ -160,15 +168,21 @@ Design orthogonal(const Space& s, int t, int min_symbols) {
   for (const auto& row : base) {
     Tuple tuple(k);
     for (int f = 0; f < k; ++f) tuple[f] = row[f] % sizes[f];
-    if (!seen.insert(tuple).second) { ++repeats; continue; }
+    if (!seen.insert(tuple).second) {
+      ++repeats;
+      continue;
+    }
     if (const Constraint* c = violated_constraint(s, tuple))
-      throw DesignError(no_array(s, t, "the array contains " + s.tuple_text(tuple) + ", which violates constraint '" +
-                                           c->source + "' (an orthogonal array holds every level combination)"));
+      throw DesignError(no_array(s, t,
+                                 "the array contains " + s.tuple_text(tuple) +
+                                     ", which violates constraint '" + c->source +
+                                     "' (an orthogonal array holds every level combination)"));
     d.rows.push_back(tuple);
   }
   std::sort(d.rows.begin(), d.rows.end());
-  std::string base_name = "OA(" + std::to_string(base.size()) + ", " + std::to_string(base[0].size()) + ", " +
-                          std::to_string(symbols) + ", " + std::to_string(t) + ")";
+  std::string base_name = "OA(" + std::to_string(base.size()) + ", " +
+                          std::to_string(base[0].size()) + ", " + std::to_string(symbols) + ", " +
+                          std::to_string(t) + ")";
   std::vector<std::string> collapsed, unbalanced;
   for (int f = 0; f < k; ++f) {
     if (sizes[f] == symbols) continue;
@@ -178,12 +192,14 @@ Design orthogonal(const Space& s, int t, int min_symbols) {
   if (!collapsed.empty()) {
     std::string list;
     for (const auto& n : collapsed) list += (list.empty() ? "'" : ", '") + n + "'";
-    d.notes.push_back("levels of " + list + " collapsed from " + std::to_string(symbols) + " symbols of " + base_name);
+    d.notes.push_back("levels of " + list + " collapsed from " + std::to_string(symbols) +
+                      " symbols of " + base_name);
   }
   if (!unbalanced.empty() || repeats)
-    d.notes.push_back("exact balance lost: every " + std::to_string(t) +
-                      "-tuple of levels appears, but not equally often" +
-                      (repeats ? " (" + std::to_string(repeats) + " repeated rows merged)" : std::string()));
+    d.notes.push_back(
+        "exact balance lost: every " + std::to_string(t) +
+        "-tuple of levels appears, but not equally often" +
+        (repeats ? " (" + std::to_string(repeats) + " repeated rows merged)" : std::string()));
   return d;
 }
 

@@ -21,11 +21,21 @@ std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (unsigned char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (c < 0x20) {
           char buf[8];
@@ -40,7 +50,8 @@ std::string json_string(const std::string& s) {
 }
 
 // Columns padded to their widest cell; numeric-looking columns are right-aligned.
-std::string align(const std::vector<std::vector<std::string>>& cells, const std::vector<bool>& right) {
+std::string align(const std::vector<std::vector<std::string>>& cells,
+                  const std::vector<bool>& right) {
   std::vector<size_t> width;
   for (const auto& row : cells)
     for (size_t c = 0; c < row.size(); ++c) {
@@ -82,10 +93,12 @@ std::string factor_list(const Space& s, const std::vector<int>& factors) {
 std::string to_csv(const Design& d) {
   const Space& s = *d.space;
   std::string out;
-  for (size_t f = 0; f < s.factors.size(); ++f) out.append(f ? "," : "").append(csv_field(s.factors[f].name));
+  for (size_t f = 0; f < s.factors.size(); ++f)
+    out.append(f ? "," : "").append(csv_field(s.factors[f].name));
   out += "\n";
   for (const Tuple& t : d.rows) {
-    for (size_t f = 0; f < t.size(); ++f) out.append(f ? "," : "").append(csv_field(s.factors[f].levels[t[f]].name));
+    for (size_t f = 0; f < t.size(); ++f)
+      out.append(f ? "," : "").append(csv_field(s.factors[f].levels[t[f]].name));
     out += "\n";
   }
   return out;
@@ -94,12 +107,14 @@ std::string to_csv(const Design& d) {
 std::string to_json(const Design& d) {
   const Space& s = *d.space;
   std::string out = "{\"space\": " + json_string(s.name) + ", \"factors\": [";
-  for (size_t f = 0; f < s.factors.size(); ++f) out += (f ? ", " : "") + json_string(s.factors[f].name);
+  for (size_t f = 0; f < s.factors.size(); ++f)
+    out += (f ? ", " : "") + json_string(s.factors[f].name);
   out += "], \"rows\": [";
   for (size_t r = 0; r < d.rows.size(); ++r) {
     out += r ? ",\n  {" : "\n  {";
     for (size_t f = 0; f < s.factors.size(); ++f)
-      out += (f ? ", " : "") + json_string(s.factors[f].name) + ": " + json_string(s.factors[f].levels[d.rows[r][f]].name);
+      out += (f ? ", " : "") + json_string(s.factors[f].name) + ": " +
+             json_string(s.factors[f].levels[d.rows[r][f]].name);
     out += "}";
   }
   out += d.rows.empty() ? "], \"notes\": [" : "\n], \"notes\": [";
@@ -114,7 +129,8 @@ std::string to_table(const Design& d, size_t max_rows) {
   size_t shown = max_rows && max_rows < d.rows.size() ? max_rows : d.rows.size();
   for (size_t r = 0; r < shown; ++r) {
     std::vector<std::string> row{std::to_string(r)};
-    for (size_t f = 0; f < s.factors.size(); ++f) row.push_back(s.factors[f].levels[d.rows[r][f]].name);
+    for (size_t f = 0; f < s.factors.size(); ++f)
+      row.push_back(s.factors[f].levels[d.rows[r][f]].name);
     cells.push_back(row);
   }
   std::vector<bool> right(s.factors.size() + 1, false);
@@ -135,7 +151,8 @@ std::string to_table(const CoverageReport& r) {
   for (const auto& subset : r.subsets) cells[0].push_back(factor_list(s, subset));
   for (const TupleCoverage& row : r.rows) {
     std::vector<std::string> line;
-    for (size_t f = 0; f < s.factors.size(); ++f) line.push_back(s.factors[f].levels[row.tuple[f]].name);
+    for (size_t f = 0; f < s.factors.size(); ++f)
+      line.push_back(s.factors[f].levels[row.tuple[f]].name);
     line.push_back(row.in_train ? "yes" : "no");
     line.push_back(std::to_string(row.seen) + "/" + std::to_string(r.subsets.size()));
     for (bool seen : row.seen_each) line.push_back(seen ? "seen" : "-");
@@ -143,9 +160,11 @@ std::string to_table(const CoverageReport& r) {
   }
   std::vector<bool> right(cells[0].size(), false);
   std::string out = align(cells, right) + "\n";
-  std::vector<std::vector<std::string>> totals{{"factors", "test combos", "seen in train", "test tuples seen"}};
+  std::vector<std::vector<std::string>> totals{
+      {"factors", "test combos", "seen in train", "test tuples seen"}};
   for (const SubsetTotal& t : r.totals)
-    totals.push_back({factor_list(s, t.factors), std::to_string(t.test_tuples), std::to_string(t.seen),
+    totals.push_back({factor_list(s, t.factors), std::to_string(t.test_tuples),
+                      std::to_string(t.seen),
                       std::to_string(t.test_rows_seen) + "/" + std::to_string(r.rows.size())});
   out += align(totals, {false, true, true, true});
   out += "seen count histogram:";
@@ -155,9 +174,11 @@ std::string to_table(const CoverageReport& r) {
 }
 
 std::string to_table(const ShiftReport& r) {
-  std::vector<std::vector<std::string>> cells{{"factor", "marginal", "compositional", "unsupported"}};
+  std::vector<std::vector<std::string>> cells{
+      {"factor", "marginal", "compositional", "unsupported"}};
   for (const FactorShift& f : r.factors)
-    cells.push_back({f.name, fixed3(f.marginal), fixed3(f.compositional), std::to_string(f.unsupported)});
+    cells.push_back(
+        {f.name, fixed3(f.marginal), fixed3(f.compositional), std::to_string(f.unsupported)});
   return align(cells, {false, true, true, true});
 }
 

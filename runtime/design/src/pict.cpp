@@ -52,9 +52,12 @@ class Parser {
 
  private:
   [[noreturn]] void fail(int line, int col, const std::string& message) const {
-    throw DesignError(file_ + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + message);
+    throw DesignError(file_ + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " +
+                      message);
   }
-  [[noreturn]] void fail(const Token& t, const std::string& message) const { fail(t.line, t.col, message); }
+  [[noreturn]] void fail(const Token& t, const std::string& message) const {
+    fail(t.line, t.col, message);
+  }
 
   static std::string stem(const std::string& path) {
     size_t slash = path.find_last_of('/');
@@ -79,7 +82,9 @@ class Parser {
       }
       int col = static_cast<int>(raw.find_first_not_of(" \t")) + 1;
       if (!text.empty() && text[0] == '{')
-        fail(line, col, "sub-models ({ A, B } @ n) are not supported; use covering(S, strength: n) on the whole space");
+        fail(line, col,
+             "sub-models ({ A, B } @ n) are not supported; use covering(S, strength: n) on the "
+             "whole space");
       if (!text.empty() && text[0] != '#') parameter(raw, line, col);
       pos_ = eol + (eol < src_.size() ? 1 : 0);
     }
@@ -110,7 +115,8 @@ class Parser {
     Factor f;
     f.name = trim(raw.substr(0, colon));
     if (f.name.empty()) fail(line, col, "the parameter has no name before ':'");
-    if (space_.find_factor(f.name) >= 0) fail(line, col, "parameter '" + f.name + "' is declared twice");
+    if (space_.find_factor(f.name) >= 0)
+      fail(line, col, "parameter '" + f.name + "' is declared twice");
     bool numeric = true;
     size_t start = colon + 1;
     while (start <= raw.size()) {
@@ -119,14 +125,16 @@ class Parser {
       std::string value = trim(raw.substr(start, comma - start));
       int vcol = static_cast<int>(start) + 1;
       size_t bar = value.find('|');
-      if (bar != std::string::npos) value = trim(value.substr(0, bar));  // aliases: the first names it
-      if (!value.empty() && value.back() == ')') {                      // weight: "value (3)"
+      if (bar != std::string::npos)
+        value = trim(value.substr(0, bar));         // aliases: the first names it
+      if (!value.empty() && value.back() == ')') {  // weight: "value (3)"
         size_t open = value.rfind('(');
         if (open != std::string::npos) value = trim(value.substr(0, open));
       }
       if (!value.empty() && value[0] == '~') value = trim(value.substr(1));  // negative value mark
       if (value.empty()) fail(line, vcol, "empty value in parameter '" + f.name + "'");
-      if (f.find(value) >= 0) fail(line, vcol, "value '" + value + "' appears twice in parameter '" + f.name + "'");
+      if (f.find(value) >= 0)
+        fail(line, vcol, "value '" + value + "' appears twice in parameter '" + f.name + "'");
       double x = 0;
       numeric = numeric && parse_number(value, x);
       f.levels.push_back({value, std::nullopt});
@@ -162,7 +170,9 @@ class Parser {
     return take();
   }
   static std::string near(const Token& t) {
-    return t.kind == Token::Kind::End ? " at end of file" : " near '" + (t.kind == Token::Kind::Param ? "[" + t.text + "]" : t.text) + "'";
+    return t.kind == Token::Kind::End
+               ? " at end of file"
+               : " near '" + (t.kind == Token::Kind::Param ? "[" + t.text + "]" : t.text) + "'";
   }
 
   void advance() {
@@ -189,7 +199,8 @@ class Parser {
     char c = src_[pos_];
     if (c == '[') {
       size_t close = src_.find(']', pos_);
-      if (close == std::string::npos || src_.find('\n', pos_) < close) fail(t, "unclosed '[' in a parameter name");
+      if (close == std::string::npos || src_.find('\n', pos_) < close)
+        fail(t, "unclosed '[' in a parameter name");
       t.kind = Token::Kind::Param;
       t.text = trim(src_.substr(pos_ + 1, close - pos_ - 1));
       pos_ = close + 1;
@@ -201,7 +212,9 @@ class Parser {
       pos_ = close + 1;
     } else if (std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '.') {
       size_t end = pos_ + 1;
-      while (end < src_.size() && (std::isalnum(static_cast<unsigned char>(src_[end])) || src_[end] == '.')) ++end;
+      while (end < src_.size() &&
+             (std::isalnum(static_cast<unsigned char>(src_[end])) || src_[end] == '.'))
+        ++end;
       t.kind = Token::Kind::Number;
       t.text = src_.substr(pos_, end - pos_);
       double x;
@@ -214,7 +227,10 @@ class Parser {
       t.text = upper(src_.substr(pos_, end - pos_));
       pos_ = end;
     } else if (c == '<' || c == '>' || c == '=') {
-      size_t len = (pos_ + 1 < src_.size() && (src_[pos_ + 1] == '=' || (c == '<' && src_[pos_ + 1] == '>'))) ? 2 : 1;
+      size_t len =
+          (pos_ + 1 < src_.size() && (src_[pos_ + 1] == '=' || (c == '<' && src_[pos_ + 1] == '>')))
+              ? 2
+              : 1;
       t.kind = Token::Kind::Op;
       t.text = src_.substr(pos_, len);
       pos_ += len;
@@ -304,8 +320,12 @@ class Parser {
     if (op.kind != Token::Kind::Op || op.text == "==")
       fail(op, "expected a relation (= <> < <= > >=) or IN" + near(op));
     c.kind = Constraint::Kind::Compare;
-    c.cmp = op.text == "=" ? CmpOp::Eq : op.text == "<>" ? CmpOp::Ne : op.text == "<" ? CmpOp::Lt
-          : op.text == "<=" ? CmpOp::Le : op.text == ">" ? CmpOp::Gt : CmpOp::Ge;
+    c.cmp = op.text == "="    ? CmpOp::Eq
+            : op.text == "<>" ? CmpOp::Ne
+            : op.text == "<"  ? CmpOp::Lt
+            : op.text == "<=" ? CmpOp::Le
+            : op.text == ">"  ? CmpOp::Gt
+                              : CmpOp::Ge;
     c.lhs = factor_term(f);
     if (peek().kind == Token::Kind::Param) {
       c.rhs = factor_term(factor_index(take()));
@@ -338,7 +358,8 @@ class Parser {
         return t;
       }
     }
-    fail(v, "'" + v.text + "' is not a value of parameter [" + factor.name + "]" + did_you_mean(v.text, names));
+    fail(v, "'" + v.text + "' is not a value of parameter [" + factor.name + "]" +
+                did_you_mean(v.text, names));
   }
 
   int factor_index(const Token& p) {
@@ -347,7 +368,8 @@ class Parser {
     std::vector<std::string> names;
     for (const Factor& factor : space_.factors) names.push_back(factor.name);
     std::string best = closest_name(p.text, names);
-    fail(p, "unknown parameter [" + p.text + "]" + (best.empty() ? "" : " (did you mean [" + best + "]?)"));
+    fail(p, "unknown parameter [" + p.text + "]" +
+                (best.empty() ? "" : " (did you mean [" + best + "]?)"));
   }
 
   static Term factor_term(int f) {
@@ -380,11 +402,14 @@ class Parser {
 
 }  // namespace
 
-Space parse_pict(const std::string& text, const std::string& filename) { return Parser(text, filename).parse(); }
+Space parse_pict(const std::string& text, const std::string& filename) {
+  return Parser(text, filename).parse();
+}
 
 Space read_pict(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw DesignError("'" + path + "' is a directory, not a PICT model file");
+  if (std::filesystem::is_directory(path, ec))
+    throw DesignError("'" + path + "' is a directory, not a PICT model file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DesignError(path + ": cannot read the PICT model file");
   std::stringstream text;

@@ -24,8 +24,13 @@ constexpr double kGain = 1e-12;  // an improvement smaller than this is rounding
 class Search {
  public:
   Search(const Space& s, const CoverageModel* model, std::vector<Tuple> pool)
-      : model_(model), pool_(std::move(pool)), pairs_(s, 2), levels_(s, 1), in_train_(pool_.size(), 0),
-        pair_counts_(pairs_.subset_count()), level_counts_(levels_.subset_count()) {
+      : model_(model),
+        pool_(std::move(pool)),
+        pairs_(s, 2),
+        levels_(s, 1),
+        in_train_(pool_.size(), 0),
+        pair_counts_(pairs_.subset_count()),
+        level_counts_(levels_.subset_count()) {
     // Each pool tuple's flat pair and level indices, found once.
     for (const Tuple& t : pool_) {
       for (size_t p = 0; p < pairs_.subset_count(); ++p) pair_ids_.push_back(pairs_.index(p, t));
@@ -54,7 +59,8 @@ class Search {
         // The prior reads only the seen pairs and unseen levels: skip the feature vector.
         features_.seen = features_.unseen_levels = 0;
         for (size_t p = 0; p < P; ++p) features_.seen += pairs_.count(pair_ids_[i * P + p]) > 0;
-        for (size_t f = 0; f < k; ++f) features_.unseen_levels += levels_.count(level_ids_[i * k + f]) == 0;
+        for (size_t f = 0; f < k; ++f)
+          features_.unseen_levels += levels_.count(level_ids_[i * k + f]) == 0;
       }
       sum += predict_p(model_, P, features_);
       ++n;
@@ -74,7 +80,8 @@ class Search {
 
 // Swaps chosen[r] for an unchosen candidate whenever that raises the objective, until a
 // whole pass changes nothing. Returns the final objective.
-double improve(Search& search, std::vector<size_t>& chosen, const std::vector<size_t>& candidates, Rng& rng) {
+double improve(Search& search, std::vector<size_t>& chosen, const std::vector<size_t>& candidates,
+               Rng& rng) {
   std::set<size_t> in(chosen.begin(), chosen.end());
   double best = search.objective();
   for (int pass = 0; pass < kMaxPasses; ++pass) {
@@ -125,15 +132,18 @@ Recommendation recommend(const Space& s, const RecommendOptions& o) {
   if (o.budget < 1)
     throw DesignError("recommend: budget must be 1 or more, got " + std::to_string(o.budget));
   if (o.budget > open)
-    throw DesignError("recommend: budget " + std::to_string(o.budget) + " is more than the " + std::to_string(open) +
-                      " valid tuples" + (given.empty() ? std::string() : " outside given") + "; ask for at most " +
+    throw DesignError("recommend: budget " + std::to_string(o.budget) + " is more than the " +
+                      std::to_string(open) + " valid tuples" +
+                      (given.empty() ? std::string() : " outside given") + "; ask for at most " +
                       std::to_string(open));
 
   Search search(s, o.model, pool);
   std::vector<size_t> candidates;
   for (size_t i = 0; i < pool.size(); ++i) {
-    if (given.count(pool[i])) search.add(i, +1);
-    else candidates.push_back(i);
+    if (given.count(pool[i]))
+      search.add(i, +1);
+    else
+      candidates.push_back(i);
   }
   Recommendation out;
   out.given_ood = given.empty() ? std::numeric_limits<double>::quiet_NaN() : search.objective();

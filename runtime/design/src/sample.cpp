@@ -53,7 +53,8 @@ std::vector<size_t> draw(Rng& rng, size_t size, size_t n) {
 }
 
 // Greedy: repeatedly take the tuple (in a shuffled order) that adds the most unseen levels.
-std::vector<size_t> greedy_marginals(Rng& rng, const std::vector<Tuple>& pool, const std::vector<std::set<int>>& used) {
+std::vector<size_t> greedy_marginals(Rng& rng, const std::vector<Tuple>& pool,
+                                     const std::vector<std::set<int>>& used) {
   std::vector<size_t> order = draw(rng, pool.size(), pool.size());
   std::vector<std::set<int>> missing = used;
   std::vector<size_t> chosen;
@@ -85,7 +86,10 @@ Design from_indices(const Space& s, const std::vector<Tuple>& pool, std::vector<
 class Balance {
  public:
   Balance(const Space& s, int a, int b, size_t size)
-      : k_(static_cast<int>(s.factors.size())), a_(a), b_(b), weight_(static_cast<long>(size * size) * k_ * k_ + 1) {
+      : k_(static_cast<int>(s.factors.size())),
+        a_(a),
+        b_(b),
+        weight_(static_cast<long>(size * size) * k_ * k_ + 1) {
     level_.resize(k_);
     for (int f = 0; f < k_; ++f) level_[f].assign(s.factors[f].levels.size(), 0);
   }
@@ -128,9 +132,10 @@ Design sample(const Space& s, size_t n, SampleCover cover, uint64_t seed) {
   std::vector<std::set<int>> used = used_levels(s, pool);
   for (size_t f = 0; f < used.size(); ++f)
     if (used[f].size() > n)
-      throw DesignError("sample: " + std::to_string(n) + " tuples cannot cover the " + std::to_string(used[f].size()) +
-                        " levels of factor '" + s.factors[f].name + "'; ask for at least " +
-                        std::to_string(used[f].size()) + " or use cover: \"none\"");
+      throw DesignError("sample: " + std::to_string(n) + " tuples cannot cover the " +
+                        std::to_string(used[f].size()) + " levels of factor '" + s.factors[f].name +
+                        "'; ask for at least " + std::to_string(used[f].size()) +
+                        " or use cover: \"none\"");
   // Rejection first: a uniformly random n-set that happens to cover every level.
   for (int attempt = 0; attempt < 2000; ++attempt) {
     std::vector<size_t> index = draw(rng, pool.size(), n);
@@ -150,34 +155,42 @@ Design sample(const Space& s, size_t n, SampleCover cover, uint64_t seed) {
       if (!taken.count(i)) rest.push_back(i);
     for (size_t i : draw(rng, rest.size(), n - core.size())) core.push_back(rest[i]);
     Design d = from_indices(s, pool, core);
-    d.notes.push_back("built greedily: random draws rarely covered every level with " + std::to_string(n) + " tuples");
+    d.notes.push_back("built greedily: random draws rarely covered every level with " +
+                      std::to_string(n) + " tuples");
     return d;
   }
-  throw DesignError("sample: could not cover every level with " + std::to_string(n) + " tuples (the smallest set found has " +
-                    std::to_string(smallest) + "); ask for more tuples or use cover: \"none\"");
+  throw DesignError("sample: could not cover every level with " + std::to_string(n) +
+                    " tuples (the smallest set found has " + std::to_string(smallest) +
+                    "); ask for more tuples or use cover: \"none\"");
 }
 
-Design cover_pairs(const Space& s, const std::vector<std::string>& factors, size_t distinct, size_t size, uint64_t seed) {
+Design cover_pairs(const Space& s, const std::vector<std::string>& factors, size_t distinct,
+                   size_t size, uint64_t seed) {
   check_space(s);
   std::vector<std::string> names;
   for (const Factor& f : s.factors) names.push_back(f.name);
   if (factors.size() != 2)
-    throw DesignError("cover_pairs: name exactly two factors, e.g. [\"o1\", \"c2\"] (got " + std::to_string(factors.size()) + ")");
+    throw DesignError("cover_pairs: name exactly two factors, e.g. [\"o1\", \"c2\"] (got " +
+                      std::to_string(factors.size()) + ")");
   int a = s.find_factor(factors[0]), b = s.find_factor(factors[1]);
   for (int i = 0; i < 2; ++i)
     if ((i ? b : a) < 0)
-      throw DesignError("cover_pairs: unknown factor '" + factors[i] + "'" + did_you_mean(factors[i], names));
-  if (a == b) throw DesignError("cover_pairs: the two factors must differ (both are '" + factors[0] + "')");
+      throw DesignError("cover_pairs: unknown factor '" + factors[i] + "'" +
+                        did_you_mean(factors[i], names));
+  if (a == b)
+    throw DesignError("cover_pairs: the two factors must differ (both are '" + factors[0] + "')");
   std::vector<Tuple> pool = valid_pool(s, "cover_pairs");
   std::map<std::pair<int, int>, std::vector<size_t>> by_pair;
   for (size_t i = 0; i < pool.size(); ++i) by_pair[{pool[i][a], pool[i][b]}].push_back(i);
   std::string which = "(" + factors[0] + ", " + factors[1] + ")";
   if (distinct < 1 || distinct > by_pair.size())
-    throw DesignError("cover_pairs: distinct must be 1 to " + std::to_string(by_pair.size()) + ", the number of valid " +
-                      which + " pairs (got " + std::to_string(distinct) + ")");
+    throw DesignError("cover_pairs: distinct must be 1 to " + std::to_string(by_pair.size()) +
+                      ", the number of valid " + which + " pairs (got " + std::to_string(distinct) +
+                      ")");
   if (size < distinct)
-    throw DesignError("cover_pairs: size " + std::to_string(size) + " cannot show " + std::to_string(distinct) +
-                      " distinct " + which + " pairs; ask for size >= distinct");
+    throw DesignError("cover_pairs: size " + std::to_string(size) + " cannot show " +
+                      std::to_string(distinct) + " distinct " + which +
+                      " pairs; ask for size >= distinct");
   Rng rng(seed);
 
   // Pairs spread over both factors' levels: the least used level of each side first.
@@ -213,8 +226,9 @@ Design cover_pairs(const Space& s, const std::vector<std::string>& factors, size
     quota[i] += add, spill -= add;
   }
   if (spill)
-    throw DesignError("cover_pairs: the " + std::to_string(distinct) + " chosen " + which + " pairs have only " +
-                      std::to_string(size - spill) + " valid tuples between them; ask for a smaller size or more pairs");
+    throw DesignError("cover_pairs: the " + std::to_string(distinct) + " chosen " + which +
+                      " pairs have only " + std::to_string(size - spill) +
+                      " valid tuples between them; ask for a smaller size or more pairs");
 
   // Fill round-robin with random tuples of each pair, then swap tuples within a pair while
   // that makes the other factors' levels (first) and level pairs (second) more even.
@@ -232,7 +246,8 @@ Design cover_pairs(const Space& s, const std::vector<std::string>& factors, size
     improved = false;
     for (size_t c = 0; c < chosen.size(); ++c) {
       const Tuple& old = pool[chosen[c]];
-      size_t group = std::find(pairs.begin(), pairs.end(), std::make_pair(old[a], old[b])) - pairs.begin();
+      size_t group =
+          std::find(pairs.begin(), pairs.end(), std::make_pair(old[a], old[b])) - pairs.begin();
       for (size_t j : options[group]) {
         if (in.count(j)) continue;
         long before = balance.cost();
@@ -251,8 +266,8 @@ Design cover_pairs(const Space& s, const std::vector<std::string>& factors, size
     }
   }
   Design d = from_indices(s, pool, chosen);
-  d.notes.push_back(std::to_string(distinct) + " of " + std::to_string(by_pair.size()) + " valid " + which +
-                    " pairs appear");
+  d.notes.push_back(std::to_string(distinct) + " of " + std::to_string(by_pair.size()) + " valid " +
+                    which + " pairs appear");
   return d;
 }
 

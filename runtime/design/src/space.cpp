@@ -64,9 +64,12 @@ bool equal(const Resolved& a, const Resolved& b) {
 
 bool compare(CmpOp op, const Resolved& a, const Resolved& b) {
   switch (op) {
-    case CmpOp::Eq: return equal(a, b);
-    case CmpOp::Ne: return !equal(a, b);
-    default: break;
+    case CmpOp::Eq:
+      return equal(a, b);
+    case CmpOp::Ne:
+      return !equal(a, b);
+    default:
+      break;
   }
   // Ordering: numbers when both sides are numeric, otherwise level names.
   int order;
@@ -75,11 +78,16 @@ bool compare(CmpOp op, const Resolved& a, const Resolved& b) {
   else
     order = a.name->compare(*b.name) < 0 ? -1 : (a.name->compare(*b.name) > 0 ? 1 : 0);
   switch (op) {
-    case CmpOp::Lt: return order < 0;
-    case CmpOp::Le: return order <= 0;
-    case CmpOp::Gt: return order > 0;
-    case CmpOp::Ge: return order >= 0;
-    default: return false;
+    case CmpOp::Lt:
+      return order < 0;
+    case CmpOp::Le:
+      return order <= 0;
+    case CmpOp::Gt:
+      return order > 0;
+    case CmpOp::Ge:
+      return order >= 0;
+    default:
+      return false;
   }
 }
 
@@ -112,7 +120,10 @@ Truth evaluate(const Constraint& c, const Space& s, const Tuple& t) {
       bool unknown = false;
       for (const Term& term : c.set) {
         Resolved b = resolve(term, s, t);
-        if (!b.known) { unknown = true; continue; }
+        if (!b.known) {
+          unknown = true;
+          continue;
+        }
         if (equal(a, b)) return Truth::True;
       }
       return unknown ? Truth::Unknown : Truth::False;

@@ -21,7 +21,8 @@ Tuple base_tuple(const Space& s, const std::optional<Tuple>& base, const char* w
     return *base;
   }
   Design all = full(s);
-  if (all.rows.empty()) throw DesignError(std::string(what) + ": no tuple satisfies every constraint of the space");
+  if (all.rows.empty())
+    throw DesignError(std::string(what) + ": no tuple satisfies every constraint of the space");
   return all.rows.front();
 }
 
@@ -39,10 +40,14 @@ Design l_shape(const Space& s, std::optional<Tuple> base) {
       if (l == b[f]) continue;
       Tuple t = b;
       t[f] = l;
-      if (s.valid(t)) d.rows.push_back(t);
-      else ++dropped;
+      if (s.valid(t))
+        d.rows.push_back(t);
+      else
+        ++dropped;
     }
-  if (dropped) d.notes.push_back(std::to_string(dropped) + " tuple(s) of the L violate the constraints and were left out");
+  if (dropped)
+    d.notes.push_back(std::to_string(dropped) +
+                      " tuple(s) of the L violate the constraints and were left out");
   return d;
 }
 
@@ -51,8 +56,8 @@ Design stair(const Space& s, std::optional<size_t> size, std::optional<Tuple> ba
   Tuple t = base_tuple(s, base, "stair");
   const Design all = full(s);
   if (size && (*size < 1 || *size > all.rows.size()))
-    throw DesignError("stair: size must be 1 to " + std::to_string(all.rows.size()) + ", the valid tuples (got " +
-                      std::to_string(*size) + ")");
+    throw DesignError("stair: size must be 1 to " + std::to_string(all.rows.size()) +
+                      ", the valid tuples (got " + std::to_string(*size) + ")");
   // The levels a stair without size must collect: those some valid tuple uses.
   std::set<std::pair<size_t, int>> missing;
   for (const Tuple& row : all.rows)
@@ -71,7 +76,8 @@ Design stair(const Space& s, std::optional<size_t> size, std::optional<Tuple> ba
   // bound is never reached; it guards the loop all the same (saturating at 2^40 steps).
   const size_t k = s.factors.size();
   size_t period = 1;
-  for (const Factor& f : s.factors) period = std::min<size_t>(std::lcm(period, f.levels.size()), size_t{1} << 20);
+  for (const Factor& f : s.factors)
+    period = std::min<size_t>(std::lcm(period, f.levels.size()), size_t{1} << 20);
   const size_t limit = std::min<size_t>((all.rows.size() + 1) * period * k, size_t{1} << 40);
   int skipped = 0;
   // A lap of the stair comes back to where it began after lcm-many steps; the next lap starts
@@ -82,7 +88,8 @@ Design stair(const Space& s, std::optional<size_t> size, std::optional<Tuple> ba
     size_t f = phase % k;
     t[f] = (t[f] + 1) % static_cast<int>(s.factors[f].levels.size());
     if (t == lap_start) {
-      auto fresh = std::find_if(all.rows.begin(), all.rows.end(), [&](const Tuple& row) { return !taken.count(row); });
+      auto fresh = std::find_if(all.rows.begin(), all.rows.end(),
+                                [&](const Tuple& row) { return !taken.count(row); });
       if (fresh == all.rows.end()) break;
       t = lap_start = *fresh;
       phase = static_cast<size_t>(-1);  // the new lap moves the first factor first
@@ -96,11 +103,14 @@ Design stair(const Space& s, std::optional<size_t> size, std::optional<Tuple> ba
   if (!done()) {
     if (size)
       throw DesignError("stair: the stair from " + s.tuple_text(d.rows.front()) + " reaches only " +
-                        std::to_string(d.rows.size()) + " distinct valid tuples; ask for a smaller size or another base");
+                        std::to_string(d.rows.size()) +
+                        " distinct valid tuples; ask for a smaller size or another base");
     d.notes.push_back("the stair reaches no valid tuple with " + std::to_string(missing.size()) +
                       " of the levels; add them with design(S, ...)");
   }
-  if (skipped) d.notes.push_back(std::to_string(skipped) + " step(s) of the stair violate the constraints and were not collected");
+  if (skipped)
+    d.notes.push_back(std::to_string(skipped) +
+                      " step(s) of the stair violate the constraints and were not collected");
   return d;
 }
 

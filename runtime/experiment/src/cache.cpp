@@ -35,13 +35,14 @@ StageTimer::StageTimer(const StageContext& context, std::string stage, std::file
       start_(std::chrono::steady_clock::now()) {}
 
 void StageTimer::write(const char* status, long items, const std::string& unit) const {
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const bool fresh = !std::filesystem::exists(log_);
   std::FILE* f = std::fopen(log_.string().c_str(), "a");
   if (!f) return;  // the log is a convenience; a read-only --out must not fail the run
   if (fresh) std::fputs("stage,file,status,items,unit,seconds\n", f);
-  std::fprintf(f, "%s,%s,%s,%ld,%s,%.2f\n", stage_.c_str(), file_.filename().string().c_str(), status, items, unit.c_str(),
-               seconds);
+  std::fprintf(f, "%s,%s,%s,%ld,%s,%.2f\n", stage_.c_str(), file_.filename().string().c_str(),
+               status, items, unit.c_str(), seconds);
   std::fclose(f);
 }
 

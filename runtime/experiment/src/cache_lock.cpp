@@ -14,7 +14,6 @@
 #include <sstream>
 #include <stdexcept>
 
-
 namespace tess::experiment {
 
 namespace fs = std::filesystem;
@@ -80,12 +79,18 @@ struct Owner {
       const auto eq = field.find('=');
       if (eq == std::string::npos) continue;
       const std::string k = field.substr(0, eq), v = field.substr(eq + 1);
-      if (k == "host") o.host = v;
-      else if (k == "boot") o.boot = v;
-      else if (k == "pid") o.pid = v;
-      else if (k == "start") o.start = v;
-      else if (k == "since") o.since = v;
-      else if (k == "token") o.token = v;
+      if (k == "host")
+        o.host = v;
+      else if (k == "boot")
+        o.boot = v;
+      else if (k == "pid")
+        o.pid = v;
+      else if (k == "start")
+        o.start = v;
+      else if (k == "since")
+        o.since = v;
+      else if (k == "token")
+        o.token = v;
     }
     return o;
   }
@@ -117,7 +122,8 @@ struct Look {
   ino_t ino = 0;
   long mtime_s = 0, mtime_ns = 0;
   bool same(const Look& o) const {
-    return exists == o.exists && content == o.content && ino == o.ino && mtime_s == o.mtime_s && mtime_ns == o.mtime_ns;
+    return exists == o.exists && content == o.content && ino == o.ino && mtime_s == o.mtime_s &&
+           mtime_ns == o.mtime_ns;
   }
 };
 
@@ -150,7 +156,8 @@ CacheLock::CacheLock(fs::path entry, CacheLockOptions options, Deferred)
   token_ = host_name() + "." + pid + "." + std::to_string(g_counter++);
 }
 
-CacheLock::CacheLock(fs::path entry, CacheLockOptions options) : CacheLock(std::move(entry), std::move(options), Deferred{}) {
+CacheLock::CacheLock(fs::path entry, CacheLockOptions options)
+    : CacheLock(std::move(entry), std::move(options), Deferred{}) {
   Look seen;
   Clock::time_point since = Clock::now();
   bool told = false;
@@ -159,7 +166,8 @@ CacheLock::CacheLock(fs::path entry, CacheLockOptions options) : CacheLock(std::
     if (!now.exists) continue;  // released since: try again at once
     const Owner owner = Owner::parse(now.content);
     if (options_.interrupt && options_.interrupt->load())
-      throw std::runtime_error("interrupted while waiting for '" + lock_.string() + "' (held by " + owner.describe() + ")");
+      throw std::runtime_error("interrupted while waiting for '" + lock_.string() + "' (held by " +
+                               owner.describe() + ")");
     if (!now.same(seen)) {  // a heartbeat (or a new owner): the stale clock starts again
       seen = now;
       since = Clock::now();
@@ -167,7 +175,8 @@ CacheLock::CacheLock(fs::path entry, CacheLockOptions options) : CacheLock(std::
     if (!told && options_.on_wait) options_.on_wait(owner.describe());
     told = true;
     std::string why;
-    if (owner.gone_here()) why = "its process has ended";
+    if (owner.gone_here())
+      why = "its process has ended";
     else if (Clock::now() - since >= options_.stale) {
       char text[80];
       std::snprintf(text, sizeof text, "its lock has not been refreshed for %.1f s",
@@ -183,7 +192,8 @@ CacheLock::CacheLock(fs::path entry, CacheLockOptions options) : CacheLock(std::
         if (moved.content == now.content) {
           if (options_.on_take_over) options_.on_take_over(owner.describe(), why);
         } else if (::link(aside.c_str(), lock_.c_str()) != 0) {
-          std::fprintf(stderr, "warning: cannot restore the lock '%s': %s\n", lock_.c_str(), std::strerror(errno));
+          std::fprintf(stderr, "warning: cannot restore the lock '%s': %s\n", lock_.c_str(),
+                       std::strerror(errno));
         }
         ::unlink(aside.c_str());
       }
@@ -204,8 +214,11 @@ bool CacheLock::take() {
              " start=" + start_time(::getpid()) + " since=" + utc_now() + " token=" + token_ + "\n";
   const fs::path mine = lock_.string() + "." + token_;
   const int fd = ::open(mine.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot create the lock file '" + mine.string() + "': " + std::strerror(errno));
-  const bool written = ::write(fd, content_.data(), content_.size()) == static_cast<ssize_t>(content_.size());
+  if (fd < 0)
+    throw std::runtime_error("cannot create the lock file '" + mine.string() +
+                             "': " + std::strerror(errno));
+  const bool written =
+      ::write(fd, content_.data(), content_.size()) == static_cast<ssize_t>(content_.size());
   if (::close(fd) != 0 || !written) {
     ::unlink(mine.c_str());
     throw std::runtime_error("cannot write the lock file '" + mine.string() + "'");
@@ -217,7 +230,8 @@ bool CacheLock::take() {
   const bool won = ::stat(mine.c_str(), &st) == 0 && st.st_nlink == 2;
   ::unlink(mine.c_str());
   if (!won && linked != 0 && linked != EEXIST)
-    throw std::runtime_error("cannot create the lock '" + lock_.string() + "': " + std::strerror(linked));
+    throw std::runtime_error("cannot create the lock '" + lock_.string() +
+                             "': " + std::strerror(linked));
   if (won) beat_ = std::thread([this] { heartbeat(); });
   return won;
 }
@@ -230,7 +244,8 @@ void CacheLock::heartbeat() {
     const bool ours = look(lock_, true).content == content_;
     misses = ours ? 0 : misses + 1;
     if (misses == 2 && !lost_.exchange(true))
-      std::fprintf(stderr, "warning: another run took the lock '%s' from this one\n", lock_.c_str());
+      std::fprintf(stderr, "warning: another run took the lock '%s' from this one\n",
+                   lock_.c_str());
   }
 }
 
@@ -247,7 +262,8 @@ CacheLock::~CacheLock() {
 
 namespace {
 
-void remove_matching(const fs::path& dir, const std::function<bool(const std::string&)>& temporary) {
+void remove_matching(const fs::path& dir,
+                     const std::function<bool(const std::string&)>& temporary) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec))
     if (temporary(e.path().filename().string())) fs::remove(e.path(), ec);
@@ -257,12 +273,14 @@ void remove_matching(const fs::path& dir, const std::function<bool(const std::st
 
 void CacheLock::remove_temporaries(const fs::path& file) const {
   const std::string prefix = file.filename().string() + ".tmp";
-  remove_matching(file.has_parent_path() ? file.parent_path() : fs::path("."),
-                  [&](const std::string& name) { return name.compare(0, prefix.size(), prefix) == 0; });
+  remove_matching(
+      file.has_parent_path() ? file.parent_path() : fs::path("."),
+      [&](const std::string& name) { return name.compare(0, prefix.size(), prefix) == 0; });
 }
 
 void CacheLock::remove_temporaries_in(const fs::path& dir) const {
-  remove_matching(dir, [](const std::string& name) { return name.find(".tmp") != std::string::npos; });
+  remove_matching(dir,
+                  [](const std::string& name) { return name.find(".tmp") != std::string::npos; });
 }
 
 std::unique_ptr<CacheLock> lock_unless_made(const fs::path& file, const std::string& stage,
@@ -273,7 +291,8 @@ std::unique_ptr<CacheLock> lock_unless_made(const fs::path& file, const std::str
   o.interrupt = interrupt;
   const std::string name = stage + " " + file.filename().string();
   o.on_wait = [name](const std::string& owner) {
-    std::fprintf(stderr, "%s: waiting for another run that is making it (%s)\n", name.c_str(), owner.c_str());
+    std::fprintf(stderr, "%s: waiting for another run that is making it (%s)\n", name.c_str(),
+                 owner.c_str());
   };
   o.on_take_over = [name](const std::string& owner, const std::string& why) {
     std::fprintf(stderr, "%s: taking over from %s: %s\n", name.c_str(), owner.c_str(), why.c_str());

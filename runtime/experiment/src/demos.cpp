@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-data::DemoRecord record_of(const DemoShard& r, const DemoJob& job, const planner::PlannedDemo& demo) {
+data::DemoRecord record_of(const DemoShard& r, const DemoJob& job,
+                           const planner::PlannedDemo& demo) {
   const planner::Recording& rec = demo.recording;
   data::DemoRecord d;
   d.task = r.task;
@@ -32,16 +33,20 @@ data::DemoRecord record_of(const DemoShard& r, const DemoJob& job, const planner
     d.rewards.push_back(t == d.steps - 1 && rec.outcome.success ? 1.0 : 0.0);
     d.dones.push_back(t == d.steps - 1 ? 1 : 0);
     d.states.insert(d.states.end(), rec.states[t].begin(), rec.states[t].end());
-    d.robot0_eef_pos.insert(d.robot0_eef_pos.end(), o.robot0_eef_pos.begin(), o.robot0_eef_pos.end());
-    d.robot0_eef_quat.insert(d.robot0_eef_quat.end(), o.robot0_eef_quat.begin(), o.robot0_eef_quat.end());
+    d.robot0_eef_pos.insert(d.robot0_eef_pos.end(), o.robot0_eef_pos.begin(),
+                            o.robot0_eef_pos.end());
+    d.robot0_eef_quat.insert(d.robot0_eef_quat.end(), o.robot0_eef_quat.begin(),
+                             o.robot0_eef_quat.end());
     d.robot0_gripper_qpos.insert(d.robot0_gripper_qpos.end(), o.robot0_gripper_qpos.begin(),
                                  o.robot0_gripper_qpos.end());
     d.object.insert(d.object.end(), o.object.begin(), o.object.end());
     if (!o.agentview_image.empty()) {
       d.image_height = o.agentview_image.height;
       d.image_width = o.agentview_image.width;
-      d.agentview_image.insert(d.agentview_image.end(), o.agentview_image.data.begin(), o.agentview_image.data.end());
-      d.robot0_eye_in_hand_image.insert(d.robot0_eye_in_hand_image.end(), o.robot0_eye_in_hand_image.data.begin(),
+      d.agentview_image.insert(d.agentview_image.end(), o.agentview_image.data.begin(),
+                               o.agentview_image.data.end());
+      d.robot0_eye_in_hand_image.insert(d.robot0_eye_in_hand_image.end(),
+                                        o.robot0_eye_in_hand_image.data.begin(),
                                         o.robot0_eye_in_hand_image.data.end());
     }
   }
@@ -49,7 +54,8 @@ data::DemoRecord record_of(const DemoShard& r, const DemoJob& job, const planner
 }
 
 // Shard s of the dataset at `parts`: demos [s * kShardDemos, ...) of the request.
-Stage shard_stage(const DemosRequest& r, const data::DatasetInfo& info, int s, const fs::path& parts) {
+Stage shard_stage(const DemosRequest& r, const data::DatasetInfo& info, int s,
+                  const fs::path& parts) {
   DemoShard shard;
   shard.task = r.facts.task;
   shard.factors = r.factors;
@@ -57,7 +63,8 @@ Stage shard_stage(const DemosRequest& r, const data::DatasetInfo& info, int s, c
   shard.settings = r.facts.planner;
   shard.episode = r.facts.episode;
   const int n = static_cast<int>(r.jobs.size());
-  shard.jobs.assign(r.jobs.begin() + s * kShardDemos, r.jobs.begin() + std::min(n, (s + 1) * kShardDemos));
+  shard.jobs.assign(r.jobs.begin() + s * kShardDemos,
+                    r.jobs.begin() + std::min(n, (s + 1) * kShardDemos));
   shard.info = info;
   return make_stage(std::move(shard), parts / ("shard-" + std::to_string(s) + ".hdf5"));
 }
@@ -79,10 +86,12 @@ std::string describe(const DemosRequest& r) {
 
 void run_demo_shard(const DemoShard& r, const fs::path& output) {
   std::unique_ptr<sim::Renderer> renderer;
-  if (r.episode.render) renderer = std::make_unique<sim::Renderer>(r.scene.camera.width, r.scene.camera.height);
+  if (r.episode.render)
+    renderer = std::make_unique<sim::Renderer>(r.scene.camera.width, r.scene.camera.height);
   data::DatasetWriter writer(output.string(), r.info);
   for (const DemoJob& job : r.jobs) {
-    planner::PlannedDemo demo = planner::plan_demo(r.scene, job.stages, job.seed, r.settings, r.episode, renderer.get());
+    planner::PlannedDemo demo =
+        planner::plan_demo(r.scene, job.stages, job.seed, r.settings, r.episode, renderer.get());
     writer.add(record_of(r, job, demo));
   }
   writer.finish();
@@ -94,7 +103,8 @@ fs::path make_demos(const StageContext& context, const DemosRequest& r) {
   const fs::path path = context.cache_dir() / ("demos-" + task + "-" + key + ".hdf5");
   const StageTimer timer(context, "demos", path);
   // Another run making the same file is waited for; then its file is used.
-  const auto lock = lock_unless_made(path, "demos", [&] { return fs::exists(path); }, context.interrupt);
+  const auto lock = lock_unless_made(
+      path, "demos", [&] { return fs::exists(path); }, context.interrupt);
   if (!lock) {
     timer.cached();
     return path;
@@ -121,12 +131,15 @@ fs::path make_demos(const StageContext& context, const DemosRequest& r) {
       } catch (const data::DataError&) {
       }
     }
-    if (usable) already += size;
-    else missing.push_back(s);
+    if (usable)
+      already += size;
+    else
+      missing.push_back(s);
   }
   Progress progress("demos " + task, n, "demos");
   if (already > 0)
-    std::fprintf(stderr, "demos %s: %d of %d demos found from an interrupted run\n", task.c_str(), already, n);
+    std::fprintf(stderr, "demos %s: %d of %d demos found from an interrupted run\n", task.c_str(),
+                 already, n);
   progress.update(already);
   StageContext inner = context;
   inner.jobs = 1;  // each shard runs in one worker

@@ -17,20 +17,21 @@ json scene_json(const sim::SceneSpec& s) {
   for (const auto& o : s.objects) objects.push_back(o.name);
   for (const auto& r : s.receptacles) receptacles.push_back(r.name);
   for (const auto& b : s.buttons) buttons.push_back(b.name);
-  return {{"objects", objects}, {"receptacles", receptacles}, {"buttons", buttons}, {"table_half", s.table_half},
-          {"max_yaw", s.max_yaw}, {"sleep", s.sleep}};
+  return {{"objects", objects},         {"receptacles", receptacles}, {"buttons", buttons},
+          {"table_half", s.table_half}, {"max_yaw", s.max_yaw},       {"sleep", s.sleep}};
 }
 
 }  // namespace
 
 std::vector<int> vocabulary_levels(const Vocabulary& vocab, const std::vector<std::string>& names) {
   if (names.size() != vocab.size())
-    throw std::invalid_argument(std::to_string(names.size()) + " instruction levels for " + std::to_string(vocab.size()) +
-                                " slots");
+    throw std::invalid_argument(std::to_string(names.size()) + " instruction levels for " +
+                                std::to_string(vocab.size()) + " slots");
   std::vector<int> levels;
   for (size_t s = 0; s < vocab.size(); ++s) {
     auto pos = std::find(vocab[s].begin(), vocab[s].end(), names[s]);
-    if (pos == vocab[s].end()) throw std::invalid_argument("level " + names[s] + " not in slot " + std::to_string(s));
+    if (pos == vocab[s].end())
+      throw std::invalid_argument("level " + names[s] + " not in slot " + std::to_string(s));
     levels.push_back(static_cast<int>(pos - vocab[s].begin()));
   }
   return levels;
@@ -48,16 +49,17 @@ int DemosFacts::entities() const {
 
 json env_args(const DemosFacts& f) {
   return {{"env_name", f.task},
-              {"type", "tessera"},
-              {"env_kwargs",
-               {{"scene", scene_json(f.scene)},
-                {"controller", "OSC_POSE"},
-                {"control_freq", 20},
-                {"horizon", f.episode.horizon},
-                {"camera_names", f.episode.render ? json{"agentview", "robot0_eye_in_hand"} : json::array()},
-                {"camera_height", f.scene.camera.height},
-                {"camera_width", f.scene.camera.width},
-                {"planner", planner::describe(f.planner)}}}};
+          {"type", "tessera"},
+          {"env_kwargs",
+           {{"scene", scene_json(f.scene)},
+            {"controller", "OSC_POSE"},
+            {"control_freq", 20},
+            {"horizon", f.episode.horizon},
+            {"camera_names",
+             f.episode.render ? json{"agentview", "robot0_eye_in_hand"} : json::array()},
+            {"camera_height", f.scene.camera.height},
+            {"camera_width", f.scene.camera.width},
+            {"planner", planner::describe(f.planner)}}}};
 }
 
 data::DatasetInfo dataset_info(const DemosFacts& f, const std::string& key) {
@@ -78,7 +80,8 @@ DemosFacts demos_facts(const data::Dataset& d) {
   DemosFacts f;
   try {
     f.vocab = json::parse(vocab->second).get<Vocabulary>();
-    f.instructions = json::parse(table->second).get<std::map<std::string, std::vector<std::string>>>();
+    f.instructions =
+        json::parse(table->second).get<std::map<std::string, std::vector<std::string>>>();
   } catch (const json::exception& e) {
     throw data::DataError(d.path() + ": data: malformed instruction attributes: " + e.what());
   }

@@ -18,23 +18,32 @@ namespace tess::experiment {
 namespace {
 
 std::string episode_name(const EvalSpec& spec, const Episode& e) {
-  return "tuple " + std::to_string(e.tuple) + " (" + tuple_name(spec.tuples[static_cast<std::size_t>(e.tuple)]) +
-         ") trial " + std::to_string(e.trial);
+  return "tuple " + std::to_string(e.tuple) + " (" +
+         tuple_name(spec.tuples[static_cast<std::size_t>(e.tuple)]) + ") trial " +
+         std::to_string(e.trial);
 }
 
 void validate(const EvalSpec& spec) {
-  if (spec.trials < 1) throw std::invalid_argument("evaluate: trials must be >= 1, got " + std::to_string(spec.trials));
-  if (spec.horizon < 1) throw std::invalid_argument("evaluate: horizon must be >= 1, got " + std::to_string(spec.horizon));
-  if (spec.batch < 1) throw std::invalid_argument("evaluate: batch must be >= 1, got " + std::to_string(spec.batch));
-  if (spec.videos < 0) throw std::invalid_argument("evaluate: videos must be >= 0, got " + std::to_string(spec.videos));
-  if (spec.videos > 0 && spec.video_dir.empty()) throw std::invalid_argument("evaluate: videos need a video_dir");
+  if (spec.trials < 1)
+    throw std::invalid_argument("evaluate: trials must be >= 1, got " +
+                                std::to_string(spec.trials));
+  if (spec.horizon < 1)
+    throw std::invalid_argument("evaluate: horizon must be >= 1, got " +
+                                std::to_string(spec.horizon));
+  if (spec.batch < 1)
+    throw std::invalid_argument("evaluate: batch must be >= 1, got " + std::to_string(spec.batch));
+  if (spec.videos < 0)
+    throw std::invalid_argument("evaluate: videos must be >= 0, got " +
+                                std::to_string(spec.videos));
+  if (spec.videos > 0 && spec.video_dir.empty())
+    throw std::invalid_argument("evaluate: videos need a video_dir");
   sim::validate(spec.scene);
   for (std::size_t i = 0; i < spec.tuples.size(); ++i) {
     try {
       sim::StageTracker check(spec.scene, spec.tuples[i].task);
     } catch (const std::exception& e) {
-      throw std::invalid_argument("evaluate: tuple " + std::to_string(i) + " (" + tuple_name(spec.tuples[i]) +
-                                  "): " + e.what());
+      throw std::invalid_argument("evaluate: tuple " + std::to_string(i) + " (" +
+                                  tuple_name(spec.tuples[i]) + "): " + e.what());
     }
   }
 }
@@ -54,7 +63,8 @@ std::vector<Item> plan_items(const EvalSpec& spec, const std::vector<Episode>& e
       continue;
     }
     group.episodes.push_back(i);
-    if (static_cast<int>(group.episodes.size()) == spec.batch) items.push_back(std::exchange(group, {}));
+    if (static_cast<int>(group.episodes.size()) == spec.batch)
+      items.push_back(std::exchange(group, {}));
   }
   if (!group.episodes.empty()) items.push_back(group);
   return items;
@@ -62,8 +72,8 @@ std::vector<Item> plan_items(const EvalSpec& spec, const std::vector<Episode>& e
 
 // Steps every unfinished episode once per round, with one agent call for all of them, until
 // each succeeded or reached the horizon; the same loop as sim::run_episode, interleaved.
-std::vector<sim::Outcome> run_lockstep(const EvalSpec& spec, const std::vector<Episode>& eps, Agent& agent,
-                                       sim::Renderer* renderer) {
+std::vector<sim::Outcome> run_lockstep(const EvalSpec& spec, const std::vector<Episode>& eps,
+                                       Agent& agent, sim::Renderer* renderer) {
   const std::size_t n = eps.size();
   std::vector<sim::World> worlds;
   std::vector<sim::StageTracker> trackers;
@@ -76,7 +86,8 @@ std::vector<sim::Outcome> run_lockstep(const EvalSpec& spec, const std::vector<E
     try {
       agent.reset(static_cast<int>(k), t.instruction, eps[k].seed);
     } catch (const std::exception& e) {
-      throw std::runtime_error("the agent's reset for " + episode_name(spec, eps[k]) + ": " + e.what());
+      throw std::runtime_error("the agent's reset for " + episode_name(spec, eps[k]) + ": " +
+                               e.what());
     }
   }
   std::vector<sim::Outcome> out(n);
@@ -94,21 +105,23 @@ std::vector<sim::Outcome> run_lockstep(const EvalSpec& spec, const std::vector<E
     try {
       actions = agent.act(active, ptrs);
     } catch (const std::exception& e) {
-      throw std::runtime_error("the agent at step " + std::to_string(steps) + " of " +
-                               episode_name(spec, eps[static_cast<std::size_t>(active.front())]) +
-                               (active.size() > 1 ? " and " + std::to_string(active.size() - 1) + " more" : "") +
-                               ": " + e.what());
+      throw std::runtime_error(
+          "the agent at step " + std::to_string(steps) + " of " +
+          episode_name(spec, eps[static_cast<std::size_t>(active.front())]) +
+          (active.size() > 1 ? " and " + std::to_string(active.size() - 1) + " more" : "") + ": " +
+          e.what());
     }
     if (actions.size() != active.size())
-      throw std::runtime_error("evaluate: the agent returned " + std::to_string(actions.size()) + " actions for " +
-                               std::to_string(active.size()) + " episodes");
+      throw std::runtime_error("evaluate: the agent returned " + std::to_string(actions.size()) +
+                               " actions for " + std::to_string(active.size()) + " episodes");
     std::vector<int> still;
     for (std::size_t j = 0; j < active.size(); ++j) {
       const std::size_t k = static_cast<std::size_t>(active[j]);
       try {
         worlds[k].step(actions[j]);
       } catch (const std::exception& e) {
-        throw std::runtime_error(episode_name(spec, eps[k]) + " step " + std::to_string(steps) + ": " + e.what());
+        throw std::runtime_error(episode_name(spec, eps[k]) + " step " + std::to_string(steps) +
+                                 ": " + e.what());
       }
       trackers[k].update(worlds[k], steps);
       if (trackers[k].done() || steps == spec.horizon)
@@ -122,7 +135,8 @@ std::vector<sim::Outcome> run_lockstep(const EvalSpec& spec, const std::vector<E
 }
 
 // One episode through sim::run_episode, which records its video.
-sim::Outcome run_recorded(const EvalSpec& spec, const Episode& e, Agent& agent, sim::Renderer& renderer) {
+sim::Outcome run_recorded(const EvalSpec& spec, const Episode& e, Agent& agent,
+                          sim::Renderer& renderer) {
   const EvalTuple& t = spec.tuples[static_cast<std::size_t>(e.tuple)];
   sim::World world(spec.scene, e.seed);
   try {
@@ -138,7 +152,8 @@ sim::Outcome run_recorded(const EvalSpec& spec, const Episode& e, Agent& agent, 
   const auto controller = [&](const sim::Observation& o) {
     const std::vector<sim::Action> a = agent.act(slot, {&o});
     if (a.size() != 1)
-      throw std::runtime_error("evaluate: the agent returned " + std::to_string(a.size()) + " actions for 1 episode");
+      throw std::runtime_error("evaluate: the agent returned " + std::to_string(a.size()) +
+                               " actions for 1 episode");
     return a[0];
   };
   try {
@@ -179,10 +194,12 @@ std::string tuple_name(const EvalTuple& t) {
 
 std::uint64_t episode_seed(std::uint64_t seed, int tuple, int trial) {
   using base::splitmix64;
-  return splitmix64(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(tuple)) ^ static_cast<std::uint64_t>(trial));
+  return splitmix64(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(tuple)) ^
+                    static_cast<std::uint64_t>(trial));
 }
 
-EvalResult evaluate(const std::function<std::unique_ptr<Agent>()>& make_agent, const EvalSpec& spec) {
+EvalResult evaluate(const std::function<std::unique_ptr<Agent>()>& make_agent,
+                    const EvalSpec& spec) {
   validate(spec);
   std::vector<Episode> episodes;
   for (int i = 0; i < static_cast<int>(spec.tuples.size()); ++i)
@@ -193,7 +210,8 @@ EvalResult evaluate(const std::function<std::unique_ptr<Agent>()>& make_agent, c
       ep.seed = episode_seed(spec.seed, i, e);
       if (e < spec.videos)
         ep.video = (std::filesystem::path(spec.video_dir) /
-                    (tuple_name(spec.tuples[static_cast<std::size_t>(i)]) + "_" + std::to_string(e) + ".mp4"))
+                    (tuple_name(spec.tuples[static_cast<std::size_t>(i)]) + "_" +
+                     std::to_string(e) + ".mp4"))
                        .string();
       episodes.push_back(ep);
     }
@@ -210,7 +228,8 @@ EvalResult evaluate(const std::function<std::unique_ptr<Agent>()>& make_agent, c
     if (!agent) throw std::runtime_error("evaluate: make_agent returned no agent");
     if (!renderer && (it.video || agent->needs_images())) {
       const sim::CameraSpec &c = spec.scene.camera, &v = spec.scene.video;
-      renderer = std::make_unique<sim::Renderer>(std::max(c.width, v.width), std::max(c.height, v.height));
+      renderer =
+          std::make_unique<sim::Renderer>(std::max(c.width, v.width), std::max(c.height, v.height));
     }
     std::vector<Episode> eps;
     for (int i : it.episodes) eps.push_back(episodes[static_cast<std::size_t>(i)]);

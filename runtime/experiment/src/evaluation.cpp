@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "oracle_agent.hpp"
+#include "tess/design/output.hpp"
 #include "tess/experiment/cache_lock.hpp"
 #include "tess/experiment/stage.hpp"
-#include "tess/design/output.hpp"
 #include "tess/nn/checkpoint.hpp"
 
 namespace tess::experiment {
@@ -23,8 +23,9 @@ std::string describe(const Evaluation& e) {
   for (const PolicyInput& p : e.policies) policy_keys.push_back(p.key);
   json tuples = json::array();
   for (const EvalTuple& t : e.spec.tuples) tuples.push_back({t.levels, t.in_train});
-  json d = {{"policies", policy_keys}, {"task", e.base.task}, {"tuples", tuples}, {"trials", e.spec.trials},
-            {"seed", e.spec.seed}, {"horizon", e.spec.horizon}, {"videos", e.spec.videos}, {"label", e.base.label}};
+  json d = {{"policies", policy_keys}, {"task", e.base.task},  {"tuples", tuples},
+            {"trials", e.spec.trials}, {"seed", e.spec.seed},  {"horizon", e.spec.horizon},
+            {"videos", e.spec.videos}, {"label", e.base.label}};
   const AgentOptions defaults;
   if (e.agent.execute != defaults.execute) d["execute"] = e.agent.execute;
   if (e.agent.sample.steps != defaults.sample.steps) d["sample_steps"] = e.agent.sample.steps;
@@ -59,7 +60,8 @@ ResultData evaluation_result(const StageContext& context, Evaluation e) {
   const Evaluation& ev = std::get<Evaluation>(stage.inputs);
   const fs::path& path = stage.output;
   const StageTimer timer(context, "evaluate", path);
-  const auto lock = lock_unless_made(path, "evaluate", [&] { return fs::exists(path); }, context.interrupt);
+  const auto lock = lock_unless_made(
+      path, "evaluate", [&] { return fs::exists(path); }, context.interrupt);
   if (!lock) {
     std::ifstream file(path);
     std::stringstream text;
@@ -71,7 +73,8 @@ ResultData evaluation_result(const StageContext& context, Evaluation e) {
   lock->remove_temporaries(path);
   lock->remove_temporaries_in(ev.spec.video_dir);  // videos a killed run was writing
   ResultData out = run_evaluation(ev, path, context.jobs);
-  timer.made(static_cast<long>(out.runs.size() * ev.spec.tuples.size()) * ev.spec.trials, "episodes");
+  timer.made(static_cast<long>(out.runs.size() * ev.spec.tuples.size()) * ev.spec.trials,
+             "episodes");
   return out;
 }
 

@@ -18,7 +18,8 @@ class OracleAgent : public Agent {
     if (static_cast<int>(oracles_.size()) <= slot) oracles_.resize(slot + 1);
     oracles_[slot] = std::make_unique<sim::Oracle>(scene_, tasks_.at(instruction));
   }
-  std::vector<sim::Action> act(const std::vector<int>& slots, const std::vector<const sim::Observation*>& obs) override {
+  std::vector<sim::Action> act(const std::vector<int>& slots,
+                               const std::vector<const sim::Observation*>& obs) override {
     std::vector<sim::Action> out;
     for (size_t k = 0; k < slots.size(); ++k) out.push_back(oracles_[slots[k]]->act(*obs[k]));
     return out;

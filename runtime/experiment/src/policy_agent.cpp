@@ -20,8 +20,9 @@ constexpr int kPanel = 4;  // columns per panel of Eigen's float GEMM kernel
 
 void check_normalizer(const nn::Normalizer& n, int dim, const char* what) {
   if (n.dim() != dim || n.scale.size() != dim)
-    throw std::invalid_argument(std::string("policy agent: the policy's ") + what + " normalisation has " +
-                                std::to_string(n.dim()) + " dims, its config " + std::to_string(dim) +
+    throw std::invalid_argument(std::string("policy agent: the policy's ") + what +
+                                " normalisation has " + std::to_string(n.dim()) +
+                                " dims, its config " + std::to_string(dim) +
                                 " (an untrained policy?)");
 }
 
@@ -49,28 +50,35 @@ void integrate(nn::Model<float>& m, const nn::Condition<float>& c, Eigen::Matrix
 class PolicyAgent final : public Agent {
  public:
   PolicyAgent(const nn::Policy& p, const AgentOptions& options)
-      : policy_(p.config), execute_(options.execute), ensemble_(options.ensemble), opts_(options.sample) {
+      : policy_(p.config),
+        execute_(options.execute),
+        ensemble_(options.ensemble),
+        opts_(options.sample) {
     const nn::PolicyConfig& cfg = p.config;
     const nn::SampleOptions& opts = options.sample;
     if (execute_ < 1 || execute_ > cfg.chunk)
-      throw std::invalid_argument("policy agent: execute must be in [1, " + std::to_string(cfg.chunk) + "], got " +
-                                  std::to_string(execute_));
-    if (!std::isfinite(ensemble_)) throw std::invalid_argument("policy agent: ensemble must be finite");
+      throw std::invalid_argument("policy agent: execute must be in [1, " +
+                                  std::to_string(cfg.chunk) + "], got " + std::to_string(execute_));
+    if (!std::isfinite(ensemble_))
+      throw std::invalid_argument("policy agent: ensemble must be finite");
     if (opts.steps < 1 || opts.threads < 1)
       throw std::invalid_argument("policy agent: sampling steps and threads must be >= 1");
     check_normalizer(p.norm.obs, cfg.obs_dim, "observation");
     check_normalizer(p.norm.proprio, cfg.proprio_dim, "proprio");
     check_normalizer(p.norm.action, cfg.action_dim, "action");
     if (cfg.proprio_dim != 9 || cfg.action_dim != 7)
-      throw std::invalid_argument("policy agent: the simulator gives 9 proprio numbers and takes 7-number actions; "
-                                  "the policy has " + std::to_string(cfg.proprio_dim) + " and " +
-                                  std::to_string(cfg.action_dim));
+      throw std::invalid_argument(
+          "policy agent: the simulator gives 9 proprio numbers and takes 7-number actions; "
+          "the policy has " +
+          std::to_string(cfg.proprio_dim) + " and " + std::to_string(cfg.action_dim));
     const bool ema = opts.use_ema && p.ema.size() == p.model->params().value.size();
     policy_.model->params().value = ema ? p.ema : p.model->params().value;
     policy_.norm = p.norm;
     policy_.encoder = p.encoder;
     if (p.encoder) encoder_ = std::make_unique<nn::FrozenEncoder>(*p.encoder);
-    if (p.pose_encoder) policy_.pose_encoder = std::make_shared<nn::PoseEncoder>(*p.pose_encoder);  // its own activations
+    if (p.pose_encoder)
+      policy_.pose_encoder =
+          std::make_shared<nn::PoseEncoder>(*p.pose_encoder);  // its own activations
     // Parallelism is over episodes (workers, replicas): a GEMM split over threads that another
     // process holds only waits (DEPENDENCIES.md).
     Eigen::setNbThreads(1);
@@ -80,20 +88,25 @@ class PolicyAgent final : public Agent {
     }
   }
 
-  bool needs_images() const override { return encoder_ != nullptr || policy_.pose_encoder != nullptr; }
+  bool needs_images() const override {
+    return encoder_ != nullptr || policy_.pose_encoder != nullptr;
+  }
 
   void reset(int slot, const std::vector<int>& instruction, std::uint64_t seed) override {
     const nn::PolicyConfig& cfg = policy_.config;
-    if (slot < 0) throw std::invalid_argument("policy agent: negative slot " + std::to_string(slot));
+    if (slot < 0)
+      throw std::invalid_argument("policy agent: negative slot " + std::to_string(slot));
     if (static_cast<int>(instruction.size()) != cfg.slots())
-      throw std::invalid_argument("policy agent: the instruction has " + std::to_string(instruction.size()) +
+      throw std::invalid_argument("policy agent: the instruction has " +
+                                  std::to_string(instruction.size()) +
                                   " levels, the policy takes " + std::to_string(cfg.slots()));
     for (int k = 0; k < cfg.slots(); ++k)
       if (instruction[k] < 0 || instruction[k] >= cfg.levels[k])
-        throw std::invalid_argument("policy agent: instruction slot " + std::to_string(k) + " has level " +
-                                    std::to_string(instruction[k]) + ", the policy knows " +
-                                    std::to_string(cfg.levels[k]));
-    if (slot >= static_cast<int>(episodes_.size())) episodes_.resize(static_cast<std::size_t>(slot) + 1);
+        throw std::invalid_argument("policy agent: instruction slot " + std::to_string(k) +
+                                    " has level " + std::to_string(instruction[k]) +
+                                    ", the policy knows " + std::to_string(cfg.levels[k]));
+    if (slot >= static_cast<int>(episodes_.size()))
+      episodes_.resize(static_cast<std::size_t>(slot) + 1);
     episodes_[static_cast<std::size_t>(slot)] = Episode{instruction, nn::Rng(seed), {}, {}, true};
   }
 
@@ -106,7 +119,8 @@ class PolicyAgent final : public Agent {
     for (std::size_t k = 0; k < slots.size(); ++k) {
       if (slots[k] < 0 || slots[k] >= static_cast<int>(episodes_.size()) ||
           !episodes_[static_cast<std::size_t>(slots[k])].started)
-        throw std::invalid_argument("policy agent: slot " + std::to_string(slots[k]) + " was never reset");
+        throw std::invalid_argument("policy agent: slot " + std::to_string(slots[k]) +
+                                    " was never reset");
       if (ensembling() || episodes_[static_cast<std::size_t>(slots[k])].queue.empty())
         need.push_back(static_cast<int>(k));
     }
@@ -155,7 +169,8 @@ class PolicyAgent final : public Agent {
       w *= decay;
     }
     for (double& x : sum) x /= total;
-    while (!e.kept.empty() && e.kept.front().next == e.kept.front().actions.size()) e.kept.pop_front();
+    while (!e.kept.empty() && e.kept.front().next == e.kept.front().actions.size())
+      e.kept.pop_front();
     return sum;
   }
 
@@ -164,7 +179,8 @@ class PolicyAgent final : public Agent {
             const std::vector<int>& need) {
     const nn::PolicyConfig& cfg = policy_.config;
     const int B = static_cast<int>(need.size()), Hc = cfg.chunk, A = cfg.action_dim;
-    Eigen::MatrixXf o(static_cast<Eigen::Index>(cfg.obs_tokens) * cfg.obs_dim, B), pr(cfg.proprio_dim, B);
+    Eigen::MatrixXf o(static_cast<Eigen::Index>(cfg.obs_tokens) * cfg.obs_dim, B),
+        pr(cfg.proprio_dim, B);
     std::vector<int> instruction;
     Eigen::MatrixXf x(A, static_cast<Eigen::Index>(B) * Hc);
     for (int b = 0; b < B; ++b) {
@@ -190,24 +206,30 @@ class PolicyAgent final : public Agent {
       for (int b = B; b < padded; ++b) {
         o.col(b) = o.col(B - 1);
         pr.col(b) = pr.col(B - 1);
-        x.middleCols(static_cast<Eigen::Index>(b) * Hc, Hc) = x.middleCols(static_cast<Eigen::Index>(B - 1) * Hc, Hc);
+        x.middleCols(static_cast<Eigen::Index>(b) * Hc, Hc) =
+            x.middleCols(static_cast<Eigen::Index>(B - 1) * Hc, Hc);
         instruction.insert(instruction.end(), last.begin(), last.end());
       }
     }
     nn::Condition<float> c;
     nn::make_condition(cfg, policy_.norm, o, pr, instruction, c);
     sample(c, x);
-    if (!x.allFinite()) throw nn::NonFiniteError("policy agent: the sampled action chunk is not finite");
+    if (!x.allFinite())
+      throw nn::NonFiniteError("policy agent: the sampled action chunk is not finite");
     policy_.norm.action.invert(x);
     x = x.cwiseMax(-1.0f).cwiseMin(1.0f);
     for (int b = 0; b < B; ++b) {
-      Episode& e = episodes_[static_cast<std::size_t>(slots[static_cast<std::size_t>(need[static_cast<std::size_t>(b)])])];
+      Episode& e = episodes_[static_cast<std::size_t>(
+          slots[static_cast<std::size_t>(need[static_cast<std::size_t>(b)])])];
       std::vector<sim::Action> chunk(static_cast<std::size_t>(execute_));
       for (int j = 0; j < execute_; ++j)
         for (int d = 0; d < A; ++d)
-          chunk[static_cast<std::size_t>(j)][static_cast<std::size_t>(d)] = x(d, static_cast<Eigen::Index>(b) * Hc + j);
-      if (ensembling()) e.kept.push_back({std::move(chunk), 0});
-      else e.queue.insert(e.queue.end(), chunk.begin(), chunk.end());
+          chunk[static_cast<std::size_t>(j)][static_cast<std::size_t>(d)] =
+              x(d, static_cast<Eigen::Index>(b) * Hc + j);
+      if (ensembling())
+        e.kept.push_back({std::move(chunk), 0});
+      else
+        e.queue.insert(e.queue.end(), chunk.begin(), chunk.end());
     }
   }
 
@@ -215,7 +237,8 @@ class PolicyAgent final : public Agent {
   void sample(const nn::Condition<float>& c, Eigen::MatrixXf& x) {
     const nn::PolicyConfig& cfg = policy_.config;
     // Shards of whole panels, so that sharding does not change the rounding either.
-    const int panels = c.B / kPanel, T = std::min(panels, static_cast<int>(replicas_.size()) + 1), Hc = cfg.chunk;
+    const int panels = c.B / kPanel, T = std::min(panels, static_cast<int>(replicas_.size()) + 1),
+              Hc = cfg.chunk;
     if (T == 1) return integrate(*policy_.model, c, x, opts_);
     std::vector<std::exception_ptr> error(static_cast<std::size_t>(T));
 #pragma omp parallel for schedule(static, 1) num_threads(T)
@@ -223,7 +246,8 @@ class PolicyAgent final : public Agent {
       try {
         const int b0 = s * panels / T * kPanel, n = (s + 1) * panels / T * kPanel - b0;
         nn::Model<float>& m = s == 0 ? *policy_.model : *replicas_[static_cast<std::size_t>(s - 1)];
-        const Eigen::Index c0 = static_cast<Eigen::Index>(b0) * Hc, cn = static_cast<Eigen::Index>(n) * Hc;
+        const Eigen::Index c0 = static_cast<Eigen::Index>(b0) * Hc,
+                           cn = static_cast<Eigen::Index>(n) * Hc;
         Eigen::MatrixXf xs = x.middleCols(c0, cn);
         nn::Condition<float> cs;
         nn::slice_condition(c, cfg, b0, n, cs);

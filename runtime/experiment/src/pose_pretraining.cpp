@@ -42,13 +42,15 @@ struct Frames {
 };
 
 // Where each entity of state tokens `tokens` is in both cameras' frames with the hand at `eef`.
-void add_keypoints(const nn::PoseEncoderConfig& cfg, const Eigen::VectorXf& tokens, const sim::Pose& eef, Frames& f) {
+void add_keypoints(const nn::PoseEncoderConfig& cfg, const Eigen::VectorXf& tokens,
+                   const sim::Pose& eef, Frames& f) {
   for (sim::CameraId id : {sim::CameraId::agentview, sim::CameraId::eye_in_hand}) {
     const sim::CameraView view = sim::camera_view(id, eef);
     for (int e = 0; e < f.keypoints.channels; ++e) {
       const float* p = tokens.data() + static_cast<std::ptrdiff_t>(e) * nn::kPoseDim;
       const auto at = sim::project(view, {p[0], p[1], p[2]}, cfg.width, cfg.height);
-      f.keypoints.targets.push_back(at ? nn::keypoint_target(cfg, (*at)[0], (*at)[1]) : nn::KeypointTarget{});
+      f.keypoints.targets.push_back(at ? nn::keypoint_target(cfg, (*at)[0], (*at)[1])
+                                       : nn::KeypointTarget{});
     }
   }
 }
@@ -57,8 +59,8 @@ void add_keypoints(const nn::PoseEncoderConfig& cfg, const Eigen::VectorXf& toke
 // open or closed at random), each towards a random point over the table or, half the time, just
 // above a random object, receptacle or button, as a policy's hand comes to them: four frames a
 // layout.
-void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& spec, int layouts, int entities, Frames& f,
-                       std::vector<Eigen::VectorXf>& targets) {
+void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& spec, int layouts,
+                       int entities, Frames& f, std::vector<Eigen::VectorXf>& targets) {
   sim::Renderer renderer(spec.camera.width, spec.camera.height);
   Progress progress("encoder layouts", layouts, "layouts");
   for (int i = 0; i < layouts; ++i) {
@@ -70,18 +72,25 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
         const double h = 0.8 * spec.table_half;
         std::array<double, 3> goal{rng.uniform(-h, h), rng.uniform(-h, h), rng.uniform(0.02, 0.3)};
         if (rng.uniform(0, 1) < 0.5) {
-          const int n = static_cast<int>(spec.objects.size() + spec.receptacles.size() + spec.buttons.size());
+          const int n =
+              static_cast<int>(spec.objects.size() + spec.receptacles.size() + spec.buttons.size());
           const int e = std::min(n - 1, static_cast<int>(rng.uniform(0, n)));
-          const int o = static_cast<int>(spec.objects.size()), r = static_cast<int>(spec.receptacles.size());
-          const sim::Pose at = e < o ? world.object(e) : e < o + r ? world.receptacle(e - o) : world.button(e - o - r);
-          goal = {at.pos[0] + rng.uniform(-0.03, 0.03), at.pos[1] + rng.uniform(-0.03, 0.03), at.pos[2] + rng.uniform(0.03, 0.2)};
+          const int o = static_cast<int>(spec.objects.size()),
+                    r = static_cast<int>(spec.receptacles.size());
+          const sim::Pose at = e < o       ? world.object(e)
+                               : e < o + r ? world.receptacle(e - o)
+                                           : world.button(e - o - r);
+          goal = {at.pos[0] + rng.uniform(-0.03, 0.03), at.pos[1] + rng.uniform(-0.03, 0.03),
+                  at.pos[2] + rng.uniform(0.03, 0.2)};
         }
         const double grip = rng.uniform(0, 1) < 0.5 ? -1.0 : 1.0;
         const int steps = 5 + static_cast<int>(rng.uniform(0, 20));
         for (int t = 0; t < steps; ++t) {
           const sim::Pose eef = world.eef();
           sim::Action a{};
-          for (int k = 0; k < 3; ++k) a[static_cast<size_t>(k)] = std::clamp(10.0 * (goal[static_cast<size_t>(k)] - eef.pos[static_cast<size_t>(k)]), -1.0, 1.0);
+          for (int k = 0; k < 3; ++k)
+            a[static_cast<size_t>(k)] = std::clamp(
+                10.0 * (goal[static_cast<size_t>(k)] - eef.pos[static_cast<size_t>(k)]), -1.0, 1.0);
           a[6] = grip;
           world.step(a);
         }
@@ -89,7 +98,8 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
       const sim::Observation o = sim::observe(world, &renderer);
       for (const sim::Image* img : {&o.agentview_image, &o.robot0_eye_in_hand_image})
         f.pixels.insert(f.pixels.end(), img->data.begin(), img->data.end());
-      targets.push_back(state_tokens(o.object.data(), 1, static_cast<int>(o.object.size()), entities).col(0));
+      targets.push_back(
+          state_tokens(o.object.data(), 1, static_cast<int>(o.object.size()), entities).col(0));
       add_keypoints(cfg, targets.back(), {o.robot0_eef_pos, o.robot0_eef_quat}, f);
       f.hands.insert(f.hands.end(), o.robot0_eef_pos.begin(), o.robot0_eef_pos.end());
       f.heldout.push_back(0);
@@ -99,7 +109,8 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
   progress.finish();
 }
 
-Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int entities, const nn::PoseEncoderConfig& cfg, int layouts) {
+Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int entities,
+                     const nn::PoseEncoderConfig& cfg, int layouts) {
   const long stride = std::max(1L, (d.total_steps() + kMaxFrames - 1) / kMaxFrames);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   Frames f;
@@ -108,7 +119,9 @@ Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int en
   Progress progress("encoder frames", d.size(), "demos");
   for (int i = 0; i < d.size(); ++i) {
     const data::DemoRecord r = d.read(i, true);
-    if (r.image_height == 0) throw data::DataError(d.path() + ": made with images: false, so obs: \"rgb\" cannot train on it");
+    if (r.image_height == 0)
+      throw data::DataError(d.path() +
+                            ": made with images: false, so obs: \"rgb\" cannot train on it");
     const Eigen::MatrixXf tokens = state_tokens(r.object.data(), r.steps, r.object_dim(), entities);
     for (int t = static_cast<int>(i % stride); t < r.steps; t += static_cast<int>(stride)) {
       for (const auto* cam : {&r.agentview_image, &r.robot0_eye_in_hand_image})
@@ -126,8 +139,10 @@ Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int en
   }
   progress.finish();
   if (layouts > 0) add_layout_frames(cfg, scene, layouts, entities, f, targets);
-  f.targets.resize(static_cast<Eigen::Index>(entities) * nn::kPoseDim, static_cast<Eigen::Index>(targets.size()));
-  for (std::size_t j = 0; j < targets.size(); ++j) f.targets.col(static_cast<Eigen::Index>(j)) = targets[j];
+  f.targets.resize(static_cast<Eigen::Index>(entities) * nn::kPoseDim,
+                   static_cast<Eigen::Index>(targets.size()));
+  for (std::size_t j = 0; j < targets.size(); ++j)
+    f.targets.col(static_cast<Eigen::Index>(j)) = targets[j];
   return f;
 }
 
@@ -140,12 +155,14 @@ json position_errors(const Eigen::VectorXf& rms, int entities) {
     out.push_back(std::round(mm * 10) / 10);
     sum += mm;
   }
-  return {{"per_entity_position_rms_mm", out}, {"mean_position_rms_mm", std::round(sum / entities * 10) / 10}};
+  return {{"per_entity_position_rms_mm", out},
+          {"mean_position_rms_mm", std::round(sum / entities * 10) / 10}};
 }
 
 // The held-out objects' position error (rms over x, y, z, mm) by the hand's distance from them:
 // a policy grasps where the hand is close, so that is where the encoder must be accurate.
-json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::CameraFrame>& frames, const Frames& f, int objects) {
+json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::CameraFrame>& frames,
+                             const Frames& f, int objects) {
   constexpr double kEdges[] = {0.03, 0.06, 0.12, 1e9};  // m
   double sq[4] = {};
   long n[4] = {};
@@ -154,7 +171,8 @@ json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::C
     const Eigen::VectorXf est = enc.encode(frames[j], 1).col(0);
     const Eigen::Vector3d hand(f.hands[3 * j], f.hands[3 * j + 1], f.hands[3 * j + 2]);
     for (int o = 0; o < objects; ++o) {
-      const Eigen::Vector3d truth = f.targets.col(static_cast<Eigen::Index>(j)).segment(o * nn::kPoseDim, 3).cast<double>();
+      const Eigen::Vector3d truth =
+          f.targets.col(static_cast<Eigen::Index>(j)).segment(o * nn::kPoseDim, 3).cast<double>();
       int b = 0;
       while ((truth - hand).norm() > kEdges[b]) ++b;
       sq[b] += (est.segment(o * nn::kPoseDim, 3).cast<double>() - truth).squaredNorm() / 3;
@@ -165,14 +183,16 @@ json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::C
   for (int b = 0; b < 4; ++b)
     out.push_back({{"hand_distance_up_to_m", b < 3 ? json(kEdges[b]) : json(nullptr)},
                    {"object_frames", n[b]},
-                   {"rms_mm", n[b] ? json(std::round(10000.0 * std::sqrt(sq[b] / n[b])) / 10) : json(nullptr)}});
+                   {"rms_mm", n[b] ? json(std::round(10000.0 * std::sqrt(sq[b] / n[b])) / 10)
+                                   : json(nullptr)}});
   return out;
 }
 
 }  // namespace
 
-PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const data::Dataset& d, const DemosFacts& facts,
-                                          int height, int width, int steps, int layouts) {
+PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const data::Dataset& d,
+                                          const DemosFacts& facts, int height, int width, int steps,
+                                          int layouts) {
   const int entities = facts.entities();
   nn::PoseEncoderConfig cfg;
   cfg.height = height;
@@ -180,19 +200,30 @@ PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const dat
   cfg.targets = entities * nn::kPoseDim;
   cfg.steps = steps;
   // "version": bumped when the network, its loss or the choice of pretraining frames change.
-  const json describe{{"pose_encoder", d.info().key}, {"version", 4}, {"steps", steps}, {"layouts", layouts}, {"channels", cfg.channels}, {"features", cfg.features},
-                      {"hidden", cfg.hidden}, {"batch", cfg.batch}, {"lr", cfg.lr}, {"seed", cfg.seed}};
+  const json describe{{"pose_encoder", d.info().key},
+                      {"version", 4},
+                      {"steps", steps},
+                      {"layouts", layouts},
+                      {"channels", cfg.channels},
+                      {"features", cfg.features},
+                      {"hidden", cfg.hidden},
+                      {"batch", cfg.batch},
+                      {"lr", cfg.lr},
+                      {"seed", cfg.seed}};
   const fs::path path = context.cache_dir() / ("encoder-" + cache_key(describe.dump()) + ".tenc");
   const StageTimer timer(context, "pretrain", path);
   const auto lock = lock_unless_made(
-      path, "pretrain", [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); }, context.interrupt);
+      path, "pretrain", [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); },
+      context.interrupt);
   if (!lock) {
     auto cached = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(path.string()));
-    if (!(cached->config() == cfg)) throw nn::CheckpointError("checkpoint '" + path.string() + "': a different pose encoder");
+    if (!(cached->config() == cfg))
+      throw nn::CheckpointError("checkpoint '" + path.string() + "': a different pose encoder");
     timer.cached();
     return {cached, path.string()};
   }
-  for (const std::string& file : {path.string(), path.string() + ".json"}) lock->remove_temporaries(file);
+  for (const std::string& file : {path.string(), path.string() + ".json"})
+    lock->remove_temporaries(file);
   const sim::SceneSpec& scene = facts.scene;
   const Frames f = sample_frames(d, scene, entities, cfg, layouts);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
@@ -202,13 +233,18 @@ PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const dat
   auto enc = std::make_shared<nn::PoseEncoder>(cfg);
   Progress progress("pretrain encoder", steps, "steps");
   const nn::PoseFit fit = nn::train_pose_encoder(
-      *enc, frames, f.targets, f.heldout, [&](int s) { if (s % 20 == 0 || s == steps) progress.update(s); }, &f.keypoints);
+      *enc, frames, f.targets, f.heldout,
+      [&](int s) {
+        if (s % 20 == 0 || s == steps) progress.update(s);
+      },
+      &f.keypoints);
   progress.finish();
   json info = position_errors(fit.heldout_rms, entities);
   info["frames"] = frames.size();
   info["final_loss"] = fit.losses.back();
   info["final_keypoint_loss"] = fit.keypoint_losses.back();
-  info["object_errors_by_hand_distance"] = errors_by_hand_distance(*enc, frames, f, static_cast<int>(scene.objects.size()));
+  info["object_errors_by_hand_distance"] =
+      errors_by_hand_distance(*enc, frames, f, static_cast<int>(scene.objects.size()));
   design::write_text_file(path.string() + ".json", info.dump(1) + "\n");
   nn::save_pose_encoder(*enc, path.string());  // last: its presence says the entry is finished
   timer.made(steps, "steps");

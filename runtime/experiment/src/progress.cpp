@@ -30,8 +30,12 @@ Progress::Progress(std::string label, long total, std::string unit)
     : Progress(std::move(label), total, std::move(unit), terminal_wanted()) {}
 
 Progress::Progress(std::string label, long total, std::string unit, bool enabled)
-    : label_(std::move(label)), unit_(std::move(unit)), total_(total), enabled_(enabled),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      total_(total),
+      enabled_(enabled),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 Progress::~Progress() { finish(); }
 
@@ -43,8 +47,8 @@ void Progress::update(long done, const std::string& extra) {
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0 ? static_cast<double>(done - first_) / elapsed : 0;
-  std::string line = "\r" + label_ + " " + std::to_string(done) + "/" + std::to_string(total_) +
-                     " " + unit_;
+  std::string line =
+      "\r" + label_ + " " + std::to_string(done) + "/" + std::to_string(total_) + " " + unit_;
   char buf[64];
   std::snprintf(buf, sizeof buf, ", %.3g %s/s", rate, unit_.c_str());
   line += buf;

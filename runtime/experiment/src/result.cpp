@@ -62,13 +62,15 @@ RunSummary add_run(ResultData& r, const EvalResult& e) {
         reached = static_cast<int>(k) + 1;
         if (k < r.stage_reached.size()) ++r.stage_reached[k];
       }
-    const std::string cls = sim::failure_name(ep.outcome.success ? sim::Failure::none : ep.outcome.failure);
+    const std::string cls =
+        sim::failure_name(ep.outcome.success ? sim::Failure::none : ep.outcome.failure);
     ++r.failures[cls];
     ++r.flow[std::to_string(reached) + ":" + cls];
     ++r.episodes;
     if (!ep.video.empty()) r.videos.push_back(ep.video);
   }
-  return {e.total, e.id, e.ood, e.same_receptacle_rate, e.same_receptacle_id, e.same_receptacle_ood};
+  return {
+      e.total, e.id, e.ood, e.same_receptacle_rate, e.same_receptacle_id, e.same_receptacle_ood};
 }
 
 void finish(ResultData& r) {
@@ -99,7 +101,10 @@ void finish(ResultData& r) {
 std::string to_json(const ResultData& r) {
   json tuples = json::array(), runs = json::array();
   for (const TupleSummary& t : r.tuples)
-    tuples.push_back({{"tuple", t.tuple}, {"in_train", t.in_train}, {"seen", t.seen}, {"episodes", t.episodes},
+    tuples.push_back({{"tuple", t.tuple},
+                      {"in_train", t.in_train},
+                      {"seen", t.seen},
+                      {"episodes", t.episodes},
                       {"successes", t.successes}});
   for (const RunSummary& s : r.runs) {
     json run = json::object();
@@ -141,14 +146,15 @@ ResultData result_from_json(const std::string& text, const std::string& path) {
       r.runs.push_back(run);
     }
     for (const json& t : j.at("tuples"))
-      r.tuples.push_back({t.at("tuple").get<std::vector<std::string>>(), t.at("in_train"), t.at("seen"),
-                          t.at("episodes"), t.at("successes")});
+      r.tuples.push_back({t.at("tuple").get<std::vector<std::string>>(), t.at("in_train"),
+                          t.at("seen"), t.at("episodes"), t.at("successes")});
     r.stage_reached = j.at("stage_reached").get<std::vector<int>>();
     r.failures = j.at("failures").get<std::map<std::string, int>>();
     r.flow = j.at("flow").get<std::map<std::string, int>>();
     r.episodes = j.at("episodes");
     r.videos = j.at("videos").get<std::vector<std::string>>();
-    finish(r);  // the summary (means, standard errors, seen-pair correlation) follows from runs and tuples
+    finish(r);  // the summary (means, standard errors, seen-pair correlation) follows from runs and
+                // tuples
     return r;
   } catch (const std::exception& e) {
     throw std::runtime_error("result '" + path + "': " + e.what());

@@ -21,7 +21,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SampleOptions, steps, heun, use_ema, threads)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PolicyConfig, obs_tokens, obs_dim, levels, proprio_dim,
                                    action_dim, chunk, width, heads, qformer_layers, head_layers,
                                    mlp_ratio, relative_positions)
-}
+}  // namespace tess::nn
 namespace tess::experiment {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AgentOptions, execute, sample, ensemble)
 }
@@ -39,9 +39,12 @@ std::vector<std::string> names(const Specs& xs) {
 
 const char* kind_name(sim::StageKind k) {
   switch (k) {
-    case sim::StageKind::pick: return "pick";
-    case sim::StageKind::place: return "place";
-    case sim::StageKind::press: return "press";
+    case sim::StageKind::pick:
+      return "pick";
+    case sim::StageKind::place:
+      return "place";
+    case sim::StageKind::press:
+      return "press";
   }
   return "?";
 }
@@ -75,7 +78,10 @@ sim::SceneSpec scene(const json& j) {
 json task(const sim::Task& t) {
   json out = json::array();
   for (const sim::Stage& s : t)
-    out.push_back({{"kind", kind_name(s.kind)}, {"object", s.object}, {"receptacle", s.receptacle}, {"button", s.button}});
+    out.push_back({{"kind", kind_name(s.kind)},
+                   {"object", s.object},
+                   {"receptacle", s.receptacle},
+                   {"button", s.button}});
   return out;
 }
 
@@ -83,10 +89,15 @@ sim::Task task(const json& j) {
   sim::Task out;
   for (const json& s : j) {
     const std::string kind = s.at("kind").get<std::string>();
-    if (kind == "pick") out.push_back(sim::pick(s.at("object").get<std::string>()));
-    else if (kind == "place") out.push_back(sim::place(s.at("object").get<std::string>(), s.at("receptacle").get<std::string>()));
-    else if (kind == "press") out.push_back(sim::press(s.at("button").get<std::string>()));
-    else throw std::invalid_argument("stage kind '" + kind + "' is not pick, place or press");
+    if (kind == "pick")
+      out.push_back(sim::pick(s.at("object").get<std::string>()));
+    else if (kind == "place")
+      out.push_back(
+          sim::place(s.at("object").get<std::string>(), s.at("receptacle").get<std::string>()));
+    else if (kind == "press")
+      out.push_back(sim::press(s.at("button").get<std::string>()));
+    else
+      throw std::invalid_argument("stage kind '" + kind + "' is not pick, place or press");
   }
   return out;
 }
@@ -140,9 +151,11 @@ nn::TrainOptions options(const json& j) {
   o.clip = j.at("clip");
   o.ema = j.at("ema");
   const json& a = j.at("adamw");
-  o.adamw = {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>(), a.at(3).get<double>()};
+  o.adamw = {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>(),
+             a.at(3).get<double>()};
   const std::string time = j.at("time");
-  if (time != "uniform" && time != "beta") throw std::invalid_argument("time must be \"uniform\" or \"beta\"");
+  if (time != "uniform" && time != "beta")
+    throw std::invalid_argument("time must be \"uniform\" or \"beta\"");
   o.time = time == "beta" ? nn::TimeSampling::Beta : nn::TimeSampling::Uniform;
   o.seed = j.at("seed").get<std::uint64_t>();
   o.threads = j.at("threads");
@@ -155,7 +168,10 @@ nn::TrainOptions options(const json& j) {
 }
 
 json tuple(const EvalTuple& t) {
-  return {{"levels", t.levels}, {"task", task(t.task)}, {"instruction", t.instruction}, {"in_train", t.in_train}};
+  return {{"levels", t.levels},
+          {"task", task(t.task)},
+          {"instruction", t.instruction},
+          {"in_train", t.in_train}};
 }
 
 EvalTuple tuple(const json& j) {

@@ -19,7 +19,10 @@ namespace {
 constexpr const char* kSpecFormat = "tessera-stage-1";
 
 json job_json(const DemoJob& j) {
-  return {{"tuple", j.tuple}, {"instruction", j.instruction}, {"stages", spec::task(j.stages)}, {"seed", j.seed}};
+  return {{"tuple", j.tuple},
+          {"instruction", j.instruction},
+          {"stages", spec::task(j.stages)},
+          {"seed", j.seed}};
 }
 
 DemoJob job_from(const json& j) {
@@ -34,8 +37,12 @@ DemoJob job_from(const json& j) {
 json inputs_json(const DemoShard& s) {
   json jobs = json::array();
   for (const DemoJob& j : s.jobs) jobs.push_back(job_json(j));
-  return {{"task", s.task},       {"factors", s.factors},           {"scene", spec::scene(s.scene)},
-          {"planner", spec::planner(s.settings)}, {"episode", spec::episode(s.episode)}, {"jobs", jobs},
+  return {{"task", s.task},
+          {"factors", s.factors},
+          {"scene", spec::scene(s.scene)},
+          {"planner", spec::planner(s.settings)},
+          {"episode", spec::episode(s.episode)},
+          {"jobs", jobs},
           {"info", spec::info(s.info)}};
 }
 
@@ -52,9 +59,14 @@ DemoShard shard_from(const json& j) {
 }
 
 json inputs_json(const Training& t) {
-  return {{"finetune", t.finetune},         {"description", t.description},  {"data", t.data},
-          {"obs", t.obs},                   {"pose_encoder", t.pose_encoder}, {"config", spec::config(t.config)},
-          {"options", spec::options(t.options)}, {"base", t.base}};
+  return {{"finetune", t.finetune},
+          {"description", t.description},
+          {"data", t.data},
+          {"obs", t.obs},
+          {"pose_encoder", t.pose_encoder},
+          {"config", spec::config(t.config)},
+          {"options", spec::options(t.options)},
+          {"base", t.base}};
 }
 
 Training training_from(const json& j) {
@@ -78,9 +90,17 @@ json inputs_json(const Evaluation& e) {
   for (const EvalTuple& t : e.spec.tuples) tuples.push_back(spec::tuple(t));
   for (const PolicyInput& p : e.policies) policies.push_back({{"path", p.path}, {"key", p.key}});
   const EvalSpec& s = e.spec;
-  return {{"scene", spec::scene(s.scene)}, {"tuples", tuples},   {"trials", s.trials},       {"seed", s.seed},
-          {"horizon", s.horizon},          {"videos", s.videos}, {"video_dir", s.video_dir}, {"batch", s.batch},
-          {"progress", s.progress},        {"agent", spec::agent(e.agent)}, {"policies", policies},
+  return {{"scene", spec::scene(s.scene)},
+          {"tuples", tuples},
+          {"trials", s.trials},
+          {"seed", s.seed},
+          {"horizon", s.horizon},
+          {"videos", s.videos},
+          {"video_dir", s.video_dir},
+          {"batch", s.batch},
+          {"progress", s.progress},
+          {"agent", spec::agent(e.agent)},
+          {"policies", policies},
           {"base", json::parse(to_json(base))}};
 }
 
@@ -137,14 +157,20 @@ Stage make_stage(Evaluation e, const StageContext& context) {
 
 void run(const Stage& stage, const StageContext& context) {
   if (stage.output.has_parent_path()) fs::create_directories(stage.output.parent_path());
-  if (const auto* shard = std::get_if<DemoShard>(&stage.inputs)) run_demo_shard(*shard, stage.output);
-  else if (const auto* t = std::get_if<Training>(&stage.inputs)) run_training(*t, stage.key, stage.output, nullptr);
-  else run_evaluation(std::get<Evaluation>(stage.inputs), stage.output, context.jobs);
+  if (const auto* shard = std::get_if<DemoShard>(&stage.inputs))
+    run_demo_shard(*shard, stage.output);
+  else if (const auto* t = std::get_if<Training>(&stage.inputs))
+    run_training(*t, stage.key, stage.output, nullptr);
+  else
+    run_evaluation(std::get<Evaluation>(stage.inputs), stage.output, context.jobs);
 }
 
 std::string to_spec(const Stage& stage) {
   const json inputs = std::visit([](const auto& x) { return inputs_json(x); }, stage.inputs);
-  return json{{"format", kSpecFormat}, {"kind", stage.kind()}, {"key", stage.key}, {"output", stage.output.string()},
+  return json{{"format", kSpecFormat},
+              {"kind", stage.kind()},
+              {"key", stage.key},
+              {"output", stage.output.string()},
               {"inputs", inputs}}
              .dump(1) +
          "\n";
@@ -156,21 +182,28 @@ Stage stage_from_spec(const std::string& text, const std::string& path) {
     if (j.at("format") != kSpecFormat) throw std::runtime_error("not a tessera stage spec");
     Stage s;
     const std::string kind = j.at("kind");
-    if (kind == "demos") s.inputs = shard_from(j.at("inputs"));
-    else if (kind == "train" || kind == "finetune") s.inputs = training_from(j.at("inputs"));
-    else if (kind == "evaluate") s.inputs = evaluation_from(j.at("inputs"), path);
-    else throw std::runtime_error("unknown stage kind '" + kind + "'");
+    if (kind == "demos")
+      s.inputs = shard_from(j.at("inputs"));
+    else if (kind == "train" || kind == "finetune")
+      s.inputs = training_from(j.at("inputs"));
+    else if (kind == "evaluate")
+      s.inputs = evaluation_from(j.at("inputs"), path);
+    else
+      throw std::runtime_error("unknown stage kind '" + kind + "'");
     s.key = j.at("key");
     s.output = j.at("output").get<std::string>();
     return s;
   } catch (const json::parse_error& e) {
-    throw std::runtime_error("stage spec '" + path + "': not JSON (syntax error at byte " + std::to_string(e.byte) + ")");
+    throw std::runtime_error("stage spec '" + path + "': not JSON (syntax error at byte " +
+                             std::to_string(e.byte) + ")");
   } catch (const std::exception& e) {
     throw std::runtime_error("stage spec '" + path + "': " + e.what());
   }
 }
 
-void write_spec(const Stage& stage, const fs::path& path) { base::write_file_atomic(path.string(), to_spec(stage)); }
+void write_spec(const Stage& stage, const fs::path& path) {
+  base::write_file_atomic(path.string(), to_spec(stage));
+}
 
 Stage read_spec(const fs::path& path) {
   std::ifstream in(path);

@@ -38,28 +38,31 @@ EvalResult summarize(const EvalSpec& spec, std::vector<Episode> episodes) {
   long n[3] = {}, ok[3] = {}, placed[3] = {}, same[3] = {};
   for (const Episode& e : episodes) {
     if (e.tuple < 0 || e.tuple >= static_cast<int>(spec.tuples.size()))
-      throw std::invalid_argument("summarize: episode of tuple " + std::to_string(e.tuple) + ", the spec has " +
-                                  std::to_string(spec.tuples.size()));
+      throw std::invalid_argument("summarize: episode of tuple " + std::to_string(e.tuple) +
+                                  ", the spec has " + std::to_string(spec.tuples.size()));
     const EvalTuple& t = spec.tuples[static_cast<std::size_t>(e.tuple)];
     TupleResult& tr = r.tuples[static_cast<std::size_t>(e.tuple)];
     const sim::Outcome& o = e.outcome;
     if (o.reached.size() != t.task.size())
-      throw std::invalid_argument("summarize: " + tuple_name(t) + " trial " + std::to_string(e.trial) + " has " +
-                                  std::to_string(o.reached.size()) + " stages, its task " +
-                                  std::to_string(t.task.size()));
+      throw std::invalid_argument(
+          "summarize: " + tuple_name(t) + " trial " + std::to_string(e.trial) + " has " +
+          std::to_string(o.reached.size()) + " stages, its task " + std::to_string(t.task.size()));
     if (static_cast<int>(o.failure) < 0 || static_cast<int>(o.failure) >= kFailures)
-      throw std::invalid_argument("summarize: " + tuple_name(t) + " trial " + std::to_string(e.trial) +
-                                  " has an unknown failure class " + std::to_string(static_cast<int>(o.failure)));
+      throw std::invalid_argument("summarize: " + tuple_name(t) + " trial " +
+                                  std::to_string(e.trial) + " has an unknown failure class " +
+                                  std::to_string(static_cast<int>(o.failure)));
     ++tr.episodes;
     tr.successes += o.success;
-    for (std::size_t s = 0; s < o.reached.size(); ++s) tr.stage_reached[s] += o.reached[s].has_value();
+    for (std::size_t s = 0; s < o.reached.size(); ++s)
+      tr.stage_reached[s] += o.reached[s].has_value();
     ++tr.failures[static_cast<std::size_t>(o.failure)];
     // The first object, picked, then in some receptacle: the right one, or a wrong one at once.
     bool first_placed = false, same_error = false;
     if (const int p = first_of_two_placements(t.task); p >= 0) {
       const bool picked = p == 0 || o.reached[static_cast<std::size_t>(p - 1)].has_value();
       const bool misplaced = picked && !o.reached[static_cast<std::size_t>(p)] &&
-                             (o.failure == sim::Failure::wrong_receptacle || o.failure == sim::Failure::same_receptacle);
+                             (o.failure == sim::Failure::wrong_receptacle ||
+                              o.failure == sim::Failure::same_receptacle);
       first_placed = o.reached[static_cast<std::size_t>(p)].has_value() || misplaced;
       same_error = misplaced && o.failure == sim::Failure::same_receptacle;
     }

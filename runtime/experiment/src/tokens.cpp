@@ -17,22 +17,25 @@ constexpr int kButton = sim::ObjectLayout::kButton;
 
 void check_steps(int steps, const char* what) {
   if (steps < 0)
-    throw std::invalid_argument(std::string(what) + ": steps must be >= 0, got " + std::to_string(steps));
+    throw std::invalid_argument(std::string(what) + ": steps must be >= 0, got " +
+                                std::to_string(steps));
 }
 
 float finite(double v, const char* what, int step, int index) {
   if (!std::isfinite(v))
-    throw std::invalid_argument(std::string(what) + ": non-finite value at step " + std::to_string(step) +
-                                ", index " + std::to_string(index));
+    throw std::invalid_argument(std::string(what) + ": non-finite value at step " +
+                                std::to_string(step) + ", index " + std::to_string(index));
   return static_cast<float>(v);
 }
 
 void check_images(const sim::Observation& obs, int height, int width) {
   for (const sim::Image* img : {&obs.agentview_image, &obs.robot0_eye_in_hand_image})
-    if (img->height != height || img->width != width || img->data.size() != static_cast<std::size_t>(height) * width * 3)
-      throw std::invalid_argument("observation tokens: the encoder takes " + std::to_string(height) + "x" +
-                                  std::to_string(width) + " images, the observation has " + std::to_string(img->height) +
-                                  "x" + std::to_string(img->width) + (img->empty() ? " (not rendered)" : ""));
+    if (img->height != height || img->width != width ||
+        img->data.size() != static_cast<std::size_t>(height) * width * 3)
+      throw std::invalid_argument(
+          "observation tokens: the encoder takes " + std::to_string(height) + "x" +
+          std::to_string(width) + " images, the observation has " + std::to_string(img->height) +
+          "x" + std::to_string(img->width) + (img->empty() ? " (not rendered)" : ""));
 }
 
 }  // namespace
@@ -69,7 +72,8 @@ Eigen::MatrixXf rgb_tokens(const nn::FrozenEncoder& encoder, const std::uint8_t*
                            const std::uint8_t* eye_in_hand, int steps) {
   check_steps(steps, "rgb tokens");
   if (encoder.config().cameras != 2)
-    throw std::invalid_argument("rgb tokens: the encoder takes " + std::to_string(encoder.config().cameras) +
+    throw std::invalid_argument("rgb tokens: the encoder takes " +
+                                std::to_string(encoder.config().cameras) +
                                 " cameras, the simulator gives 2 (agentview, eye_in_hand)");
   return encoder.encode({agentview, eye_in_hand}, steps);
 }
@@ -80,8 +84,10 @@ Eigen::MatrixXf proprio_tokens(const double* eef_pos, const double* eef_quat,
   Eigen::MatrixXf out(9, steps);
   for (int t = 0; t < steps; ++t) {
     for (int k = 0; k < 3; ++k) out(k, t) = finite(eef_pos[3 * t + k], "proprio eef_pos", t, k);
-    for (int k = 0; k < 4; ++k) out(3 + k, t) = finite(eef_quat[4 * t + k], "proprio eef_quat", t, k);
-    for (int k = 0; k < 2; ++k) out(7 + k, t) = finite(gripper_qpos[2 * t + k], "proprio gripper_qpos", t, k);
+    for (int k = 0; k < 4; ++k)
+      out(3 + k, t) = finite(eef_quat[4 * t + k], "proprio eef_quat", t, k);
+    for (int k = 0; k < 2; ++k)
+      out(7 + k, t) = finite(gripper_qpos[2 * t + k], "proprio gripper_qpos", t, k);
   }
   return out;
 }
@@ -98,24 +104,32 @@ Eigen::VectorXf observation_tokens(const nn::Policy& policy, const nn::FrozenEnc
   if (policy.pose_encoder) {
     const nn::PoseEncoderConfig& e = policy.pose_encoder->config();
     check_images(obs, e.height, e.width);
-    return policy.pose_encoder->encode({obs.agentview_image.data.data(), obs.robot0_eye_in_hand_image.data.data()}, 1).col(0);
+    return policy.pose_encoder
+        ->encode({obs.agentview_image.data.data(), obs.robot0_eye_in_hand_image.data.data()}, 1)
+        .col(0);
   }
   if (!encoder) {
     if (cfg.obs_dim != kPose)
       throw std::invalid_argument("observation tokens: a state-mode policy needs obs_dim 7, got " +
-                                  std::to_string(cfg.obs_dim) + " (an rgb policy without its encoder config?)");
-    return state_tokens(obs.object.data(), 1, static_cast<int>(obs.object.size()), cfg.obs_tokens).col(0);
+                                  std::to_string(cfg.obs_dim) +
+                                  " (an rgb policy without its encoder config?)");
+    return state_tokens(obs.object.data(), 1, static_cast<int>(obs.object.size()), cfg.obs_tokens)
+        .col(0);
   }
   check_images(obs, encoder->config().height, encoder->config().width);
   if (encoder->tokens() != cfg.obs_tokens || encoder->dim() != cfg.obs_dim)
-    throw std::invalid_argument("observation tokens: the encoder gives " + std::to_string(encoder->tokens()) +
-                                " tokens of " + std::to_string(encoder->dim()) + ", the policy takes " +
-                                std::to_string(cfg.obs_tokens) + " of " + std::to_string(cfg.obs_dim));
-  return rgb_tokens(*encoder, obs.agentview_image.data.data(), obs.robot0_eye_in_hand_image.data.data(), 1).col(0);
+    throw std::invalid_argument(
+        "observation tokens: the encoder gives " + std::to_string(encoder->tokens()) +
+        " tokens of " + std::to_string(encoder->dim()) + ", the policy takes " +
+        std::to_string(cfg.obs_tokens) + " of " + std::to_string(cfg.obs_dim));
+  return rgb_tokens(*encoder, obs.agentview_image.data.data(),
+                    obs.robot0_eye_in_hand_image.data.data(), 1)
+      .col(0);
 }
 
 Eigen::VectorXf proprio_tokens(const sim::Observation& obs) {
-  return proprio_tokens(obs.robot0_eef_pos.data(), obs.robot0_eef_quat.data(), obs.robot0_gripper_qpos.data(), 1)
+  return proprio_tokens(obs.robot0_eef_pos.data(), obs.robot0_eef_quat.data(),
+                        obs.robot0_gripper_qpos.data(), 1)
       .col(0);
 }
 

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Demo i's instruction levels, from the instruction `demos` recorded for its tuple.
-std::vector<int> levels_of(const DemosFacts& facts, const data::DemoRecord& demo, const std::string& path, int i) {
+std::vector<int> levels_of(const DemosFacts& facts, const data::DemoRecord& demo,
+                           const std::string& path, int i) {
   const std::string key = tuple_key(demo.tuple);
   const std::string where = path + ": data/demo_" + std::to_string(i) + ": ";
   auto it = facts.instructions.find(key);
@@ -33,8 +34,8 @@ std::vector<int> levels_of(const DemosFacts& facts, const data::DemoRecord& demo
 
 // One demo in the network's layout (column per step), observations in the policy's mode: rgb
 // through the pretrained pose encoder when there is one, else through the random one.
-nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs, const nn::FrozenEncoder* encoder,
-                    const nn::PoseEncoder* pose, int entities) {
+nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs,
+                    const nn::FrozenEncoder* encoder, const nn::PoseEncoder* pose, int entities) {
   nn::Demo out;
   const int T = d.steps;
   if (pose) {
@@ -44,12 +45,14 @@ nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs, const nn:
   } else {
     out.obs = state_tokens(d.object.data(), T, d.object_dim(), entities);
   }
-  out.proprio = proprio_tokens(d.robot0_eef_pos.data(), d.robot0_eef_quat.data(), d.robot0_gripper_qpos.data(), T);
+  out.proprio = proprio_tokens(d.robot0_eef_pos.data(), d.robot0_eef_quat.data(),
+                               d.robot0_gripper_qpos.data(), T);
   out.actions = Eigen::Map<const Eigen::MatrixXf>(d.actions.data(), 7, T);
   return out;
 }
 
-std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::string& obs, const nn::PoseEncoder* pose) {
+std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::string& obs,
+                                            const nn::PoseEncoder* pose) {
   auto td = std::make_shared<TrainingData>();
   td->facts = demos_facts(d);
   std::unique_ptr<nn::FrozenEncoder> encoder;
@@ -59,7 +62,8 @@ std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::s
   for (int i = 0; i < d.size(); ++i) {
     data::DemoRecord demo = d.read(i, obs == "rgb");
     if (obs == "rgb" && demo.image_height == 0)
-      throw data::DataError(d.path() + ": made with images: false, so obs: \"rgb\" cannot train on it");
+      throw data::DataError(d.path() +
+                            ": made with images: false, so obs: \"rgb\" cannot train on it");
     nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), pose, entities);
     nd.instruction = levels_of(td->facts, demo, d.path(), i);
     td->data.demos.push_back(std::move(nd));
@@ -80,7 +84,8 @@ void show_progress(nn::TrainOptions& o, Progress& progress) {
 }
 
 // The policy trained (or finetuned) with `opts` on the stage's data.
-TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts, TrainingDataCache* converted) {
+TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
+                         TrainingDataCache* converted) {
   std::shared_ptr<const data::Dataset> data = t.loaded_data;
   if (!data) data = std::make_shared<const data::Dataset>(data::Dataset::open(t.data));
   TrainingDataCache local;
@@ -90,7 +95,8 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts, Traini
     std::shared_ptr<const TrainedPolicy> base = t.loaded_base;
     if (!base) base = std::make_shared<const TrainedPolicy>(load_trained_policy(t.base));
     auto td = cache.get(*data, base->obs, base->policy->pose_encoder.get());
-    if (td->facts.vocab != base->vocab) throw std::runtime_error("the dataset's instruction levels differ from the policy's");
+    if (td->facts.vocab != base->vocab)
+      throw std::runtime_error("the dataset's instruction levels differ from the policy's");
     const nn::Policy& src = *base->policy;
     auto copy = std::make_shared<nn::Policy>(src.config);
     copy->model->params().value = src.model->params().value;
@@ -121,10 +127,12 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts, Traini
 
 }  // namespace
 
-std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& d, const std::string& obs,
+std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& d,
+                                                           const std::string& obs,
                                                            const nn::PoseEncoder* pose) {
   std::string key = d.info().key + "/" + obs;
-  if (pose) key += "/pose-" + weights_key(*pose);  // one loaded again from the cache converts nothing twice
+  if (pose)
+    key += "/pose-" + weights_key(*pose);  // one loaded again from the cache converts nothing twice
   if (auto it = converted_.find(key); it != converted_.end()) return it->second;
   auto td = convert(d, obs, pose);
   converted_[key] = td;
@@ -156,8 +164,9 @@ TrainedPolicy run_training(const Training& t, const std::string& key, const fs::
   opts.checkpoint_path = partial;
   opts.resumed = [&](int step) {
     progress.resume_at(step);
-    std::fprintf(stderr, "%s %s-%s: resuming from step %d of %d (an interrupted run's checkpoint)\n", stage.c_str(),
-                 kind.c_str(), key.c_str(), step, opts.steps);
+    std::fprintf(stderr,
+                 "%s %s-%s: resuming from step %d of %d (an interrupted run's checkpoint)\n",
+                 stage.c_str(), kind.c_str(), key.c_str(), step, opts.steps);
   };
   TrainedPolicy p;
   try {
@@ -176,20 +185,23 @@ TrainedPolicy run_training(const Training& t, const std::string& key, const fs::
   return p;
 }
 
-TrainedPolicy trained_policy(const StageContext& context, Training t, TrainingDataCache* converted) {
+TrainedPolicy trained_policy(const StageContext& context, Training t,
+                             TrainingDataCache* converted) {
   const Stage stage = make_stage(std::move(t), context);
   const Training& tr = std::get<Training>(stage.inputs);
   const fs::path& path = stage.output;
   const std::string name = stage.kind();
   const StageTimer timer(context, name, path);
   const auto lock = lock_unless_made(
-      path, name, [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); }, context.interrupt);
+      path, name, [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); },
+      context.interrupt);
   if (!lock) {
     TrainedPolicy cached = load_trained_policy(path.string());
     timer.cached();
     return cached;
   }
-  for (const std::string& file : {path.string(), path.string() + ".json", path.string() + ".partial"})
+  for (const std::string& file :
+       {path.string(), path.string() + ".json", path.string() + ".partial"})
     lock->remove_temporaries(file);
   TrainedPolicy p = run_training(tr, stage.key, path, converted);
   timer.made(tr.options.steps, "steps");

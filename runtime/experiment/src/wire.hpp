@@ -45,7 +45,9 @@ class WireReader {
     return s;
   }
   void expect_end() const {
-    if (pos_ != in_.size()) throw std::runtime_error("worker result: " + std::to_string(in_.size() - pos_) + " bytes left over");
+    if (pos_ != in_.size())
+      throw std::runtime_error("worker result: " + std::to_string(in_.size() - pos_) +
+                               " bytes left over");
   }
 
  private:

@@ -4,14 +4,13 @@
 // parent stops the workers before it takes effect.
 #include "tess/experiment/workers.hpp"
 
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
-#include <poll.h>
 #include <unistd.h>
 
-#include "tess/base/eigen.hpp"
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
@@ -19,6 +18,7 @@
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
+#include "tess/base/eigen.hpp"
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -223,8 +223,10 @@ std::vector<std::string> run_forked(int jobs, int items,
         if (g_interrupted) throw Interrupted{};
         const std::string how = "worker " + std::to_string(pid) + " " + wait_status_text(status);
         if (++deaths[static_cast<std::size_t>(item)] > 1)
-          throw std::runtime_error(item_error(item, how + ", the second worker to die on this item"));
-        std::fprintf(stderr, "warning: parallel_map: item %d: %s; it runs again in a new worker\n", item, how.c_str());
+          throw std::runtime_error(
+              item_error(item, how + ", the second worker to die on this item"));
+        std::fprintf(stderr, "warning: parallel_map: item %d: %s; it runs again in a new worker\n",
+                     item, how.c_str());
         pool.start(w, work);
         if (send_item(w, item)) return;
       }
@@ -245,7 +247,8 @@ std::vector<std::string> run_forked(int jobs, int items,
       }
       for (Worker& w : pool.workers()) {
         if (w.item < 0) continue;
-        const auto it = std::find_if(fds.begin(), fds.end(), [&](const pollfd& p) { return p.fd == w.fd; });
+        const auto it =
+            std::find_if(fds.begin(), fds.end(), [&](const pollfd& p) { return p.fd == w.fd; });
         if (it == fds.end() || it->revents == 0) continue;
         Header h;
         if (!read_all(w.fd, &h, sizeof h) || h.item != w.item) {
@@ -273,8 +276,8 @@ std::vector<std::string> run_forked(int jobs, int items,
           if (g_interrupted) throw Interrupted{};
           // Its results had all arrived, so nothing is lost; say so, since it should not happen.
           if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-            std::fprintf(stderr, "warning: parallel_map: worker %d %s after its last item\n", static_cast<int>(pid),
-                         wait_status_text(status).c_str());
+            std::fprintf(stderr, "warning: parallel_map: worker %d %s after its last item\n",
+                         static_cast<int>(pid), wait_status_text(status).c_str());
         }
       }
     }
@@ -302,7 +305,8 @@ std::vector<std::string> parallel_map(int jobs, int items,
 std::vector<std::string> parallel_map_items(int jobs, int items,
                                             const std::function<std::string(int item)>& work,
                                             const OnResult& on_result) {
-  if (items < 0) throw std::invalid_argument("parallel_map: items must be >= 0, got " + std::to_string(items));
+  if (items < 0)
+    throw std::invalid_argument("parallel_map: items must be >= 0, got " + std::to_string(items));
   const int workers = std::min(jobs, items);
   if (workers > 1) return run_forked(workers, items, work, on_result);
   std::vector<std::string> out(static_cast<std::size_t>(items));

@@ -103,10 +103,10 @@ struct LabelPlace {
 // Everything a flow plot's drawing needs, computed before anything is drawn.
 struct FlowGeometry {
   int n = 0, columns = 0;
-  std::vector<double> value;             // per node: the larger of what flows in and out
-  std::vector<std::string> name, count;  // per node: its label's two lines
-  double lh = 0, th = 0;                 // label and tick text heights
-  double block = 0;                      // height of a two-line label
+  std::vector<double> value;                        // per node: the larger of what flows in and out
+  std::vector<std::string> name, count;             // per node: its label's two lines
+  double lh = 0, th = 0;                            // label and tick text heights
+  double block = 0;                                 // height of a two-line label
   double left = 0, right = 0, top = 0, bottom = 0;  // the nodes' area
   std::vector<std::vector<int>> col;                // node indices per column
   std::vector<double> node_x, node_y, node_h;
@@ -155,7 +155,8 @@ void plot_area(const FlowPlot& plot, const detail::Canvas& cv, FlowGeometry& g) 
   g.lh = cv.text_height(kLabelFont);
   g.th = cv.text_height(kTickFont);
   auto label_w = [&](int i) {
-    return std::max(cv.text_width(g.name[i], kLabelFont, true), cv.text_width(g.count[i], kTickFont));
+    return std::max(cv.text_width(g.name[i], kLabelFont, true),
+                    cv.text_width(g.count[i], kTickFont));
   };
   double left_w = 0, right_w = 0;
   for (int i = 0; i < n; ++i) {
@@ -278,8 +279,8 @@ void place_labels(const FlowPlot& plot, const detail::Canvas& cv, FlowGeometry& 
         name_font = cv.fit(g.name[i], name_font, room, true);
         count_font = cv.fit(g.count[i], count_font, room);
       }
-      const double w =
-          std::max(cv.text_width(g.name[i], name_font, true), cv.text_width(g.count[i], count_font));
+      const double w = std::max(cv.text_width(g.name[i], name_font, true),
+                                cv.text_width(g.count[i], count_font));
       const double tx = leftside ? x - w : x;
       g.labels[i] = LabelPlace{tx, y0[k], w, name_font, count_font, middle};
     }

@@ -7,8 +7,8 @@
 #include <map>
 
 #include "frame.hpp"
-#include "tess/base/seed.hpp"
 #include "io.hpp"
+#include "tess/base/seed.hpp"
 
 namespace tess::report {
 namespace {
@@ -43,7 +43,8 @@ void check(const ScatterPlot& plot) {
 double jittered_x(const ScatterPlot& plot, int g, int i) {
   const double x = plot.groups.at(g).x.at(i);
   if (plot.jitter == 0) return x;
-  const std::uint64_t h = base::splitmix64(plot.seed ^ base::splitmix64((std::uint64_t(g) << 32) | std::uint32_t(i)));
+  const std::uint64_t h =
+      base::splitmix64(plot.seed ^ base::splitmix64((std::uint64_t(g) << 32) | std::uint32_t(i)));
   const double u = double(h >> 11) * 0x1.0p-53;  // [0, 1)
   return x + plot.jitter * (2 * u - 1);
 }

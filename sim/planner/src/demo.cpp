@@ -47,7 +47,8 @@ std::vector<double> world_state(const sim::World& world) {
 std::uint64_t attempt_seed(std::uint64_t seed, int attempt) {
   // Attempt a > 0 takes the a-th output of a SplitMix64 generator seeded with `seed`.
   return attempt == 0 ? seed
-                      : base::splitmix64(seed + base::kGoldenGamma * static_cast<std::uint64_t>(attempt - 1));
+                      : base::splitmix64(seed + base::kGoldenGamma *
+                                                    static_cast<std::uint64_t>(attempt - 1));
 }
 
 PlannedDemo plan_demo(const sim::SceneSpec& spec, const sim::Task& task, std::uint64_t seed,

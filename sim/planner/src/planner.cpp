@@ -64,7 +64,11 @@ struct Planner::Impl {
   sim::Action label{};
 
   Impl(const sim::SceneSpec& s, sim::Task t, const PlannerSettings& st, std::uint64_t seed)
-      : spec(s), task(std::move(t)), settings(st), rng(seed), layout(sim::object_layout(s)),
+      : spec(s),
+        task(std::move(t)),
+        settings(st),
+        rng(seed),
+        layout(sim::object_layout(s)),
         noise_rng(seed ^ kNoiseStream) {
     sim::StageTracker check(spec, task);  // throws naming the stage and the unknown name
     if (settings.knots < 10 || settings.knots > 200)
@@ -75,7 +79,8 @@ struct Planner::Impl {
       if (!(v > 0) || !std::isfinite(v))
         throw std::invalid_argument("planner: settings '" + describe(settings) +
                                     "' need positive finite speeds, acceleration and height");
-    if (!(settings.noise >= 0 && settings.noise <= 1) || !(settings.noise_corr >= 0 && settings.noise_corr < 1))
+    if (!(settings.noise >= 0 && settings.noise <= 1) ||
+        !(settings.noise_corr >= 0 && settings.noise_corr < 1))
       throw std::invalid_argument("planner: settings '" + describe(settings) +
                                   "' need noise in [0, 1] and noise_corr in [0, 1)");
   }

@@ -182,7 +182,8 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
                     ? place_waypoints(spec, stage, obs, st, rng, pb)
                     : press_waypoints(spec, stage, obs, st, rng, pb);
   pb.assembly = w.assembly;
-  const double speed = st.max_speed * rng.uniform(0.85, 1.0), accel = kTimingAccelShare * st.max_accel;
+  const double speed = st.max_speed * rng.uniform(0.85, 1.0),
+               accel = kTimingAccelShare * st.max_accel;
   const auto& e = obs.robot0_eef_pos;
   const Knot start{e[0], e[1], e[2],
                    nearest(yaw_of(obs.robot0_eef_quat.data()), 2 * kPi, w.target[3])};
@@ -197,12 +198,14 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
         len2 > 0 ? std::clamp(((k.cx - start[0]) * ax + (k.cy - start[1]) * ay) / len2, 0.0, 1.0)
                  : 0;
     const double reach = k.round ? o.a : std::hypot(o.a, o.b);
-    if (std::hypot(start[0] + s * ax - k.cx, start[1] + s * ay - k.cy) > reach + kNearPath) continue;
+    if (std::hypot(start[0] + s * ax - k.cx, start[1] + s * ay - k.cy) > reach + kNearPath)
+      continue;
     if (clearance(o, {start[0], start[1], start[2]}) < 0) {
       ++pb.dropped_obstacles;
       continue;
     }
-    w.approach[2] = std::max(w.approach[2], safe_height(o, w.approach[0], w.approach[1]) + kOverKeepout);
+    w.approach[2] =
+        std::max(w.approach[2], safe_height(o, w.approach[0], w.approach[1]) + kOverKeepout);
     pb.keepouts.push_back(k);
     obstacles.push_back(o);
   }
@@ -217,14 +220,15 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
       peak = std::max(peak, safe_height(o, line[i][0], line[i][1], kGuessMargin) + kGuessLift);
   }
   const double d_sa = std::hypot(ax, ay) + (peak - start[2]) + (peak - w.approach[2]);
-  const double t_sa = std::max(duration(d_sa, speed, accel),
-                               std::abs(w.target[3] - start[3]) / (kTimingYawShare * st.max_yaw_rate) + kYawSettle);
+  const double t_sa =
+      std::max(duration(d_sa, speed, accel),
+               std::abs(w.target[3] - start[3]) / (kTimingYawShare * st.max_yaw_rate) + kYawSettle);
   const double t_ag = duration(w.approach[2] - w.target[2], speed, accel);
   const double t_gr = duration(w.retreat[2] - w.target[2], speed, accel);
   const int m0 = steps_of(t_sa + t_ag), m1 = steps_of(t_gr);
   const int total = std::max(st.knots, kMinKnots);
-  const int n0 =
-      std::clamp(static_cast<int>(std::lround(total * double(m0) / (m0 + m1))), kMinApproachKnots, m0 + 1);
+  const int n0 = std::clamp(static_cast<int>(std::lround(total * double(m0) / (m0 + m1))),
+                            kMinApproachKnots, m0 + 1);
   const int n1 = std::clamp(total - n0, kMinRetreatKnots, m1 + 1);
   const int via =
       std::clamp(static_cast<int>(std::lround((n0 - 1) * t_sa / (t_sa + t_ag))), 1, n0 - 2);
@@ -239,7 +243,8 @@ StageProblem stage_problem(const sim::SceneSpec& spec, const sim::Stage& stage,
   const double g = w.target[3];
   a.via_lo = {w.target[0] - kCorridor, w.target[1] - kCorridor, w.approach[2] - kViaBelow,
               g - kYawPlay};
-  a.via_hi = {w.target[0] + kCorridor, w.target[1] + kCorridor, w.approach[2] + kViaAbove, g + kYawPlay};
+  a.via_hi = {w.target[0] + kCorridor, w.target[1] + kCorridor, w.approach[2] + kViaAbove,
+              g + kYawPlay};
   a.corridor_lo = {a.via_lo[0], a.via_lo[1], w.target[2] - kBelowTarget, a.via_lo[3]};
   a.corridor_hi = a.via_hi;
   a.lo = {-th, -th, w.assembly.low + kAboveLow, std::min(start[3], g) - kYawBox};

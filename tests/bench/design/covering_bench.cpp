@@ -17,8 +17,8 @@ namespace {
 struct Case {
   int t, k, v;
   bool search;  // force IPOG + annealing even where an algebraic array exists
-  int best;   // best known size, 0 when we do not quote one
-  int pict;   // PICT's default size, 0 when not measured
+  int best;     // best known size, 0 when we do not quote one
+  int pict;     // PICT's default size, 0 when not measured
 };
 
 Space uniform(int k, int v) {
@@ -27,7 +27,8 @@ Space uniform(int k, int v) {
   for (int f = 0; f < k; ++f) {
     Factor factor;
     factor.name = std::string("f").append(std::to_string(f));
-    for (int l = 0; l < v; ++l) factor.levels.push_back({std::to_string(l), static_cast<double>(l)});
+    for (int l = 0; l < v; ++l)
+      factor.levels.push_back({std::to_string(l), static_cast<double>(l)});
     s.factors.push_back(factor);
   }
   return s;
@@ -88,8 +89,8 @@ void mixed_cases(double seconds) {
     auto start = std::chrono::steady_clock::now();
     CoveringResult r = covering_report(c.space, o);
     double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%-18s %6zu %6zu %9.3f  %s%s\n", c.name, r.design.size(), c.lower, took, r.method.c_str(),
-                r.time_bound_hit ? " (time bound hit)" : "");
+    std::printf("%-18s %6zu %6zu %9.3f  %s%s\n", c.name, r.design.size(), c.lower, took,
+                r.method.c_str(), r.time_bound_hit ? " (time bound hit)" : "");
     std::fflush(stdout);
   }
 }
@@ -99,16 +100,20 @@ void mixed_cases(double seconds) {
 int main(int argc, char** argv) {
   double seconds = argc > 1 ? std::atof(argv[1]) : 1.5;
   const std::vector<Case> cases = {
-      {2, 5, 4, false, 16, 20}, {2, 10, 2, false, 6, 8}, {3, 5, 4, false, 64, 96}, {2, 4, 3, false, 9, 12},  // the four
-      {2, 4, 2, false, 5, 0},   {2, 20, 2, false, 8, 0}, {2, 5, 3, false, 11, 0},  {2, 6, 3, false, 12, 0},  {2, 7, 3, false, 12, 0},
-      {2, 6, 4, false, 19, 0},  {2, 6, 5, false, 25, 0}, {2, 8, 7, false, 49, 0},  {3, 5, 2, false, 10, 0},  {3, 6, 2, false, 12, 0},
-      {3, 11, 2, false, 12, 0}, {3, 6, 4, false, 64, 0}, {4, 5, 2, false, 16, 0},  {2, 20, 3, false, 0, 0},  {2, 10, 5, false, 0, 0},
-      {3, 8, 3, false, 0, 0},    {2, 7, 5, false, 29, 0},  {2, 9, 7, false, 55, 0},  {2, 10, 4, false, 0, 0},
-      {2, 15, 7, false, 0, 0},   {4, 8, 2, false, 0, 0},
-      {2, 5, 4, true, 16, 0},  {2, 10, 2, true, 6, 0},   {3, 5, 4, true, 64, 0},  {2, 4, 3, true, 9, 0},
-      {3, 6, 4, true, 64, 0},  {2, 20, 2, true, 8, 0},
+      {2, 5, 4, false, 16, 20}, {2, 10, 2, false, 6, 8},  {3, 5, 4, false, 64, 96},
+      {2, 4, 3, false, 9, 12},  // the four
+      {2, 4, 2, false, 5, 0},   {2, 20, 2, false, 8, 0},  {2, 5, 3, false, 11, 0},
+      {2, 6, 3, false, 12, 0},  {2, 7, 3, false, 12, 0},  {2, 6, 4, false, 19, 0},
+      {2, 6, 5, false, 25, 0},  {2, 8, 7, false, 49, 0},  {3, 5, 2, false, 10, 0},
+      {3, 6, 2, false, 12, 0},  {3, 11, 2, false, 12, 0}, {3, 6, 4, false, 64, 0},
+      {4, 5, 2, false, 16, 0},  {2, 20, 3, false, 0, 0},  {2, 10, 5, false, 0, 0},
+      {3, 8, 3, false, 0, 0},   {2, 7, 5, false, 29, 0},  {2, 9, 7, false, 55, 0},
+      {2, 10, 4, false, 0, 0},  {2, 15, 7, false, 0, 0},  {4, 8, 2, false, 0, 0},
+      {2, 5, 4, true, 16, 0},   {2, 10, 2, true, 6, 0},   {3, 5, 4, true, 64, 0},
+      {2, 4, 3, true, 9, 0},    {3, 6, 4, true, 64, 0},   {2, 20, 2, true, 8, 0},
   };
-  std::printf("%-16s %6s %6s %6s %7s %9s  %s\n", "case", "size", "best", "pict", "ratio", "seconds", "method");
+  std::printf("%-16s %6s %6s %6s %7s %9s  %s\n", "case", "size", "best", "pict", "ratio", "seconds",
+              "method");
   double worst = 0;
   for (const Case& c : cases) {
     CoveringOptions o;
@@ -130,8 +135,9 @@ int main(int argc, char** argv) {
       std::snprintf(buf, sizeof buf, "%.3f", q);
       ratio = buf;
     }
-    std::printf("%-16s %6zu %6s %6s %7s %9.3f  %s%s\n", name, r.design.size(), best.c_str(), pict.c_str(),
-                ratio.c_str(), took, r.method.c_str(), r.time_bound_hit ? " (time bound hit)" : "");
+    std::printf("%-16s %6zu %6s %6s %7s %9.3f  %s%s\n", name, r.design.size(), best.c_str(),
+                pict.c_str(), ratio.c_str(), took, r.method.c_str(),
+                r.time_bound_hit ? " (time bound hit)" : "");
     std::fflush(stdout);
   }
   std::printf("worst size / best known: %.3f\n", worst);

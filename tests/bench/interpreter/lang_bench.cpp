@@ -37,7 +37,9 @@ int main(int argc, char** argv) {
   pthread_attr_init(&attr);
   pthread_attr_setstacksize(&attr, size_t{1} << 30);
   pthread_t thread;
-  if (pthread_create(&thread, &attr, run, &job) != 0) run(&job);
-  else pthread_join(thread, nullptr);
+  if (pthread_create(&thread, &attr, run, &job) != 0)
+    run(&job);
+  else
+    pthread_join(thread, nullptr);
   return job.status;
 }

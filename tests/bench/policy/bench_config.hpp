@@ -29,17 +29,23 @@ inline double block_macs(double T, double Tk, double C, double hidden) {
 
 inline double condition_macs(const PolicyConfig& c) {
   const double C = c.width, Sl = c.slots(), To = c.obs_tokens;
-  return To * c.obs_dim * C + c.qformer_layers * block_macs(Sl, To, C, C * c.mlp_ratio) + c.proprio_dim * C;
+  return To * c.obs_dim * C + c.qformer_layers * block_macs(Sl, To, C, C * c.mlp_ratio) +
+         c.proprio_dim * C;
 }
 
 inline double velocity_macs(const PolicyConfig& c) {
   const double C = c.width, Hc = c.chunk;
-  return 2 * Hc * c.action_dim * C + 2 * C * C + c.head_layers * block_macs(Hc, c.slots() + 1, C, C * c.mlp_ratio);
+  return 2 * Hc * c.action_dim * C + 2 * C * C +
+         c.head_layers * block_macs(Hc, c.slots() + 1, C, C * c.mlp_ratio);
 }
 
 // FLOPs of one training sample: forward (2 per MAC) plus backward (twice the forward).
-inline double train_flops(const PolicyConfig& c) { return 3 * 2 * (condition_macs(c) + velocity_macs(c)); }
+inline double train_flops(const PolicyConfig& c) {
+  return 3 * 2 * (condition_macs(c) + velocity_macs(c));
+}
 // FLOPs of one sampled chunk: the conditioning once, the velocity `steps` times.
-inline double chunk_flops(const PolicyConfig& c, int steps) { return 2 * (condition_macs(c) + steps * velocity_macs(c)); }
+inline double chunk_flops(const PolicyConfig& c, int steps) {
+  return 2 * (condition_macs(c) + steps * velocity_macs(c));
+}
 
 }  // namespace tess::nn::bench

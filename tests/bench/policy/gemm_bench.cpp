@@ -19,7 +19,9 @@ namespace {
 using tess::nn::Op;
 using Matf = Eigen::MatrixXf;
 
-double seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 // Best of 5 timings of `reps` calls, in GFLOP/s.
 double rate(double flops, const std::function<void()>& call) {
@@ -63,7 +65,8 @@ int main(int argc, char** argv) {
     if (n > 16) shape({"dY*X^T", 128, 128, n, Op::N, Op::T});
   }
   const int d = 1024;
-  std::vector<Matf> a(threads, Matf::Random(d, d)), b(threads, Matf::Random(d, d)), c(threads, Matf::Zero(d, d));
+  std::vector<Matf> a(threads, Matf::Random(d, d)), b(threads, Matf::Random(d, d)),
+      c(threads, Matf::Zero(d, d));
   const double peak = rate(2.0 * d * d * d * threads, [&] {
 #pragma omp parallel for num_threads(threads)
     for (int t = 0; t < threads; ++t) tess::nn::gemm(a[t], Op::N, b[t], Op::N, c[t], false);

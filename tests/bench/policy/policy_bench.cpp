@@ -6,9 +6,9 @@
 // figure that survives other processes sharing the cores.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <vector>
 
 #include "bench_config.hpp"
@@ -28,10 +28,14 @@ Dataset synthetic_data(const PolicyConfig& c, int demos, int T) {
     demo.obs.resize(c.obs_tokens * c.obs_dim, T);
     demo.proprio.resize(c.proprio_dim, T);
     demo.actions.resize(c.action_dim, T);
-    for (Eigen::Index i = 0; i < demo.obs.size(); ++i) demo.obs.data()[i] = static_cast<float>(rng.normal());
-    for (Eigen::Index i = 0; i < demo.proprio.size(); ++i) demo.proprio.data()[i] = static_cast<float>(rng.normal());
-    for (Eigen::Index i = 0; i < demo.actions.size(); ++i) demo.actions.data()[i] = static_cast<float>(2 * rng.uniform() - 1);
-    for (int s = 0; s < c.slots(); ++s) demo.instruction.push_back(static_cast<int>(rng.below_modulo(c.levels[s])));
+    for (Eigen::Index i = 0; i < demo.obs.size(); ++i)
+      demo.obs.data()[i] = static_cast<float>(rng.normal());
+    for (Eigen::Index i = 0; i < demo.proprio.size(); ++i)
+      demo.proprio.data()[i] = static_cast<float>(rng.normal());
+    for (Eigen::Index i = 0; i < demo.actions.size(); ++i)
+      demo.actions.data()[i] = static_cast<float>(2 * rng.uniform() - 1);
+    for (int s = 0; s < c.slots(); ++s)
+      demo.instruction.push_back(static_cast<int>(rng.below_modulo(c.levels[s])));
     data.demos.push_back(std::move(demo));
   }
   return data;
@@ -59,7 +63,8 @@ Timing train_rate(const Dataset& data, const PolicyConfig& c, int batch, int ste
     }
   };
   train_policy(data, c, o);
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count(), cpu = cpu_seconds() - cpu_start;
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count(),
+               cpu = cpu_seconds() - cpu_start;
   return {batch * steps / wall, batch * steps / cpu};
 }
 
@@ -99,11 +104,12 @@ int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 1;
   const PolicyConfig c = bench::bench_config();
   const Dataset data = synthetic_data(c, 16, 40);
-  std::printf("# tessera policy: %s, %zu parameters, %.1f MFLOP per training sample\n", c.describe().c_str(),
-              Model<float>(c).params().size(), bench::train_flops(c) / 1e6);
+  std::printf("# tessera policy: %s, %zu parameters, %.1f MFLOP per training sample\n",
+              c.describe().c_str(), Model<float>(c).params().size(), bench::train_flops(c) / 1e6);
   for (int batch : {64, 256}) {
     const Timing rate = train_rate(data, c, batch, batch == 64 ? 32 : 8, threads);
-    std::printf("train %d %d %.1f %.1f %.1f\n", batch, threads, rate.wall, rate.wall * bench::train_flops(c) / 1e9, rate.cpu);
+    std::printf("train %d %d %.1f %.1f %.1f\n", batch, threads, rate.wall,
+                rate.wall * bench::train_flops(c) / 1e9, rate.cpu);
     std::fflush(stdout);
   }
   TrainOptions o;
@@ -113,7 +119,8 @@ int main(int argc, char** argv) {
   Policy p = train_policy(data, c, o);
   for (int batch : {1, 64}) {
     const Timing ms = chunk_ms(p, data, batch, batch == 1 ? 30 : 3, threads);
-    std::printf("chunk %d %d %.3f %.1f %.3f\n", batch, threads, ms.wall, batch * bench::chunk_flops(c, 10) / (ms.wall * 1e6), ms.cpu);
+    std::printf("chunk %d %d %.3f %.1f %.3f\n", batch, threads, ms.wall,
+                batch * bench::chunk_flops(c, 10) / (ms.wall * 1e6), ms.cpu);
     std::fflush(stdout);
   }
   return 0;

@@ -1,8 +1,8 @@
 // The cache-entry lock against other processes (forked children): a free lock is taken, a live
 // owner is waited for, a dead or stopped owner is taken over, of concurrent takers exactly one
 // holds it at a time, Ctrl-C ends a wait, and a holder removes a killed owner's temporaries.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -24,7 +24,8 @@ class CacheLockTest : public ::testing::Test {
  public:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("tess_lock_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() /
+           ("tess_lock_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     entry_ = dir_ / "policy-0123.tpol";
@@ -98,7 +99,8 @@ TEST_F(CacheLockTest, TakesAFreeLockAndReleasesIt) {
   EXPECT_FALSE(CacheLock::try_take(entry_, fast())) << "a held lock was taken again";
   lock.reset();
   EXPECT_FALSE(fs::exists(entry_.string() + ".lock"));
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 0) << "a file was left behind";
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 0)
+      << "a file was left behind";
   EXPECT_TRUE(CacheLock::try_take(entry_, fast()));
 }
 
@@ -142,7 +144,8 @@ void take_over_from_ended_owner(CacheLockTest& t, const fs::path& entry, pid_t p
     CacheLock lock(entry, o);
     EXPECT_LT(Clock::now() - start, 5s);
     EXPECT_EQ(why, "its process has ended");
-    EXPECT_NE(CacheLockTest::text(lock.path()).find("pid=" + std::to_string(::getpid()) + " "), std::string::npos);
+    EXPECT_NE(CacheLockTest::text(lock.path()).find("pid=" + std::to_string(::getpid()) + " "),
+              std::string::npos);
   }
   if (!reaped) t.reap(pid);
 }
@@ -188,7 +191,8 @@ TEST_F(CacheLockTest, OfTwoConcurrentTakersExactlyOneWins) {
     ::close(go[0]);
     ::close(go[1]);
     const int a = reap(takers[0]), b = reap(takers[1]);
-    ASSERT_TRUE((a == 0 && b == 3) || (a == 3 && b == 0)) << "round " << round << ": exits " << a << ", " << b;
+    ASSERT_TRUE((a == 0 && b == 3) || (a == 3 && b == 0))
+        << "round " << round << ": exits " << a << ", " << b;
     ASSERT_FALSE(fs::exists(entry_.string() + ".lock"));
   }
 }
@@ -216,7 +220,8 @@ TEST_F(CacheLockTest, TwoWaitersOnAStaleLockHoldItOneAtATimeAndOneTakesItOver) {
       _exit(code);
     }
   }
-  for (pid_t w : waiters) EXPECT_EQ(reap(w), 0) << "4: two holders at once, 5: a holder lost the lock";
+  for (pid_t w : waiters)
+    EXPECT_EQ(reap(w), 0) << "4: two holders at once, 5: a holder lost the lock";
   EXPECT_EQ(text(takeovers), "x") << "the stale lock was taken over other than once";
   kill_stopped(stopped);
 }
@@ -239,13 +244,16 @@ TEST_F(CacheLockTest, InterruptEndsAWait) {
     error = e.what();
   }
   ctrl_c.join();
-  EXPECT_EQ(error.rfind("interrupted while waiting for '" + held->path().string() + "' (held by ", 0), 0) << error;
+  EXPECT_EQ(
+      error.rfind("interrupted while waiting for '" + held->path().string() + "' (held by ", 0), 0)
+      << error;
 }
 
 TEST_F(CacheLockTest, AHolderRemovesTheTemporariesOfAKilledOwner) {
   const std::string e = entry_.string();
-  for (const std::string& name : {e + ".tmp123", e + ".json.tmp.77", e + ".partial.tmp4242", e, e + ".json",
-                                  e + ".partial", (dir_ / "policy-0123.tpolx.tmp5").string()})
+  for (const std::string& name :
+       {e + ".tmp123", e + ".json.tmp.77", e + ".partial.tmp4242", e, e + ".json", e + ".partial",
+        (dir_ / "policy-0123.tpolx.tmp5").string()})
     std::ofstream(name) << "x";
   fs::create_directories(dir_ / "parts");
   for (const char* name : {"shard-1.hdf5", "shard-1.hdf5.tmp-999", "shard-12.hdf5.tmp-1"})
@@ -256,8 +264,9 @@ TEST_F(CacheLockTest, AHolderRemovesTheTemporariesOfAKilledOwner) {
   lock->remove_temporaries_in(dir_ / "parts");
   for (const std::string& gone : {e + ".tmp123", e + ".json.tmp.77", e + ".partial.tmp4242"})
     EXPECT_FALSE(fs::exists(gone)) << gone;
-  for (const std::string& kept : {e, e + ".json", e + ".partial", (dir_ / "policy-0123.tpolx.tmp5").string(),
-                                  lock->path().string(), (dir_ / "parts" / "shard-1.hdf5").string()})
+  for (const std::string& kept :
+       {e, e + ".json", e + ".partial", (dir_ / "policy-0123.tpolx.tmp5").string(),
+        lock->path().string(), (dir_ / "parts" / "shard-1.hdf5").string()})
     EXPECT_TRUE(fs::exists(kept)) << kept;
   EXPECT_FALSE(fs::exists(dir_ / "parts" / "shard-1.hdf5.tmp-999"));
   EXPECT_FALSE(fs::exists(dir_ / "parts" / "shard-12.hdf5.tmp-1"));

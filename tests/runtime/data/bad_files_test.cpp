@@ -163,8 +163,9 @@ TEST_F(BadFile, CamerasOfDifferentSizes) {
     write_array(g, "obs/robot0_eye_in_hand_image", Dtype::uint8, {40, 12, 12, 3}, pixels.data(),
                 {10, 12, 12, 3}, 4, Where{path_, "data/demo_0"});
   });
-  EXPECT_EQ(open_error(), path_ + ": data/demo_0/obs/robot0_eye_in_hand_image: expected shape "
-                                  "(40, 24, 24, 3), found (40, 12, 12, 3)");
+  EXPECT_EQ(open_error(), path_ +
+                              ": data/demo_0/obs/robot0_eye_in_hand_image: expected shape "
+                              "(40, 24, 24, 3), found (40, 12, 12, 3)");
 }
 
 TEST_F(BadFile, WrongNumSamples) {

@@ -14,11 +14,14 @@ using TaskOf = std::function<sim::Task(const std::vector<int>& instruction, std:
 
 class OracleAgent final : public Agent {
  public:
-  OracleAgent(sim::SceneSpec spec, TaskOf task_of) : spec_(std::move(spec)), task_of_(std::move(task_of)) {}
+  OracleAgent(sim::SceneSpec spec, TaskOf task_of)
+      : spec_(std::move(spec)), task_of_(std::move(task_of)) {}
   bool needs_images() const override { return false; }
   void reset(int slot, const std::vector<int>& instruction, std::uint64_t seed) override {
-    if (slot >= static_cast<int>(oracles_.size())) oracles_.resize(static_cast<std::size_t>(slot) + 1);
-    oracles_[static_cast<std::size_t>(slot)] = std::make_unique<sim::Oracle>(spec_, task_of_(instruction, seed));
+    if (slot >= static_cast<int>(oracles_.size()))
+      oracles_.resize(static_cast<std::size_t>(slot) + 1);
+    oracles_[static_cast<std::size_t>(slot)] =
+        std::make_unique<sim::Oracle>(spec_, task_of_(instruction, seed));
   }
   std::vector<sim::Action> act(const std::vector<int>& slots,
                                const std::vector<const sim::Observation*>& obs) override {
@@ -57,7 +60,8 @@ struct Space {
           EvalTuple t;
           t.instruction = buttons.empty() ? std::vector<int>{o, c} : std::vector<int>{o, c, b};
           t.task = task(t.instruction);
-          t.levels = {objects[static_cast<std::size_t>(o)], receptacles[static_cast<std::size_t>(c)]};
+          t.levels = {objects[static_cast<std::size_t>(o)],
+                      receptacles[static_cast<std::size_t>(c)]};
           if (!buttons.empty()) t.levels.push_back(buttons[static_cast<std::size_t>(b)]);
           out.push_back(t);
         }

@@ -1,7 +1,8 @@
 // evaluate with scripted agents: the oracle scores 100%, an agent that ignores its instruction
 // scores what chance predicts (exactly the episodes whose seed drew the right tuple), stage and
 // failure counts agree with the outcomes, the same-receptacle rate, results that do not
-// depend on jobs or on the lockstep grouping, and a worker killed part way whose episodes run again.
+// depend on jobs or on the lockstep grouping, and a worker killed part way whose episodes run
+// again.
 #include "tess/experiment/evaluate.hpp"
 
 #include <gtest/gtest.h>
@@ -41,9 +42,8 @@ EvalSpec spec_of(const Space& space, int trials, std::uint64_t seed) {
 
 std::function<std::unique_ptr<Agent>()> oracle_of(const Space& space) {
   return [space] {
-    return std::make_unique<OracleAgent>(space.scene(), [space](const std::vector<int>& l, std::uint64_t) {
-      return space.task(l);
-    });
+    return std::make_unique<OracleAgent>(
+        space.scene(), [space](const std::vector<int>& l, std::uint64_t) { return space.task(l); });
   };
 }
 
@@ -55,15 +55,16 @@ int blind_choice(const Space& space, std::uint64_t seed) {
 
 std::function<std::unique_ptr<Agent>()> blind_of(const Space& space) {
   return [space] {
-    return std::make_unique<OracleAgent>(space.scene(), [space](const std::vector<int>&, std::uint64_t seed) {
-      return space.tuples()[static_cast<std::size_t>(blind_choice(space, seed))].task;
-    });
+    return std::make_unique<OracleAgent>(
+        space.scene(), [space](const std::vector<int>&, std::uint64_t seed) {
+          return space.tuples()[static_cast<std::size_t>(blind_choice(space, seed))].task;
+        });
   };
 }
 
 bool same_outcome(const sim::Outcome& a, const sim::Outcome& b) {
-  return a.success == b.success && a.reached == b.reached && a.steps == b.steps && a.failure == b.failure &&
-         a.failure_step == b.failure_step;
+  return a.success == b.success && a.reached == b.reached && a.steps == b.steps &&
+         a.failure == b.failure && a.failure_step == b.failure_step;
 }
 
 void expect_same_episodes(const EvalResult& a, const EvalResult& b) {
@@ -89,20 +90,23 @@ void expect_consistent(const EvalSpec& spec, const EvalResult& r) {
     for (const Episode& e : r.episodes) {
       if (e.tuple != static_cast<int>(i)) continue;
       successes += e.outcome.success;
-      for (std::size_t s = 0; s < reached.size(); ++s) reached[s] += e.outcome.reached[s].has_value();
+      for (std::size_t s = 0; s < reached.size(); ++s)
+        reached[s] += e.outcome.reached[s].has_value();
     }
     for (int f : t.failures) failures += f;
     EXPECT_EQ(t.successes, successes);
     EXPECT_EQ(t.stage_reached, reached);
     EXPECT_EQ(failures, t.episodes);
     EXPECT_EQ(t.failures[static_cast<std::size_t>(sim::Failure::none)], t.successes);
-    for (std::size_t s = 1; s < reached.size(); ++s) EXPECT_LE(t.stage_reached[s], t.stage_reached[s - 1]);
+    for (std::size_t s = 1; s < reached.size(); ++s)
+      EXPECT_LE(t.stage_reached[s], t.stage_reached[s - 1]);
     if (!reached.empty()) {
       EXPECT_EQ(t.stage_reached.back(), t.successes);
     }
     ok += successes;
   }
-  EXPECT_DOUBLE_EQ(r.total, 100.0 * static_cast<double>(ok) / static_cast<double>(r.episodes.size()));
+  EXPECT_DOUBLE_EQ(r.total,
+                   100.0 * static_cast<double>(ok) / static_cast<double>(r.episodes.size()));
 }
 
 TEST(Evaluate, OracleScoresEverythingOnPickAndPlace) {
@@ -145,7 +149,8 @@ TEST(Evaluate, InstructionBlindAgentScoresChance) {
     const int drawn = blind_choice(kPickPlace, e.seed);
     EXPECT_EQ(e.outcome.success, drawn == e.tuple) << "tuple " << e.tuple << " trial " << e.trial;
     const bool same_object = drawn / 2 == e.tuple / 2;
-    EXPECT_EQ(e.outcome.reached[0].has_value(), same_object) << "tuple " << e.tuple << " trial " << e.trial;
+    EXPECT_EQ(e.outcome.reached[0].has_value(), same_object)
+        << "tuple " << e.tuple << " trial " << e.trial;
     if (!same_object) {
       EXPECT_EQ(e.outcome.failure, sim::Failure::wrong_object);
     } else if (drawn != e.tuple) {
@@ -159,8 +164,8 @@ TEST(Evaluate, InstructionBlindAgentScoresChance) {
   std::vector<double> cdf(n + 1);
   double acc = 0;
   for (int k = 0; k <= n; ++k) {
-    acc += std::exp(std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) + k * std::log(0.25) +
-                    (n - k) * std::log(0.75));
+    acc += std::exp(std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) +
+                    k * std::log(0.25) + (n - k) * std::log(0.75));
     cdf[static_cast<std::size_t>(k)] = acc;
   }
   int lo = 0, hi = n;
@@ -188,7 +193,8 @@ TEST(Evaluate, SameReceptacleRateOfTheTwoStageTask) {
       EvalTuple t;
       t.instruction = {o, c};
       t.levels = {objects[o], receptacles[c]};
-      t.task = sim::two_stage_pick_place(objects[o], receptacles[1 - c], objects[1 - o], receptacles[c]);
+      t.task =
+          sim::two_stage_pick_place(objects[o], receptacles[1 - c], objects[1 - o], receptacles[c]);
       t.in_train = o == c;
       spec.tuples.push_back(t);
     }
@@ -197,12 +203,13 @@ TEST(Evaluate, SameReceptacleRateOfTheTwoStageTask) {
   spec.progress = false;
   const auto agent_doing = [&](bool swapped) {
     return [&, swapped] {
-      return std::make_unique<OracleAgent>(spec.scene, [&, swapped](const std::vector<int>& l, std::uint64_t) {
-        const int o = l[0], c = l[1];
-        const std::string& c1 = receptacles[swapped ? c : 1 - c];
-        const std::string& c2 = receptacles[swapped ? 1 - c : c];
-        return sim::two_stage_pick_place(objects[o], c1, objects[1 - o], c2);
-      });
+      return std::make_unique<OracleAgent>(
+          spec.scene, [&, swapped](const std::vector<int>& l, std::uint64_t) {
+            const int o = l[0], c = l[1];
+            const std::string& c1 = receptacles[swapped ? c : 1 - c];
+            const std::string& c2 = receptacles[swapped ? 1 - c : c];
+            return sim::two_stage_pick_place(objects[o], c1, objects[1 - o], c2);
+          });
     };
   };
   const EvalResult good = evaluate(agent_doing(false), spec);
@@ -240,11 +247,14 @@ TEST(Evaluate, VideosOfTheFirstTrials) {
   spec.tuples.resize(2);
   spec.videos = 1;
   spec.scene.video = {64, 64};
-  spec.video_dir = (std::filesystem::temp_directory_path() / ("tess_eval_videos_" + std::to_string(getpid()))).string();
+  spec.video_dir =
+      (std::filesystem::temp_directory_path() / ("tess_eval_videos_" + std::to_string(getpid())))
+          .string();
   const EvalResult r = evaluate(oracle_of(kPickPlace), spec);
   for (const Episode& e : r.episodes) {
     if (e.trial == 0) {
-      EXPECT_EQ(e.video, spec.video_dir + "/" + tuple_name(spec.tuples[static_cast<std::size_t>(e.tuple)]) + "_0.mp4");
+      EXPECT_EQ(e.video, spec.video_dir + "/" +
+                             tuple_name(spec.tuples[static_cast<std::size_t>(e.tuple)]) + "_0.mp4");
       EXPECT_GT(std::filesystem::file_size(e.video), 1000u) << e.video;
     } else {
       EXPECT_EQ(e.video, "");
@@ -275,16 +285,18 @@ TEST(Evaluate, AgentErrorsNameTheEpisode) {
   spec.batch = 1;
   const std::uint64_t bad = episode_seed(spec.seed, 2, 1);
   const auto make = [&] {
-    return std::make_unique<OracleAgent>(spec.scene, [&](const std::vector<int>& l, std::uint64_t seed) -> sim::Task {
-      if (seed == bad) return {sim::pick("cube"), sim::press("nowhere")};
-      return kPickPlace.task(l);
-    });
+    return std::make_unique<OracleAgent>(
+        spec.scene, [&](const std::vector<int>& l, std::uint64_t seed) -> sim::Task {
+          if (seed == bad) return {sim::pick("cube"), sim::press("nowhere")};
+          return kPickPlace.task(l);
+        });
   };
   try {
     evaluate(make, spec);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("item 5: the agent's reset for tuple 2 (cylinder_bin) trial 1: "),
+    EXPECT_NE(std::string(e.what()).find(
+                  "item 5: the agent's reset for tuple 2 (cylinder_bin) trial 1: "),
               std::string::npos)
         << e.what();
     EXPECT_NE(std::string(e.what()).find("nowhere"), std::string::npos) << e.what();
@@ -301,18 +313,20 @@ TEST(Evaluate, AWorkerKilledPartWayIsReplacedAndItsEpisodesRunAgain) {
   const EvalResult undisturbed = evaluate(blind_of(kPickPlace), spec);
 
   const std::string marker = (std::filesystem::temp_directory_path() /
-                              ("tess_killed_worker_" + std::to_string(::getpid()))).string();
+                              ("tess_killed_worker_" + std::to_string(::getpid())))
+                                 .string();
   std::filesystem::remove(marker);
   const pid_t parent = ::getpid();
   const std::uint64_t victim = episode_seed(spec.seed, 2, 4);
   const auto make = [&] {
-    return std::make_unique<OracleAgent>(spec.scene, [&](const std::vector<int>&, std::uint64_t seed) {
-      if (seed == victim && ::getpid() != parent && !std::filesystem::exists(marker)) {
-        std::ofstream(marker) << ::getpid() << "\n";
-        raise(SIGKILL);
-      }
-      return kPickPlace.tuples()[static_cast<std::size_t>(blind_choice(kPickPlace, seed))].task;
-    });
+    return std::make_unique<OracleAgent>(
+        spec.scene, [&](const std::vector<int>&, std::uint64_t seed) {
+          if (seed == victim && ::getpid() != parent && !std::filesystem::exists(marker)) {
+            std::ofstream(marker) << ::getpid() << "\n";
+            raise(SIGKILL);
+          }
+          return kPickPlace.tuples()[static_cast<std::size_t>(blind_choice(kPickPlace, seed))].task;
+        });
   };
   const EvalResult r = evaluate(make, spec);
   EXPECT_TRUE(std::filesystem::exists(marker)) << "no worker was killed";

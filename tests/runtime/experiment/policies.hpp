@@ -34,11 +34,13 @@ inline nn::Policy random_policy(nn::PolicyConfig cfg, bool small, std::uint64_t 
   return p;
 }
 
-inline nn::Policy random_state_policy(int entities, const std::vector<int>& levels, bool small, std::uint64_t seed) {
+inline nn::Policy random_state_policy(int entities, const std::vector<int>& levels, bool small,
+                                      std::uint64_t seed) {
   return random_policy(nn::state_config(entities, levels), small, seed);
 }
 
-inline nn::Policy random_rgb_policy(const nn::EncoderConfig& enc, const std::vector<int>& levels, std::uint64_t seed) {
+inline nn::Policy random_rgb_policy(const nn::EncoderConfig& enc, const std::vector<int>& levels,
+                                    std::uint64_t seed) {
   nn::Policy p = random_policy(nn::rgb_config(nn::FrozenEncoder(enc), levels), true, seed);
   p.encoder = enc;
   return p;

@@ -48,7 +48,8 @@ TEST(PolicyAgent, StatePolicyRunsThroughEvaluateForAnyJobs) {
   const EvalResult again = evaluate(make, short_spec(1));
   const EvalResult r2 = evaluate(make, short_spec(2));
   ASSERT_EQ(r1.episodes.size(), 8u);
-  for (const Episode& e : r1.episodes) EXPECT_EQ(e.outcome.steps, 40);  // a random policy succeeds at nothing
+  for (const Episode& e : r1.episodes)
+    EXPECT_EQ(e.outcome.steps, 40);  // a random policy succeeds at nothing
   expect_equal(r1, again);
   expect_equal(r1, r2);
 }
@@ -58,21 +59,24 @@ TEST(PolicyAgent, StatePolicyRunsThroughEvaluateForAnyJobs) {
 // the worker process).
 class HashingAgent final : public Agent {
  public:
-  HashingAgent(std::unique_ptr<Agent> inner, std::string dir) : inner_(std::move(inner)), dir_(std::move(dir)) {}
+  HashingAgent(std::unique_ptr<Agent> inner, std::string dir)
+      : inner_(std::move(inner)), dir_(std::move(dir)) {}
   bool needs_images() const override { return inner_->needs_images(); }
   void reset(int slot, const std::vector<int>& instruction, std::uint64_t seed) override {
     inner_->reset(slot, instruction, seed);
     seeds_[slot] = seed;
     hashes_[seed] = 1469598103934665603ull;
   }
-  std::vector<sim::Action> act(const std::vector<int>& slots, const std::vector<const sim::Observation*>& obs) override {
+  std::vector<sim::Action> act(const std::vector<int>& slots,
+                               const std::vector<const sim::Observation*>& obs) override {
     std::vector<sim::Action> a = inner_->act(slots, obs);
     for (std::size_t k = 0; k < slots.size(); ++k) {
       const std::uint64_t seed = seeds_.at(slots[k]);
       std::uint64_t& h = hashes_[seed];
       const auto* bytes = reinterpret_cast<const unsigned char*>(a[k].data());
       for (std::size_t i = 0; i < sizeof(sim::Action); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
-      std::ofstream(dir_ + "/" + std::to_string(seed), std::ios::app) << h << " " << obs[k]->object[0] << " " << a[k][0] << "\n";
+      std::ofstream(dir_ + "/" + std::to_string(seed), std::ios::app)
+          << h << " " << obs[k]->object[0] << " " << a[k][0] << "\n";
     }
     return a;
   }
@@ -98,7 +102,8 @@ std::map<std::string, std::string> read_hashes(const std::string& dir) {
 TEST(PolicyAgent, EpisodesDoNotDependOnJobsOrGrouping) {
   const nn::Policy policy = test::random_state_policy(4, {2, 2}, true, 5);
   const std::string root =
-      (std::filesystem::temp_directory_path() / ("tess_agent_hashes_" + std::to_string(getpid()))).string();
+      (std::filesystem::temp_directory_path() / ("tess_agent_hashes_" + std::to_string(getpid())))
+          .string();
   std::vector<std::map<std::string, std::string>> runs;
   const struct {
     int jobs, batch, videos;
@@ -115,7 +120,8 @@ TEST(PolicyAgent, EpisodesDoNotDependOnJobsOrGrouping) {
     runs.push_back(read_hashes(dir));
   }
   ASSERT_EQ(runs[0].size(), 8u);
-  for (std::size_t i = 1; i < runs.size(); ++i) EXPECT_EQ(runs[i], runs[0]) << "configuration " << i;
+  for (std::size_t i = 1; i < runs.size(); ++i)
+    EXPECT_EQ(runs[i], runs[0]) << "configuration " << i;
   std::filesystem::remove_all(root);
 }
 
@@ -158,11 +164,13 @@ TEST(PolicyAgent, ActionsDoNotDependOnTheBatch) {
     const auto c = five->act({0, 1, 2, 3, 4}, {&obs[0], &obs[2], &obs[0], &obs[1], &obs[2]});
     ASSERT_EQ(a.size(), 3u);
     ASSERT_EQ(c.size(), 5u);
-    EXPECT_EQ(threaded->act({0, 1, 2, 3, 4}, {&obs[0], &obs[2], &obs[0], &obs[1], &obs[2]}), c) << "step " << step;
+    EXPECT_EQ(threaded->act({0, 1, 2, 3, 4}, {&obs[0], &obs[2], &obs[0], &obs[1], &obs[2]}), c)
+        << "step " << step;
     EXPECT_EQ(a[1], b[0]) << "step " << step;
     EXPECT_EQ(a[1], c[3]) << "step " << step;
     EXPECT_NE(a[0], a[1]) << "step " << step;
-    for (int k = 0; k < 3; ++k) worlds[static_cast<std::size_t>(k)].step(a[static_cast<std::size_t>(k)]);
+    for (int k = 0; k < 3; ++k)
+      worlds[static_cast<std::size_t>(k)].step(a[static_cast<std::size_t>(k)]);
   }
 }
 
@@ -186,8 +194,10 @@ TEST(PolicyAgent, TemporalEnsemblingAveragesKeptChunks) {
   sim::World world(kSpace.scene(), 3);
   for (int step = 0; step < 12; ++step) {
     const sim::Observation o = sim::observe(world, nullptr);
-    const sim::Action p1 = plain1->act({0}, {&o})[0], p2 = plain2->act({0}, {&o})[0], p16 = plain16->act({0}, {&o})[0];
-    const sim::Action e1 = kept1->act({0}, {&o})[0], u2 = uniform2->act({0}, {&o})[0], s16 = steep16->act({0}, {&o})[0];
+    const sim::Action p1 = plain1->act({0}, {&o})[0], p2 = plain2->act({0}, {&o})[0],
+                      p16 = plain16->act({0}, {&o})[0];
+    const sim::Action e1 = kept1->act({0}, {&o})[0], u2 = uniform2->act({0}, {&o})[0],
+                      s16 = steep16->act({0}, {&o})[0];
     EXPECT_EQ(e1, p1) << "step " << step;
     for (std::size_t d = 0; d < p1.size(); ++d) {
       // Only at steps 0 and 1 have the agents drawn the same flow noise for those chunks.

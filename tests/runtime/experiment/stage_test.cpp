@@ -26,7 +26,8 @@ class StageTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("tess_stage_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() /
+           ("tess_stage_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     context_.out_dir = dir_ / "out";
@@ -46,7 +47,8 @@ class StageTest : public ::testing::Test {
     e.base.factors = {"o", "c"};
     e.base.stage_names = {"stage 1: pick", "stage 2: place"};
     e.base.trials = 2;
-    for (const EvalTuple& t : e.spec.tuples) e.base.tuples.push_back({t.levels, t.in_train, 1, 0, 0});
+    for (const EvalTuple& t : e.spec.tuples)
+      e.base.tuples.push_back({t.levels, t.in_train, 1, 0, 0});
     return e;
   }
 
@@ -139,7 +141,8 @@ TEST_F(StageTest, AnEvaluationReadBackFromItsSpecIsTheSameStage) {
   EXPECT_EQ(back.key, stage.key);
   EXPECT_EQ(back.output, stage.output);
   EXPECT_STREQ(back.kind(), "evaluate");
-  EXPECT_EQ(describe(std::get<Evaluation>(back.inputs)), describe(std::get<Evaluation>(stage.inputs)));
+  EXPECT_EQ(describe(std::get<Evaluation>(back.inputs)),
+            describe(std::get<Evaluation>(stage.inputs)));
 }
 
 TEST_F(StageTest, ADemoShardReadBackFromItsSpecIsTheSameStage) {
@@ -149,12 +152,14 @@ TEST_F(StageTest, ADemoShardReadBackFromItsSpecIsTheSameStage) {
   EXPECT_STREQ(back.kind(), "demos");
   const DemoShard& s = std::get<DemoShard>(back.inputs);
   ASSERT_EQ(s.jobs.size(), 2u);
-  EXPECT_EQ(sim::describe(s.jobs[1].stages.at(1)), sim::describe(demo_shard().jobs[1].stages.at(1)));
+  EXPECT_EQ(sim::describe(s.jobs[1].stages.at(1)),
+            sim::describe(demo_shard().jobs[1].stages.at(1)));
   EXPECT_EQ(s.settings, demo_shard().settings);
 }
 
 TEST_F(StageTest, ABadSpecIsNamed) {
-  EXPECT_THROW(stage_from_spec("{\"format\": \"tessera-stage-1\", \"kind\": \"bake\"}", "x.json"), std::runtime_error);
+  EXPECT_THROW(stage_from_spec("{\"format\": \"tessera-stage-1\", \"kind\": \"bake\"}", "x.json"),
+               std::runtime_error);
   try {
     stage_from_spec("[]", "x.json");
     FAIL();
@@ -197,7 +202,8 @@ TEST_F(StageTest, ADemoShardFromItsSpecInAFreshProcessWritesTheSameDemos) {
   const auto [here, fresh] = run_both_ways(make_stage(demo_shard(), dir_ / "shard-0.hdf5"));
   ASSERT_TRUE(fs::exists(fresh));
   // HDF5 stamps objects with their creation time, so the files are compared by content.
-  const data::Dataset a = data::Dataset::open(here.string()), b = data::Dataset::open(fresh.string());
+  const data::Dataset a = data::Dataset::open(here.string()),
+                      b = data::Dataset::open(fresh.string());
   ASSERT_EQ(a.size(), 2);
   ASSERT_EQ(b.size(), a.size());
   EXPECT_EQ(b.info().key, a.info().key);

@@ -11,7 +11,8 @@ namespace tess::experiment {
 namespace {
 
 // A few steps of a world under a fixed wiggle, observed with or without cameras.
-std::vector<sim::Observation> rollout(const sim::SceneSpec& spec, int steps, sim::Renderer* renderer) {
+std::vector<sim::Observation> rollout(const sim::SceneSpec& spec, int steps,
+                                      sim::Renderer* renderer) {
   sim::World w(spec, 17);
   std::vector<sim::Observation> out;
   for (int t = 0; t < steps; ++t) {
@@ -38,17 +39,20 @@ TEST(Tokens, StateTokensPerStepEqualTheArrayVersion) {
   ASSERT_EQ(proprio.rows(), 9);
   const nn::Policy policy = test::random_state_policy(entities, {4, 4, 4}, true, 1);
   for (int t = 0; t < 6; ++t) {
-    EXPECT_EQ(observation_tokens(policy, obs[static_cast<std::size_t>(t)]), tokens.col(t)) << "step " << t;
+    EXPECT_EQ(observation_tokens(policy, obs[static_cast<std::size_t>(t)]), tokens.col(t))
+        << "step " << t;
     EXPECT_EQ(proprio_tokens(obs[static_cast<std::size_t>(t)]), proprio.col(t)) << "step " << t;
   }
   // Layout: object 1's pose, then button 2 as pos, travel, lit, 0, 0 after 8 pose entities.
   const sim::ObjectLayout l = sim::object_layout(spec);
-  for (int k = 0; k < 7; ++k) EXPECT_EQ(tokens(7 + k, 5), static_cast<float>(obs[5].object[l.object_at(1) + k]));
+  for (int k = 0; k < 7; ++k)
+    EXPECT_EQ(tokens(7 + k, 5), static_cast<float>(obs[5].object[l.object_at(1) + k]));
   for (int k = 0; k < 5; ++k)
     EXPECT_EQ(tokens((8 + 2) * 7 + k, 5), static_cast<float>(obs[5].object[l.button_at(2) + k]));
   EXPECT_EQ(tokens((8 + 2) * 7 + 5, 5), 0.0f);
   EXPECT_EQ(tokens((8 + 2) * 7 + 6, 5), 0.0f);
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(proprio(k, 5), static_cast<float>(obs[5].robot0_eef_pos[k]));
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(proprio(k, 5), static_cast<float>(obs[5].robot0_eef_pos[k]));
   EXPECT_EQ(proprio(8, 5), static_cast<float>(obs[5].robot0_gripper_qpos[1]));
 }
 
@@ -59,15 +63,18 @@ TEST(Tokens, RgbTokensPerStepEqualTheArrayVersion) {
   std::vector<std::uint8_t> agentview, eye;
   for (const sim::Observation& o : obs) {
     agentview.insert(agentview.end(), o.agentview_image.data.begin(), o.agentview_image.data.end());
-    eye.insert(eye.end(), o.robot0_eye_in_hand_image.data.begin(), o.robot0_eye_in_hand_image.data.end());
+    eye.insert(eye.end(), o.robot0_eye_in_hand_image.data.begin(),
+               o.robot0_eye_in_hand_image.data.end());
   }
   nn::EncoderConfig enc;
   enc.seed = 3;
   const nn::Policy policy = test::random_rgb_policy(enc, {4, 4}, 2);
-  const Eigen::MatrixXf tokens = rgb_tokens(nn::FrozenEncoder(enc), agentview.data(), eye.data(), 3);
+  const Eigen::MatrixXf tokens =
+      rgb_tokens(nn::FrozenEncoder(enc), agentview.data(), eye.data(), 3);
   ASSERT_EQ(tokens.rows(), 72 * 64);
   for (int t = 0; t < 3; ++t)
-    EXPECT_EQ(observation_tokens(policy, obs[static_cast<std::size_t>(t)]), tokens.col(t)) << "step " << t;
+    EXPECT_EQ(observation_tokens(policy, obs[static_cast<std::size_t>(t)]), tokens.col(t))
+        << "step " << t;
   EXPECT_NE(tokens.col(0), tokens.col(2));  // the gripper moved
   const std::vector<sim::Observation> blind = rollout(spec, 1, nullptr);
   try {

@@ -10,12 +10,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "tess/base/eigen.hpp"
 #include <cerrno>
 #include <chrono>
 #include <regex>
 #include <stdexcept>
 #include <thread>
+#include "tess/base/eigen.hpp"
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -64,7 +64,9 @@ TEST(Workers, ResultsInItemOrderForAnyJobs) {
 }
 
 TEST(Workers, LargeResultsCrossThePipe) {
-  const auto big = [](int i) { return std::string(300000 + static_cast<std::size_t>(i), static_cast<char>('a' + i)); };
+  const auto big = [](int i) {
+    return std::string(300000 + static_cast<std::size_t>(i), static_cast<char>('a' + i));
+  };
   const auto got = parallel_map(2, 4, big);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(got[static_cast<std::size_t>(i)], big(i));
   EXPECT_TRUE(no_children());
@@ -113,8 +115,9 @@ TEST(Workers, AnItemThatKillsTwoWorkersIsReportedWithItsItemAndWorker) {
     return std::to_string(i);
   };
   const std::string m = message_of([&] { parallel_map(2, 9, work); });
-  EXPECT_TRUE(std::regex_search(m, std::regex("^item 4: worker [0-9]+ killed by signal 9 \\(Killed\\), the second worker "
-                                              "to die on this item$")))
+  EXPECT_TRUE(std::regex_search(
+      m, std::regex("^item 4: worker [0-9]+ killed by signal 9 \\(Killed\\), the second worker "
+                    "to die on this item$")))
       << m;
   EXPECT_TRUE(no_children());
 }
@@ -126,7 +129,9 @@ TEST(Workers, AWorkerThatExitsIsReportedWithItsItem) {
     return std::to_string(i);
   };
   const std::string m = message_of([&] { parallel_map(3, 6, work); });
-  EXPECT_TRUE(std::regex_search(m, std::regex("^item 2: worker [0-9]+ exited with status 3, the second"))) << m;
+  EXPECT_TRUE(
+      std::regex_search(m, std::regex("^item 2: worker [0-9]+ exited with status 3, the second")))
+      << m;
   EXPECT_TRUE(no_children());
 }
 
@@ -135,9 +140,10 @@ TEST(Workers, NoChildOutlivesACallerThatThrows) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return std::to_string(i);
   };
-  EXPECT_THROW(parallel_map(2, 10, slow, [](int done) {
-                 if (done == 2) throw std::logic_error("caller gave up");
-               }),
+  EXPECT_THROW(parallel_map(2, 10, slow,
+                            [](int done) {
+                              if (done == 2) throw std::logic_error("caller gave up");
+                            }),
                std::logic_error);
   EXPECT_TRUE(no_children());
 }

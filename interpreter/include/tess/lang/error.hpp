@@ -11,7 +11,7 @@ namespace tess::lang {
 
 struct Source {
   Source(std::string name, std::string text);
-  std::string name;   // as shown in messages (the path given on the command line)
+  std::string name;  // as shown in messages (the path given on the command line)
   std::string text;
   std::string line(int number) const;  // 1-based, without the newline
  private:

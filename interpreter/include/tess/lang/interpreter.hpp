@@ -60,10 +60,10 @@ class CallArgs {
 
 struct Builtin {
   std::string name;
-  std::string signature;   // "sample(S, n, cover: \"marginals\", seed: 0)"; keywords after ':'
-  std::string doc;         // one line
+  std::string signature;  // "sample(S, n, cover: \"marginals\", seed: 0)"; keywords after ':'
+  std::string doc;        // one line
   NativeFn fn;
-  std::string group = "core";  // heading in the reference
+  std::string group = "core";                 // heading in the reference
   std::vector<std::string> keywords() const;  // derived from the signature
 };
 
@@ -71,13 +71,13 @@ struct Module;
 
 struct Options {
   int max_call_depth = 4000;
-  int64_t max_steps = 0;        // loop iterations + calls before stopping; 0 = no limit
+  int64_t max_steps = 0;                 // loop iterations + calls before stopping; 0 = no limit
   size_t stack_slots = size_t{1} << 16;  // local variable slots of all active calls
   std::vector<std::string> stdlib_dirs;
   std::vector<std::string> module_dirs;  // TESS_PATH: searched by import after the script's folder
   int64_t seed = 0;
-  std::string out_dir = "out";  // where experiments write their files
-  int jobs = 0;                 // worker processes; 0 = one per core
+  std::string out_dir = "out";                // where experiments write their files
+  int jobs = 0;                               // worker processes; 0 = one per core
   std::map<std::string, std::string> params;  // --set NAME=VALUE, read by param(NAME, default)
 };
 

@@ -11,14 +11,62 @@
 namespace tess::lang {
 
 enum class Tok {
-  End, Error, Ident, Int, Float, String,
+  End,
+  Error,
+  Ident,
+  Int,
+  Float,
+  String,
   // keywords
-  Let, Var, Fn, If, Else, For, In, While, Break, Continue, Return, And, Or, Not, True, False, Nil,
-  Import, As, Space, Require,
+  Let,
+  Var,
+  Fn,
+  If,
+  Else,
+  For,
+  In,
+  While,
+  Break,
+  Continue,
+  Return,
+  And,
+  Or,
+  Not,
+  True,
+  False,
+  Nil,
+  Import,
+  As,
+  Space,
+  Require,
   // punctuation and operators
-  LParen, RParen, LBracket, RBracket, LBrace, RBrace, Comma, Colon, Semicolon, Dot, DotDot,
-  Plus, Minus, Star, Slash, SlashSlash, Percent, Eq, EqEq, NotEq, Less, LessEq, Greater,
-  GreaterEq, Arrow, Pipe, Amp,
+  LParen,
+  RParen,
+  LBracket,
+  RBracket,
+  LBrace,
+  RBrace,
+  Comma,
+  Colon,
+  Semicolon,
+  Dot,
+  DotDot,
+  Plus,
+  Minus,
+  Star,
+  Slash,
+  SlashSlash,
+  Percent,
+  Eq,
+  EqEq,
+  NotEq,
+  Less,
+  LessEq,
+  Greater,
+  GreaterEq,
+  Arrow,
+  Pipe,
+  Amp,
 };
 
 const char* tok_name(Tok t);
@@ -27,7 +75,7 @@ struct Token {
   Tok kind = Tok::End;
   std::string_view text;  // the token as written; for strings, the contents between the quotes
   int line = 1, col = 1;
-  size_t offset = 0;      // byte offset of the token's first character
+  size_t offset = 0;  // byte offset of the token's first character
   bool newline_before = false;
 };
 

@@ -14,8 +14,8 @@ struct SpaceSpec {
   struct Factor {
     std::string name;
     SourcePos pos;
-    std::vector<Value> levels;          // strings (bare words), ints, floats or bools
-    std::vector<SourcePos> level_pos;   // where each level was written (or the factor's pos)
+    std::vector<Value> levels;         // strings (bare words), ints, floats or bools
+    std::vector<SourcePos> level_pos;  // where each level was written (or the factor's pos)
   };
   struct Cond {
     // Compare: op is one of == != < <= > >=, kids = {lhs, rhs}
@@ -23,12 +23,12 @@ struct SpaceSpec {
     // Name: a bare word (factor or level);  Literal: value;  List: kids are its items
     enum class Kind { Compare, In, And, Or, Not, Implies, Name, Literal, List };
     Kind kind = Kind::Literal;
-    std::string op;      // Compare
-    std::string name;    // Name
-    Value literal;       // Literal
+    std::string op;    // Compare
+    std::string name;  // Name
+    Value literal;     // Literal
     std::vector<Cond> kids;
     SourcePos pos;
-    std::string text;    // the whole constraint as written (top level only)
+    std::string text;  // the whole constraint as written (top level only)
   };
   std::string name;
   SourcePos pos;

@@ -11,31 +11,67 @@
 
 namespace tess::lang {
 
-enum class Type : uint8_t { Nil, Bool, Int, Float, String, List, Record, Range, Function, Native, Cell };
+enum class Type : uint8_t {
+  Nil,
+  Bool,
+  Int,
+  Float,
+  String,
+  List,
+  Record,
+  Range,
+  Function,
+  Native,
+  Cell
+};
 
 class Object;
 
 class Value {
  public:
   Value() : tag_(Tag::Nil) { u_.i = 0; }
-  static Value boolean(bool b) { Value v; v.tag_ = Tag::Bool; v.u_.b = b; return v; }
-  static Value integer(int64_t i) { Value v; v.tag_ = Tag::Int; v.u_.i = i; return v; }
-  static Value number(double f) { Value v; v.tag_ = Tag::Float; v.u_.f = f; return v; }
+  static Value boolean(bool b) {
+    Value v;
+    v.tag_ = Tag::Bool;
+    v.u_.b = b;
+    return v;
+  }
+  static Value integer(int64_t i) {
+    Value v;
+    v.tag_ = Tag::Int;
+    v.u_.i = i;
+    return v;
+  }
+  static Value number(double f) {
+    Value v;
+    v.tag_ = Tag::Float;
+    v.u_.f = f;
+    return v;
+  }
   // Takes a reference to o (o's count is incremented).
   explicit Value(Object* o);
 
   Value(const Value& other) : tag_(other.tag_), u_(other.u_) { retain(); }
   Value(Value&& other) noexcept : tag_(other.tag_), u_(other.u_) { other.tag_ = Tag::Nil; }
   Value& operator=(const Value& other) {
-    if (this != &other) { Value tmp(other); swap(tmp); }
+    if (this != &other) {
+      Value tmp(other);
+      swap(tmp);
+    }
     return *this;
   }
   Value& operator=(Value&& other) noexcept {
-    if (this != &other) { Value tmp(std::move(other)); swap(tmp); }
+    if (this != &other) {
+      Value tmp(std::move(other));
+      swap(tmp);
+    }
     return *this;
   }
   ~Value() { release(); }
-  void swap(Value& other) noexcept { std::swap(tag_, other.tag_); std::swap(u_, other.u_); }
+  void swap(Value& other) noexcept {
+    std::swap(tag_, other.tag_);
+    std::swap(u_, other.u_);
+  }
 
   Type type() const;
   bool is_nil() const { return tag_ == Tag::Nil; }
@@ -49,14 +85,22 @@ class Value {
   double as_float() const { return u_.f; }
   double as_number() const { return tag_ == Tag::Int ? static_cast<double>(u_.i) : u_.f; }
   Object* as_object() const { return u_.o; }
-  template <class T> T* as() const { return static_cast<T*>(u_.o); }
+  template <class T>
+  T* as() const {
+    return static_cast<T*>(u_.o);
+  }
 
  private:
   enum class Tag : uint8_t { Nil, Bool, Int, Float, Obj };
   void retain() const;
   void release();
   Tag tag_;
-  union { bool b; int64_t i; double f; Object* o; } u_;
+  union {
+    bool b;
+    int64_t i;
+    double f;
+    Object* o;
+  } u_;
 };
 
 // Every heap object is reference counted and registered with the thread's Heap, so that cycles
@@ -95,18 +139,28 @@ class Heap {
   size_t live_ = 0;
 };
 
-inline void Value::retain() const { if (tag_ == Tag::Obj) ++u_.o->refs; }
+inline void Value::retain() const {
+  if (tag_ == Tag::Obj) ++u_.o->refs;
+}
 inline void Value::release() {
   if (tag_ == Tag::Obj && --u_.o->refs == 0) delete u_.o;
 }
-inline Value::Value(Object* o) : tag_(Tag::Obj) { u_.o = o; ++o->refs; }
+inline Value::Value(Object* o) : tag_(Tag::Obj) {
+  u_.o = o;
+  ++o->refs;
+}
 inline Type Value::type() const {
   switch (tag_) {
-    case Tag::Nil: return Type::Nil;
-    case Tag::Bool: return Type::Bool;
-    case Tag::Int: return Type::Int;
-    case Tag::Float: return Type::Float;
-    case Tag::Obj: return u_.o->type();
+    case Tag::Nil:
+      return Type::Nil;
+    case Tag::Bool:
+      return Type::Bool;
+    case Tag::Int:
+      return Type::Int;
+    case Tag::Float:
+      return Type::Float;
+    case Tag::Obj:
+      return u_.o->type();
   }
   return Type::Nil;
 }
@@ -157,9 +211,9 @@ struct FunctionObj : Object {
   FunctionObj() : Object(Type::Function) {}
   void clear_children() override { captures.clear(); }
   std::string name;
-  const FunctionDecl* decl = nullptr;  // script function
-  Module* module = nullptr;            // whose globals the body sees
-  std::vector<Value> captures;         // CellObj values, in FunctionDecl::captures order
+  const FunctionDecl* decl = nullptr;             // script function
+  Module* module = nullptr;                       // whose globals the body sees
+  std::vector<Value> captures;                    // CellObj values, in FunctionDecl::captures order
   std::shared_ptr<const struct Builtin> builtin;  // builtin function
 };
 
@@ -187,7 +241,9 @@ Value make_list(std::vector<Value> items = {});
 Value make_record();
 Value make_range(int64_t lo, int64_t hi);
 template <class T, class... Args>
-Value make_native(Args&&... args) { return Value(new T(std::forward<Args>(args)...)); }
+Value make_native(Args&&... args) {
+  return Value(new T(std::forward<Args>(args)...));
+}
 
 // Printing: str() is what print shows (strings bare); repr() quotes strings.
 std::string type_name(const Value& v);

@@ -17,11 +17,15 @@ class Attention {
  public:
   Attention() = default;
   Attention(Params<S>& p, const std::string& name, int C, int Cc, int heads)
-      : q_(p, name + ".q", C, C), k_(p, name + ".k", Cc, C, false), v_(p, name + ".v", Cc, C),
-        o_(p, name + ".o", C, C), C_(C), H_(heads) {
+      : q_(p, name + ".q", C, C),
+        k_(p, name + ".k", Cc, C, false),
+        v_(p, name + ".v", Cc, C),
+        o_(p, name + ".o", C, C),
+        C_(C),
+        H_(heads) {
     if (heads <= 0 || C % heads != 0)
-      throw std::invalid_argument(name + ": width " + std::to_string(C) + " is not a multiple of heads " +
-                                  std::to_string(heads));
+      throw std::invalid_argument(name + ": width " + std::to_string(C) +
+                                  " is not a multiple of heads " + std::to_string(heads));
   }
 
   void init(Rng& rng) {
@@ -34,13 +38,15 @@ class Attention {
   // The key projection has no bias: it would add the same score to every key of a query, which
   // the softmax ignores, so it could never learn.
   // Y = Wo concat_h softmax(K_h^T Q_h / sqrt(D) + mask) applied to V_h, per batch item.
-  void forward(const Mat<S>& X, const Mat<S>& ctx, int B, const unsigned char* key_mask, Mat<S>& Y) {
+  void forward(const Mat<S>& X, const Mat<S>& ctx, int B, const unsigned char* key_mask,
+               Mat<S>& Y) {
     attend(X, ctx, B, key_mask);
     o_.forward(O_, Y);
   }
 
   // Y += the same: the residual form used by the transformer blocks.
-  void forward_add(const Mat<S>& X, const Mat<S>& ctx, int B, const unsigned char* key_mask, Mat<S>& Y) {
+  void forward_add(const Mat<S>& X, const Mat<S>& ctx, int B, const unsigned char* key_mask,
+                   Mat<S>& Y) {
     attend(X, ctx, B, key_mask);
     o_.forward_add(O_, Y);
   }
@@ -48,9 +54,10 @@ class Attention {
   // dX += dL/dX, dctx += dL/dctx (the same matrix for self-attention); inputs as in forward.
   // With overwrite, the query path sets dX instead of adding to it (it runs first, so for
   // self-attention the key and value paths then add to that).
-  void backward(const Mat<S>& X, const Mat<S>& ctx, int B, const Mat<S>& dY, Mat<S>& dX, Mat<S>& dctx,
-                bool overwrite = false) {
-    const int Tq = static_cast<int>(X.cols()) / B, Tk = static_cast<int>(ctx.cols()) / B, D = C_ / H_;
+  void backward(const Mat<S>& X, const Mat<S>& ctx, int B, const Mat<S>& dY, Mat<S>& dX,
+                Mat<S>& dctx, bool overwrite = false) {
+    const int Tq = static_cast<int>(X.cols()) / B, Tk = static_cast<int>(ctx.cols()) / B,
+              D = C_ / H_;
     o_.backward(O_, dY, &dO_, true);
     dQ_.resize(C_, X.cols());
     dK_.resize(C_, ctx.cols());
@@ -62,7 +69,8 @@ class Attention {
       const auto Pb = P_.middleRows(static_cast<Eigen::Index>(bh) * Tq, Tq);
       const auto dOb = dO_.block(h * D, b * Tq, D, Tq);
       dV_.block(h * D, b * Tk, D, Tk).noalias() = dOb * Pb;
-      dP_.middleRows(static_cast<Eigen::Index>(bh) * Tq, Tq).noalias() = dOb.transpose() * V_.block(h * D, b * Tk, D, Tk);
+      dP_.middleRows(static_cast<Eigen::Index>(bh) * Tq, Tq).noalias() =
+          dOb.transpose() * V_.block(h * D, b * Tk, D, Tk);
     }
     // Softmax backward per query row: dS = P * (dP - sum(P * dP)), with the score scale.
     dot_ = P_.cwiseProduct(dP_).rowwise().sum();
@@ -83,7 +91,8 @@ class Attention {
 
   // The attention itself, up to the output projection: fills Q_, K_, V_, P_ and O_.
   void attend(const Mat<S>& X, const Mat<S>& ctx, int B, const unsigned char* key_mask) {
-    const int Tq = static_cast<int>(X.cols()) / B, Tk = static_cast<int>(ctx.cols()) / B, D = C_ / H_;
+    const int Tq = static_cast<int>(X.cols()) / B, Tk = static_cast<int>(ctx.cols()) / B,
+              D = C_ / H_;
     q_.forward(X, Q_);
     k_.forward(ctx, K_);
     v_.forward(ctx, V_);
@@ -100,7 +109,9 @@ class Attention {
       for (int b = 0; b < B; ++b)
         for (int j = 0; j < Tk; ++j)
           if (!key_mask[b * Tk + j])
-            P_.col(j).segment(static_cast<Eigen::Index>(b) * H_ * Tq, H_ * Tq).setConstant(-std::numeric_limits<S>::infinity());
+            P_.col(j)
+                .segment(static_cast<Eigen::Index>(b) * H_ * Tq, H_ * Tq)
+                .setConstant(-std::numeric_limits<S>::infinity());
     // Softmax over each row (query), stabilised by the row's maximum.
     row_ = P_.rowwise().maxCoeff();
     P_ = (P_.colwise() - row_).array().exp();
@@ -109,7 +120,8 @@ class Attention {
     for (int bh = 0; bh < B * H_; ++bh) {
       const int b = bh / H_, h = bh % H_;
       O_.block(h * D, b * Tq, D, Tq).noalias() =
-          V_.block(h * D, b * Tk, D, Tk) * P_.middleRows(static_cast<Eigen::Index>(bh) * Tq, Tq).transpose();
+          V_.block(h * D, b * Tk, D, Tk) *
+          P_.middleRows(static_cast<Eigen::Index>(bh) * Tq, Tq).transpose();
     }
   }
 
@@ -118,7 +130,9 @@ class Attention {
     for (int b = 0; b < B; ++b) {
       int kept = 0;
       for (int j = 0; j < Tk; ++j) kept += key_mask[b * Tk + j] ? 1 : 0;
-      if (kept == 0) throw std::invalid_argument("attention: every key of batch item " + std::to_string(b) + " is masked");
+      if (kept == 0)
+        throw std::invalid_argument("attention: every key of batch item " + std::to_string(b) +
+                                    " is masked");
     }
   }
 

@@ -12,7 +12,8 @@ enum class TimeSampling;
 
 // c from raw per-item columns: obs (To*F, B), proprio (P, B), instruction (B*Sl).
 void make_condition(const PolicyConfig& cfg, const Normalization& norm, const Eigen::MatrixXf& obs,
-                    const Eigen::MatrixXf& proprio, const std::vector<int>& instruction, Condition<float>& c);
+                    const Eigen::MatrixXf& proprio, const std::vector<int>& instruction,
+                    Condition<float>& c);
 
 // Assembles training batches, reusing its buffers from step to step.
 class BatchBuilder {
@@ -20,7 +21,8 @@ class BatchBuilder {
   BatchBuilder(const PolicyConfig& cfg, const Normalization& norm) : cfg_(cfg), norm_(norm) {}
   // The windows' observations, proprio, instructions and padded action chunks, plus flow noise
   // (standard normal) and flow time, both drawn from rng.
-  FlowBatch<float>& build(const Dataset& data, const std::vector<Window>& picked, Rng& rng, TimeSampling time);
+  FlowBatch<float>& build(const Dataset& data, const std::vector<Window>& picked, Rng& rng,
+                          TimeSampling time);
 
  private:
   const PolicyConfig& cfg_;

@@ -14,8 +14,12 @@ class Block {
  public:
   Block() = default;
   Block(Params<S>& p, const std::string& name, int C, int heads, int mlp_hidden)
-      : ln1_(p, name + ".ln1", C), sa_(p, name + ".self", C, C, heads), ln2_(p, name + ".ln2", C),
-        ca_(p, name + ".cross", C, C, heads), ln3_(p, name + ".ln3", C), mlp_(p, name + ".mlp", C, mlp_hidden, C) {}
+      : ln1_(p, name + ".ln1", C),
+        sa_(p, name + ".self", C, C, heads),
+        ln2_(p, name + ".ln2", C),
+        ca_(p, name + ".cross", C, C, heads),
+        ln3_(p, name + ".ln3", C),
+        mlp_(p, name + ".mlp", C, mlp_hidden, C) {}
 
   void init(Rng& rng) {
     ln1_.init();
@@ -28,7 +32,8 @@ class Block {
 
   // x1 = x + SA(LN1 x); x2 = x1 + CA(LN2 x1, ctx); y = x2 + MLP(LN3 x2). Each sublayer adds
   // its output into Y, which holds x1, then x2, then y.
-  void forward(const Mat<S>& X, const Mat<S>& ctx, int B, const unsigned char* key_mask, Mat<S>& Y) {
+  void forward(const Mat<S>& X, const Mat<S>& ctx, int B, const unsigned char* key_mask,
+               Mat<S>& Y) {
     ln1_.forward(X, a1_);
     Y = X;
     sa_.forward_add(a1_, a1_, B, nullptr, Y);

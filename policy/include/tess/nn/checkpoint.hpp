@@ -4,7 +4,8 @@
 // values, the AdamW state, the EMA weights, the loss curve and the encoder (rgb mode): the random
 // one's config, or the pretrained one's config, target statistics and weights.
 // A training checkpoint ("TESSTRN\0", same framing) holds such a payload for the policy part way
-// through training, then where training is in its schedule (TrainingState), so a killed run resumes.
+// through training, then where training is in its schedule (TrainingState), so a killed run
+// resumes.
 #pragma once
 #include <cstdint>
 #include <stdexcept>
@@ -26,7 +27,8 @@ class CheckpointError : public std::runtime_error {
 };
 
 // `description` is stored in place of policy.description when given.
-void save_policy(const Policy& policy, const std::string& path, const std::string* description = nullptr);
+void save_policy(const Policy& policy, const std::string& path,
+                 const std::string* description = nullptr);
 Policy load_policy(const std::string& path);
 // As load_policy, and rejects a checkpoint whose network configuration differs from `expected`.
 Policy load_policy(const std::string& path, const PolicyConfig& expected);
@@ -37,13 +39,13 @@ Policy load_policy(const std::string& path, const PolicyConfig& expected);
 // its training starts again.
 inline constexpr uint32_t kTrainingCheckpointVersion = 3;
 struct TrainingState {
-  int64_t step = 0;              // steps done
-  int64_t steps = 0;             // the schedule's length
-  uint64_t seed = 0;             // TrainOptions::seed
-  std::vector<uint64_t> order;   // the current epoch's shuffled order of windows
-  uint64_t cursor = 0;           // the next position in `order`
+  int64_t step = 0;                 // steps done
+  int64_t steps = 0;                // the schedule's length
+  uint64_t seed = 0;                // TrainOptions::seed
+  std::vector<uint64_t> order;      // the current epoch's shuffled order of windows
+  uint64_t cursor = 0;              // the next position in `order`
   std::string data_rng, noise_rng;  // Rng::state() of the data-order and flow-noise streams
-  double loss_sum = 0;           // the progress report's running loss since its last report
+  double loss_sum = 0;              // the progress report's running loss since its last report
   int64_t loss_n = 0;
 };
 

@@ -18,7 +18,9 @@ class Conv3x3s2 {
   void forward(const Mat<S>& X, Mat<S>& Y) {
     const Eigen::Index B = X.cols() / (static_cast<Eigen::Index>(h_) * w_);
     cols_.setZero(9 * c_, B * out_height() * out_width());
-    each_tap(B, [&](Eigen::Index in, Eigen::Index out, int tap) { cols_.col(out).segment(tap * c_, c_) = X.col(in); });
+    each_tap(B, [&](Eigen::Index in, Eigen::Index out, int tap) {
+      cols_.col(out).segment(tap * c_, c_) = X.col(in);
+    });
     lin_.forward(cols_, Y);
   }
   // Parameter gradients, and dX (resized) when it is not null.
@@ -31,7 +33,9 @@ class Conv3x3s2 {
     Mat<S> dcols;
     lin_.backward(cols_, dY, &dcols, true);
     dX->setZero(c_, B * h_ * w_);
-    each_tap(B, [&](Eigen::Index in, Eigen::Index out, int tap) { dX->col(in) += dcols.col(out).segment(tap * c_, c_); });
+    each_tap(B, [&](Eigen::Index in, Eigen::Index out, int tap) {
+      dX->col(in) += dcols.col(out).segment(tap * c_, c_);
+    });
   }
 
  private:

@@ -12,7 +12,8 @@ template <class S>
 class Embedding {
  public:
   Embedding() = default;
-  Embedding(Params<S>& p, const std::string& name, int C, int n) : p_(&p), n_(n), t_(p.add(name, C, n, false)) {}
+  Embedding(Params<S>& p, const std::string& name, int C, int n)
+      : p_(&p), n_(n), t_(p.add(name, C, n, false)) {}
 
   // Normal with std `scale`; 0.02 is the usual transformer embedding scale.
   void init(Rng& rng, double scale = 0.02) {

@@ -19,7 +19,7 @@ struct EncoderConfig {
   int hidden = 128;             // channels of the first convolution
   int features = 64;            // F, channels of each output token
   uint64_t seed = 0;
-  void validate() const;        // throws std::invalid_argument naming the bad field
+  void validate() const;  // throws std::invalid_argument naming the bad field
   bool operator==(const EncoderConfig&) const = default;
 };
 
@@ -30,7 +30,7 @@ class FrozenEncoder {
   const EncoderConfig& config() const { return cfg_; }
   int patches_per_camera() const { return (cfg_.height / cfg_.patch) * (cfg_.width / cfg_.patch); }
   int tokens() const { return cfg_.cameras * patches_per_camera(); }  // To for PolicyConfig
-  int dim() const { return cfg_.features; }                          // F for PolicyConfig
+  int dim() const { return cfg_.features; }                           // F for PolicyConfig
 
   // frames[c] points at n consecutive images of camera c, each height x width x 3 uint8 RGB,
   // row-major (robomimic's (N, H, W, 3) layout). Returns (tokens * dim, n): one column per frame,

@@ -8,7 +8,8 @@ template <class S>
 void gelu_forward(const Mat<S>& X, Mat<S>& Y) {
   const S k = S(0.7978845608028654);  // sqrt(2 / pi)
   Y.resize(X.rows(), X.cols());
-  Y.array() = S(0.5) * X.array() * (S(1) + (k * (X.array() + S(0.044715) * X.array().cube())).tanh());
+  Y.array() =
+      S(0.5) * X.array() * (S(1) + (k * (X.array() + S(0.044715) * X.array().cube())).tanh());
 }
 
 // dX = dY * gelu'(X)

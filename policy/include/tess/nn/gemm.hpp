@@ -19,17 +19,24 @@ template <class S>
 void eigen_gemm(const Eigen::Ref<const Mat<S>>& A, Op a, const Eigen::Ref<const Mat<S>>& B, Op b,
                 Eigen::Ref<Mat<S>> C, bool accumulate) {
   auto product = [&](const auto& x, const auto& y) {
-    if (accumulate) C.noalias() += x * y;
-    else C.noalias() = x * y;
+    if (accumulate)
+      C.noalias() += x * y;
+    else
+      C.noalias() = x * y;
   };
-  if (a == Op::T && b == Op::T) product(A.transpose(), B.transpose());
-  else if (a == Op::T) product(A.transpose(), B);
-  else if (b == Op::T) product(A, B.transpose());
-  else product(A, B);
+  if (a == Op::T && b == Op::T)
+    product(A.transpose(), B.transpose());
+  else if (a == Op::T)
+    product(A.transpose(), B);
+  else if (b == Op::T)
+    product(A, B.transpose());
+  else
+    product(A, B);
 }
 
-inline void gemm(const Eigen::Ref<const Mat<double>>& A, Op a, const Eigen::Ref<const Mat<double>>& B, Op b,
-                 Eigen::Ref<Mat<double>> C, bool accumulate) {
+inline void gemm(const Eigen::Ref<const Mat<double>>& A, Op a,
+                 const Eigen::Ref<const Mat<double>>& B, Op b, Eigen::Ref<Mat<double>> C,
+                 bool accumulate) {
   eigen_gemm<double>(A, a, B, b, C, accumulate);
 }
 

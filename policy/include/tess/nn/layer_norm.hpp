@@ -12,7 +12,10 @@ class LayerNorm {
  public:
   LayerNorm() = default;
   LayerNorm(Params<S>& p, const std::string& name, int C)
-      : p_(&p), C_(C), g_(p.add(name + ".weight", C, 1, false)), b_(p.add(name + ".bias", C, 1, false)) {}
+      : p_(&p),
+        C_(C),
+        g_(p.add(name + ".weight", C, 1, false)),
+        b_(p.add(name + ".bias", C, 1, false)) {}
 
   void init() {
     p_->w(g_).setOnes();

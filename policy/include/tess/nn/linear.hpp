@@ -12,14 +12,19 @@ class Linear {
  public:
   Linear() = default;
   Linear(Params<S>& p, const std::string& name, int in, int out, bool bias = true)
-      : p_(&p), in_(in), out_(out), bias_(bias), w_(p.add(name + ".weight", out, in, true)),
+      : p_(&p),
+        in_(in),
+        out_(out),
+        bias_(bias),
+        w_(p.add(name + ".weight", out, in, true)),
         b_(bias ? p.add(name + ".bias", out, 1, false) : 0) {}
 
   // Uniform in +-1/sqrt(in), as PyTorch initialises nn.Linear; biases start at zero.
   void init(Rng& rng, double scale = 1.0) {
     const double a = scale / std::sqrt(static_cast<double>(in_));
     auto W = p_->w(w_);
-    for (Eigen::Index i = 0; i < W.size(); ++i) W.data()[i] = static_cast<S>(a * (2.0 * rng.uniform() - 1.0));
+    for (Eigen::Index i = 0; i < W.size(); ++i)
+      W.data()[i] = static_cast<S>(a * (2.0 * rng.uniform() - 1.0));
     if (bias_) p_->w(b_).setZero();
   }
 

@@ -91,13 +91,13 @@ class Model {
   std::vector<int> obs_pos_idx_, act_pos_idx_, level_idx_, slot_idx_;
   const unsigned char* mask_ = nullptr;
   std::vector<unsigned char> mask_copy_;
-  Mat<S> obs_tok_, ctx_;                 // (C, B*To)
-  std::vector<Mat<S>> q_;                // qformer_layers + 1 of (C, B*Sl)
-  Mat<S> prop_tok_;                      // (C, B)
-  Mat<S> cond_raw_, cond_;               // (C, B*(Sl+1))
-  Mat<S> x_t_, temb_;                    // (A, B*Hc), (C, B)
-  std::vector<Mat<S>> h_;                // head_layers + 1 of (C, B*Hc)
-  Mat<S> hn_, pred_, target_;            // (C, B*Hc), (A, B*Hc), (A, B*Hc)
+  Mat<S> obs_tok_, ctx_;       // (C, B*To)
+  std::vector<Mat<S>> q_;      // qformer_layers + 1 of (C, B*Sl)
+  Mat<S> prop_tok_;            // (C, B)
+  Mat<S> cond_raw_, cond_;     // (C, B*(Sl+1))
+  Mat<S> x_t_, temb_;          // (A, B*Hc), (C, B)
+  std::vector<Mat<S>> h_;      // head_layers + 1 of (C, B*Hc)
+  Mat<S> hn_, pred_, target_;  // (C, B*Hc), (A, B*Hc), (A, B*Hc)
   // Gradients of the activations above, named after them.
   Mat<S> g_pred_, g_hn_, g_h_, g_cond_, g_temb_, g_cond_raw_, g_q_, g_prop_, g_ctx_, g_obs_;
 };

@@ -6,7 +6,7 @@
 namespace tess::nn {
 
 struct Normalizer {
-  Eigen::VectorXf mean;  // (dim)
+  Eigen::VectorXf mean;   // (dim)
   Eigen::VectorXf scale;  // (dim) standard deviation, floored so constant dimensions stay finite
 
   // x (dim, N) -> (x - mean) / scale

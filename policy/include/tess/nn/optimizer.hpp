@@ -24,14 +24,15 @@ struct AdamWState {
 double schedule_lr(int64_t step, int64_t total, int64_t warmup, double lr, double min_lr);
 
 // Which parameter entries are trained: all except those whose name starts with a frozen prefix.
-std::vector<char> trainable_mask(const Params<float>& p, const std::vector<std::string>& frozen_prefixes);
+std::vector<char> trainable_mask(const Params<float>& p,
+                                 const std::vector<std::string>& frozen_prefixes);
 
 // Global L2 norm of the trainable gradients, in double.
 double grad_norm(const Params<float>& p, const std::vector<char>& trainable);
 
 // One AdamW update of the trainable entries with gradient scale `grad_scale` (for clipping).
-void adamw_step(Params<float>& p, AdamWState& state, const AdamWOptions& o, const std::vector<char>& trainable, double lr,
-                double grad_scale);
+void adamw_step(Params<float>& p, AdamWState& state, const AdamWOptions& o,
+                const std::vector<char>& trainable, double lr, double grad_scale);
 
 // ema = decay * ema + (1 - decay) * value
 void ema_update(Eigen::VectorXf& ema, const Eigen::VectorXf& value, double decay);

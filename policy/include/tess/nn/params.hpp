@@ -1,11 +1,11 @@
 // One flat buffer of parameters and one of gradients; layers own named slices of it, so the
 // optimizer, checkpoints, freezing and the PyTorch export all see the same list of tensors.
 #pragma once
-#include "tess/base/eigen.hpp"
 #include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "tess/base/eigen.hpp"
 
 namespace tess::nn {
 

@@ -14,7 +14,8 @@
 namespace tess::nn {
 
 struct Policy {
-  explicit Policy(const PolicyConfig& cfg) : config(cfg), model(std::make_unique<Model<float>>(cfg)) {}
+  explicit Policy(const PolicyConfig& cfg)
+      : config(cfg), model(std::make_unique<Model<float>>(cfg)) {}
 
   PolicyConfig config;
   Normalization norm;
@@ -22,9 +23,12 @@ struct Policy {
   AdamWState optimizer;
   Eigen::VectorXf ema;        // (params) EMA of the weights, empty when EMA is off
   std::vector<float> losses;  // training loss of every step, train then finetune appended
-  std::optional<EncoderConfig> encoder;  // rgb mode: the frozen random encoder the features came from
-  std::shared_ptr<const PoseEncoder> pose_encoder;  // rgb mode: the pretrained one, whose estimates are the tokens
-  std::string description;  // what its user says of it (tessera: the sidecar's JSON), under the checksum
+  std::optional<EncoderConfig>
+      encoder;  // rgb mode: the frozen random encoder the features came from
+  std::shared_ptr<const PoseEncoder>
+      pose_encoder;  // rgb mode: the pretrained one, whose estimates are the tokens
+  std::string
+      description;  // what its user says of it (tessera: the sidecar's JSON), under the checksum
 };
 
 }  // namespace tess::nn

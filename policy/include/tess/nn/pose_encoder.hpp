@@ -19,9 +19,9 @@
 #include <functional>
 #include <vector>
 
+#include "tess/nn/conv.hpp"
 #include "tess/nn/linear.hpp"
 #include "tess/nn/normalize.hpp"
-#include "tess/nn/conv.hpp"
 #include "tess/nn/spatial_softmax.hpp"
 
 namespace tess::nn {
@@ -106,7 +106,7 @@ class PoseNet {
   const KeypointTarget* key_targets_ = nullptr;  // of keypoint_loss, until the next forward
   int key_channels_ = 0;
   S key_scale_ = 0;  // weight / visible targets
-  Mat<S> z_, h_;  // (cams*per_camera, B) (hidden, B), post-ReLU
+  Mat<S> z_, h_;     // (cams*per_camera, B) (hidden, B), post-ReLU
 };
 
 class PoseEncoder {
@@ -138,14 +138,15 @@ using CameraFrame = std::vector<const uint8_t*>;
 struct PoseFit {
   std::vector<float> losses;           // mean squared error of the normalised targets, per step
   std::vector<float> keypoint_losses;  // the supervised keypoints' cross-entropy, per step
-  Eigen::VectorXf heldout_rms;   // (targets) rms error on the held-out frames, raw units
+  Eigen::VectorXf heldout_rms;         // (targets) rms error on the held-out frames, raw units
 };
 
 // Pretrains `enc` on frames[i] -> targets.col(i); frames with heldout[i] set are only measured.
 // Sets enc.targets from the training frames. `keypoints`, when given, adds its cross-entropy to
 // the loss. `progress(step)` is called after every step.
-PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames, const Eigen::MatrixXf& targets,
-                           const std::vector<char>& heldout, const std::function<void(int)>& progress = {},
+PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames,
+                           const Eigen::MatrixXf& targets, const std::vector<char>& heldout,
+                           const std::function<void(int)>& progress = {},
                            const KeypointSupervision* keypoints = nullptr);
 
 }  // namespace tess::nn

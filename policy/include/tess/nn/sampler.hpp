@@ -17,7 +17,8 @@ struct SampleOptions {
 // One chunk per batch item. obs (To*F, B), proprio (P, B) raw; instruction (B*Sl) levels.
 // Returns (A, B*Hc) actions in the data's units, clipped to [-1, 1]; item b's chunk is columns
 // b*Hc .. b*Hc+Hc-1, to be executed in order (the caller runs the first 8 and re-plans).
-Eigen::MatrixXf sample_chunk(Policy& policy, const Eigen::MatrixXf& obs, const Eigen::MatrixXf& proprio,
-                             const std::vector<int>& instruction, Rng& rng, const SampleOptions& opts = {});
+Eigen::MatrixXf sample_chunk(Policy& policy, const Eigen::MatrixXf& obs,
+                             const Eigen::MatrixXf& proprio, const std::vector<int>& instruction,
+                             Rng& rng, const SampleOptions& opts = {});
 
 }  // namespace tess::nn

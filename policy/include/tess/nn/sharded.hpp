@@ -25,15 +25,18 @@ class ShardedGradient {
 
  private:
   // Loss of items [b0, b1) as a share of the whole batch of B; adds its gradient to m's.
-  float accumulate(Model<float>& m, const FlowBatch<float>& batch, int b0, int b1, FlowBatch<float>& scratch) const;
+  float accumulate(Model<float>& m, const FlowBatch<float>& batch, int b0, int b1,
+                   FlowBatch<float>& scratch) const;
 
   Model<float>& main_;
   std::vector<std::unique_ptr<Model<float>>> replicas_;  // threads - 1, for shards 1..
-  std::vector<FlowBatch<float>> shards_;  // per thread, the current micro-batch
+  std::vector<FlowBatch<float>> shards_;                 // per thread, the current micro-batch
 };
 
 // Items [b0, b0 + n) of a conditioning, and of a batch, for a model with config c.
-void slice_condition(const Condition<float>& cond, const PolicyConfig& c, int b0, int n, Condition<float>& out);
-void slice_batch(const FlowBatch<float>& batch, const PolicyConfig& c, int b0, int n, FlowBatch<float>& out);
+void slice_condition(const Condition<float>& cond, const PolicyConfig& c, int b0, int n,
+                     Condition<float>& out);
+void slice_batch(const FlowBatch<float>& batch, const PolicyConfig& c, int b0, int n,
+                 FlowBatch<float>& out);
 
 }  // namespace tess::nn

@@ -11,7 +11,8 @@ namespace tess::nn {
 template <class S>
 class SpatialSoftmax {
  public:
-  SpatialSoftmax(int height, int width) : h_(height), w_(width), xs_(height * width), ys_(height * width) {
+  SpatialSoftmax(int height, int width)
+      : h_(height), w_(width), xs_(height * width), ys_(height * width) {
     for (int r = 0; r < h_; ++r)
       for (int c = 0; c < w_; ++c) {
         xs_[r * w_ + c] = w_ > 1 ? static_cast<S>(2.0 * c / (w_ - 1) - 1.0) : S(0);
@@ -46,7 +47,8 @@ class SpatialSoftmax {
       const Vec<S> gx = dout.col(b).head(K), gy = dout.col(b).tail(K);
       d = gx * xs_.transpose() + gy * ys_.transpose();
       d.colwise() -= gx.cwiseProduct(out.col(b).head(K)) + gy.cwiseProduct(out.col(b).tail(K));
-      dA.middleCols(static_cast<Eigen::Index>(b) * N, N) += d.cwiseProduct(P_.middleCols(static_cast<Eigen::Index>(b) * N, N));
+      dA.middleCols(static_cast<Eigen::Index>(b) * N, N) +=
+          d.cwiseProduct(P_.middleCols(static_cast<Eigen::Index>(b) * N, N));
     }
   }
 

@@ -26,7 +26,8 @@ template <class S>
 class TimeEmbedding {
  public:
   TimeEmbedding() = default;
-  TimeEmbedding(Params<S>& p, const std::string& name, int C) : C_(C), mlp_(p, name + ".mlp", C, C, C) {}
+  TimeEmbedding(Params<S>& p, const std::string& name, int C)
+      : C_(C), mlp_(p, name + ".mlp", C, C, C) {}
 
   void init(Rng& rng) { mlp_.init(rng); }
 

@@ -9,11 +9,14 @@
 
 namespace tess::nn {
 
-enum class TimeSampling { Uniform, Beta };  // t ~ U(0, 1), or t ~ Beta(1.5, 1) (more weight near the data)
+enum class TimeSampling {
+  Uniform,
+  Beta
+};  // t ~ U(0, 1), or t ~ Beta(1.5, 1) (more weight near the data)
 
 struct TrainProgress {
   int step = 0, steps = 0;
-  double loss = 0;       // mean of the losses since the last report
+  double loss = 0;  // mean of the losses since the last report
   double lr = 0, grad_norm = 0;
 };
 
@@ -22,11 +25,11 @@ struct TrainOptions {
   int batch = 64;
   double lr = 3e-4, min_lr = 0.0;
   int warmup = 100;
-  double clip = 1.0;       // global gradient-norm clip; 0 turns it off
-  double ema = 0.0;        // EMA decay, e.g. 0.999; 0 turns it off
+  double clip = 1.0;  // global gradient-norm clip; 0 turns it off
+  double ema = 0.0;   // EMA decay, e.g. 0.999; 0 turns it off
   AdamWOptions adamw;
   TimeSampling time = TimeSampling::Uniform;
-  uint64_t seed = 0;       // data order, flow noise, flow time and (for training) the initial weights
+  uint64_t seed = 0;  // data order, flow noise, flow time and (for training) the initial weights
   int threads = 1;
   // Windows starting in the first start_steps steps of each stage (see stage_starts) are drawn
   // start_repeat times per epoch: every demo begins from the same pose, and each later stage from
@@ -40,7 +43,8 @@ struct TrainOptions {
   double identity_init = 0.02;
   std::vector<std::string> freeze;  // parameter-name prefixes kept fixed, e.g. "obs.", "qformer."
   int progress_every = 100;
-  std::function<void(const TrainProgress&)> progress;  // called every progress_every steps and at the end
+  std::function<void(const TrainProgress&)>
+      progress;  // called every progress_every steps and at the end
   // With a path, a training checkpoint (save_training) is written there every checkpoint_every
   // steps, and training resumes from it when it exists: the result is bit-identical to an
   // uninterrupted run's. The file is left in place at the end for the caller to remove once the
@@ -49,7 +53,8 @@ struct TrainOptions {
   // the rest (data, lr, batch...) the caller keeps apart by the path (the runtime's cache key).
   std::string checkpoint_path;
   int checkpoint_every = 1000;
-  std::function<void(int step)> resumed;  // called when training resumes, with the steps already done
+  std::function<void(int step)>
+      resumed;  // called when training resumes, with the steps already done
 };
 
 // A new policy: normalisation from `data`, weights from opts.seed, then opts.steps updates.

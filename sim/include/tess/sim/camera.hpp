@@ -14,6 +14,7 @@ CameraView camera_view(CameraId id, const Pose& eef);
 // Point p's position in a width x height frame of `view`, in pixels: x from the left edge, y from
 // the top, pixel (r, c) covering [c, c + 1) x [r, r + 1). Empty when p is behind the camera or
 // outside the frame.
-std::optional<std::array<double, 2>> project(const CameraView& view, const std::array<double, 3>& p, int width, int height);
+std::optional<std::array<double, 2>> project(const CameraView& view, const std::array<double, 3>& p,
+                                             int width, int height);
 
 }  // namespace tess::sim

@@ -50,7 +50,8 @@ std::vector<ResultData> results_from_csv(const std::string& path);
 // predicted against measured OOD success per set, and success per tuple.
 std::vector<const PredictionValue*> predictions_arg(const lang::CallArgs& a, size_t n);
 void prediction_section(report::Page& page, const std::vector<const ResultData*>& rs,
-                        const std::vector<const PredictionValue*>& ps, const std::filesystem::path& dir);
+                        const std::vector<const PredictionValue*>& ps,
+                        const std::filesystem::path& dir);
 
 // fit, predict, recommend, stair, l_shape, read_results.
 void define_advisor_builtins(lang::Interpreter& in);

@@ -16,10 +16,13 @@ class DesignValue : public lang::NativeObject {
   std::string type_name() const override { return "design"; }
   std::string repr() const override;
   bool get_field(const std::string& name, lang::Value& out) const override;
-  std::vector<std::string> field_names() const override { return {"space", "factors", "notes", "rows"}; }
+  std::vector<std::string> field_names() const override {
+    return {"space", "factors", "notes", "rows"};
+  }
   bool length(int64_t& out) const override;
   bool index(lang::Interpreter& in, const lang::Value& key, lang::Value& out) const override;
-  bool binary(lang::Interpreter& in, char op, const lang::Value& other, lang::Value& out) const override;
+  bool binary(lang::Interpreter& in, char op, const lang::Value& other,
+              lang::Value& out) const override;
   bool contains(lang::Interpreter& in, const lang::Value& item, bool& out) const override;
   bool equals(const NativeObject& other) const override;
 

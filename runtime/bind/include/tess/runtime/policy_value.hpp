@@ -26,7 +26,8 @@ const PolicyValue& policy_arg(const lang::CallArgs& a, size_t i, std::string_vie
 
 // Errors naming the builtin `fn` unless the policy was trained with the instruction levels task
 // `t` gives.
-void check_vocab(lang::Interpreter& in, const PolicyValue& p, const TaskValue& t, const std::string& fn);
+void check_vocab(lang::Interpreter& in, const PolicyValue& p, const TaskValue& t,
+                 const std::string& fn);
 
 // save(policy, path) / load(path): the checkpoint plus its JSON sidecar "<path>.json".
 void save_policy_value(const PolicyValue& p, const std::string& path);

@@ -9,11 +9,11 @@
 namespace tess::runtime {
 
 // The result's data and its JSON form live with the evaluate stage.
+using experiment::result_from_json;
 using experiment::ResultData;
 using experiment::RunSummary;
-using experiment::TupleSummary;
-using experiment::result_from_json;
 using experiment::to_json;
+using experiment::TupleSummary;
 
 class ResultValue : public lang::NativeObject {
  public:

@@ -41,7 +41,8 @@ class FactorValue : public lang::NativeObject {
 lang::Value make_space(lang::Interpreter& in, const lang::SpaceSpec& spec);
 
 // The space argument i of a builtin (a space value), or an error naming the builtin.
-std::shared_ptr<const design::Space> space_arg(const lang::CallArgs& a, size_t i, std::string_view name);
+std::shared_ptr<const design::Space> space_arg(const lang::CallArgs& a, size_t i,
+                                               std::string_view name);
 
 // A full tuple given as a list of levels (in factor order) or a record {factor: level};
 // errors name the builtin `function`.

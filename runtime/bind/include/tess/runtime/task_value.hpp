@@ -34,7 +34,9 @@ class TaskValue : public lang::NativeObject {
  public:
   std::string type_name() const override { return "task"; }
   std::string repr() const override;
-  std::vector<std::string> field_names() const override { return {"name", "space", "stages", "instruction"}; }
+  std::vector<std::string> field_names() const override {
+    return {"name", "space", "stages", "instruction"};
+  }
   bool get_field(const std::string& field, lang::Value& out) const override;
   void clear_children() override;
 
@@ -44,7 +46,8 @@ class TaskValue : public lang::NativeObject {
   std::vector<std::string> instruction_names(lang::Interpreter& in, const design::Tuple& t,
                                              const std::string& fn) const;
   const InstructionVocab& vocab(lang::Interpreter& in) const;
-  std::vector<int> instruction_levels(lang::Interpreter& in, const design::Tuple& t, const std::string& fn) const;
+  std::vector<int> instruction_levels(lang::Interpreter& in, const design::Tuple& t,
+                                      const std::string& fn) const;
 
   std::string name;
   std::shared_ptr<const design::Space> space;

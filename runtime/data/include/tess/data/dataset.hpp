@@ -20,31 +20,31 @@ struct DataError : std::runtime_error {
 
 // One demonstration in memory. Per-step arrays are row-major (T, ...) as stored.
 struct DemoRecord {
-  std::string task;                  // task name
-  std::vector<std::string> factors;  // factor names of the tuple
-  std::vector<std::string> tuple;    // level names, one per factor
-  std::uint64_t seed = 0;            // world + planner seed that produced it (replayable)
-  int attempts = 1;                  // planner episodes spent on it, this one included
-  int steps = 0;                     // T
-  int image_height = 0, image_width = 0;  // 0 when the demo has no images
-  std::vector<float> actions;             // T x 7, in [-1, 1]
-  std::vector<double> rewards;            // T (1 at the step the task succeeded, else 0)
-  std::vector<std::uint8_t> dones;        // T (1 at the last step)
-  std::vector<double> states;             // T x state_dim
-  std::vector<std::uint8_t> agentview_image;           // T x H x W x 3
+  std::string task;                           // task name
+  std::vector<std::string> factors;           // factor names of the tuple
+  std::vector<std::string> tuple;             // level names, one per factor
+  std::uint64_t seed = 0;                     // world + planner seed that produced it (replayable)
+  int attempts = 1;                           // planner episodes spent on it, this one included
+  int steps = 0;                              // T
+  int image_height = 0, image_width = 0;      // 0 when the demo has no images
+  std::vector<float> actions;                 // T x 7, in [-1, 1]
+  std::vector<double> rewards;                // T (1 at the step the task succeeded, else 0)
+  std::vector<std::uint8_t> dones;            // T (1 at the last step)
+  std::vector<double> states;                 // T x state_dim
+  std::vector<std::uint8_t> agentview_image;  // T x H x W x 3
   std::vector<std::uint8_t> robot0_eye_in_hand_image;  // T x H x W x 3
-  std::vector<double> robot0_eef_pos;       // T x 3
-  std::vector<double> robot0_eef_quat;      // T x 4 (x y z w)
-  std::vector<double> robot0_gripper_qpos;  // T x 2
-  std::vector<double> object;               // T x object_dim
+  std::vector<double> robot0_eef_pos;                  // T x 3
+  std::vector<double> robot0_eef_quat;                 // T x 4 (x y z w)
+  std::vector<double> robot0_gripper_qpos;             // T x 2
+  std::vector<double> object;                          // T x object_dim
   int state_dim() const { return steps ? static_cast<int>(states.size()) / steps : 0; }
   int object_dim() const { return steps ? static_cast<int>(object.size()) / steps : 0; }
 };
 
 // File-level attributes on the `data` group besides robomimic's `total`.
 struct DatasetInfo {
-  std::string env_args;               // JSON: task, scene, camera settings (robomimic's env_args)
-  std::string key;                    // the cache key the file was made under
+  std::string env_args;  // JSON: task, scene, camera settings (robomimic's env_args)
+  std::string key;       // the cache key the file was made under
   std::map<std::string, std::string> attributes;  // more string attributes (planner settings...)
   int attempts = 0;  // planner episodes run in total; 0 when writing: the demos' own (merge: the
                      // shards' own), else at least that many
@@ -69,6 +69,7 @@ class DatasetWriter {
   ~DatasetWriter();
   void add(const DemoRecord& demo);  // throws DataError on inconsistent shapes
   void finish();
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -86,18 +87,19 @@ class Dataset {
   static Dataset open(const std::string& path);  // throws DataError
   const std::string& path() const;
   const DatasetInfo& info() const;
-  int size() const;                   // demos
+  int size() const;  // demos
   long total_steps() const;
   std::vector<std::string> factors() const;
   std::vector<TupleCount> per_tuple() const;  // in first-appearance order
   double planner_success_rate() const;        // demos / attempts
   // images = false leaves both image vectors empty (image_height / width still say the size).
-  DemoRecord read(int i, bool images = true) const;  // throws DataError
+  DemoRecord read(int i, bool images = true) const;      // throws DataError
   std::vector<int> mask(const std::string& name) const;  // "train" / "valid": demo indices
   std::string summary() const;  // a few lines: demos per tuple, steps, planner success rate
   ~Dataset();
   Dataset(Dataset&&) noexcept;
   Dataset& operator=(Dataset&&) noexcept;
+
  private:
   Dataset();
   struct Impl;

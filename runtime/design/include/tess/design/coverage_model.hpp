@@ -18,9 +18,9 @@ namespace tess::design {
 //   P+3 level frequency   mean over factors of log(1 + training tuples holding that level)
 struct TupleFeatures {
   bool in_train = false;
-  int seen = 0;                  // seen pairs: the paper's seen-pair count
-  int unseen_levels = 0;         // factors whose level no training tuple holds
-  std::vector<double> x;         // the feature vector, size feature_count(k)
+  int seen = 0;           // seen pairs: the paper's seen-pair count
+  int unseen_levels = 0;  // factors whose level no training tuple holds
+  std::vector<double> x;  // the feature vector, size feature_count(k)
 };
 
 size_t feature_count(size_t factors);
@@ -29,10 +29,11 @@ std::vector<std::string> feature_names(const std::vector<std::string>& factors);
 
 // The features from a tuple's counts: how many training tuples hold each of its pairs
 // (lexicographic pairs) and each of its levels.
-TupleFeatures make_features(const std::vector<int>& pair_counts, const std::vector<int>& level_counts, bool in_train);
+TupleFeatures make_features(const std::vector<int>& pair_counts,
+                            const std::vector<int>& level_counts, bool in_train);
 // The same into `out`, reusing its storage (for searches that evaluate many tuples).
-void make_features(const std::vector<int>& pair_counts, const std::vector<int>& level_counts, bool in_train,
-                   TupleFeatures& out);
+void make_features(const std::vector<int>& pair_counts, const std::vector<int>& level_counts,
+                   bool in_train, TupleFeatures& out);
 
 // Pair and level counts of a training set, from which each tuple's features follow.
 class CoverageCounts {
@@ -43,8 +44,8 @@ class CoverageCounts {
  private:
   std::vector<int> sizes_;
   std::vector<std::pair<int, int>> pairs_;
-  std::vector<std::vector<int>> pair_count_;    // [pair][level_f * n_g + level_g]
-  std::vector<std::vector<int>> level_count_;   // [factor][level]
+  std::vector<std::vector<int>> pair_count_;   // [pair][level_f * n_g + level_g]
+  std::vector<std::vector<int>> level_count_;  // [factor][level]
   std::vector<Tuple> train_sorted_;
 };
 
@@ -60,27 +61,29 @@ struct MeasuredSet {
 };
 
 struct CoverageModel {
-  std::vector<std::string> factors;   // the factor names it was fitted on, in order
-  std::vector<std::string> names;     // feature names
-  std::vector<double> weights;        // one per feature (logit scale)
-  std::vector<double> covariance;     // row-major, features x features: inverse penalised Fisher information
-  double ridge = 0;                   // Gaussian prior precision on every weight but the intercept
+  std::vector<std::string> factors;  // the factor names it was fitted on, in order
+  std::vector<std::string> names;    // feature names
+  std::vector<double> weights;       // one per feature (logit scale)
+  std::vector<double>
+      covariance;    // row-major, features x features: inverse penalised Fisher information
+  double ridge = 0;  // Gaussian prior precision on every weight but the intercept
   int sets = 0, tuples = 0;
   long episodes = 0, successes = 0;
-  double log_likelihood = 0;          // at the fitted weights, without the penalty
+  double log_likelihood = 0;  // at the fitted weights, without the penalty
   int iterations = 0;
 
   double se(size_t i) const;
 };
 
 struct FitOptions {
-  double ridge = 0.1;      // keeps weights finite when a feature separates successes from failures
+  double ridge = 0.1;  // keeps weights finite when a feature separates successes from failures
   int max_iterations = 100;
 };
 
 // Newton's method (IRLS) on the binomial log-likelihood minus ridge/2 |w|^2 (intercept free).
 // Throws DesignError when there is nothing to fit or the iteration does not converge.
-CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets, const FitOptions& options = {});
+CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets,
+                  const FitOptions& options = {});
 
 // The short printed summary: data, then a row per feature with weight, standard error and z.
 std::string summary(const CoverageModel& m);
@@ -106,7 +109,7 @@ struct Prediction {
 // Those sets covered every level; a held-out tuple with a level training never shows gets the
 // curve's first point (no seen pair), since nothing taught the policy that level.
 struct PriorPoint {
-  int seen;                    // of 3 pairs
+  int seen;  // of 3 pairs
   int tuples, episodes, successes;
 };
 const std::vector<PriorPoint>& seen_pair_prior();
@@ -118,7 +121,8 @@ PriorPoint seen_pair_prior_id();
 Prediction predict(const CoverageModel* model, const Space& s, const std::vector<Tuple>& train);
 
 // One tuple's prediction from its features (the building block of predict and recommend).
-TuplePrediction predict_tuple(const CoverageModel* model, size_t pair_count, const TupleFeatures& f);
+TuplePrediction predict_tuple(const CoverageModel* model, size_t pair_count,
+                              const TupleFeatures& f);
 
 // The probability alone (no interval): what a search evaluates many times.
 double predict_p(const CoverageModel* model, size_t pair_count, const TupleFeatures& f);

@@ -11,24 +11,24 @@
 namespace tess::design {
 
 struct CoveringOptions {
-  int strength = 2;               // 1..4
+  int strength = 2;  // 1..4
   uint64_t seed = 0;
-  std::vector<Tuple> include;     // rows forced into the array first (PICT's seeding)
-  double time_limit = 1.5;        // seconds of wall clock for the whole search: improvement stops
-                                  // there, and a construction not finished by then is an error
+  std::vector<Tuple> include;  // rows forced into the array first (PICT's seeding)
+  double time_limit = 1.5;     // seconds of wall clock for the whole search: improvement stops
+                               // there, and a construction not finished by then is an error
   const std::atomic<bool>* interrupt = nullptr;  // when set (Ctrl-C), the search stops with an
                                                  // error and clears it, as the interpreter does
-  long patience = 0;              // annealing moves per attempted size; 0 picks one from the space
-  bool constructions = true;      // use optimal algebraic arrays (OA, Kleitman-Spencer) when they apply
+  long patience = 0;          // annealing moves per attempted size; 0 picks one from the space
+  bool constructions = true;  // use optimal algebraic arrays (OA, Kleitman-Spencer) when they apply
 };
 
 struct CoveringResult {
   Design design;
-  long required = 0;      // t-tuples some valid tuple contains: all of them are covered
-  long excluded = 0;      // t-tuples no valid tuple contains: left out and counted here
-  size_t constructed = 0; // rows after the construction, before improvement
+  long required = 0;       // t-tuples some valid tuple contains: all of them are covered
+  long excluded = 0;       // t-tuples no valid tuple contains: left out and counted here
+  size_t constructed = 0;  // rows after the construction, before improvement
   bool time_bound_hit = false;
-  std::string method;     // "Bose OA over GF(4)", "IPOG + annealing", ...
+  std::string method;  // "Bose OA over GF(4)", "IPOG + annealing", ...
 };
 
 // Same seed and options give the same array unless the time bound cut the improvement short.

@@ -12,8 +12,8 @@ namespace tess::design {
 
 struct Design {
   std::shared_ptr<const Space> space;
-  std::vector<Tuple> rows;          // rows[r][f]: level index of factor f; no kUnset, no repeats
-  std::vector<std::string> notes;   // facts a user should know (balance lost, tuples excluded)
+  std::vector<Tuple> rows;         // rows[r][f]: level index of factor f; no kUnset, no repeats
+  std::vector<std::string> notes;  // facts a user should know (balance lost, tuples excluded)
 
   size_t size() const { return rows.size(); }
   // Bounds-checked row access; the error names the index and the size.

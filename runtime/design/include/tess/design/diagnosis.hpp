@@ -11,17 +11,17 @@
 namespace tess::design {
 
 struct TupleCoverage {
-  Tuple tuple;                 // a test tuple
-  bool in_train = false;       // the whole tuple is a training tuple (in distribution)
-  int seen = 0;                // how many of its t-tuples train contains: the seen-pair count
-  std::vector<bool> seen_each; // per factor subset, in CoverageReport::subsets order
+  Tuple tuple;                  // a test tuple
+  bool in_train = false;        // the whole tuple is a training tuple (in distribution)
+  int seen = 0;                 // how many of its t-tuples train contains: the seen-pair count
+  std::vector<bool> seen_each;  // per factor subset, in CoverageReport::subsets order
 };
 
 struct SubsetTotal {
-  std::vector<int> factors;     // a t-subset of factor indices
-  long test_tuples = 0;         // distinct level combinations of the test set on these factors
-  long seen = 0;                // of those, how many train contains
-  long test_rows_seen = 0;      // test tuples whose combination on these factors train contains
+  std::vector<int> factors;  // a t-subset of factor indices
+  long test_tuples = 0;      // distinct level combinations of the test set on these factors
+  long seen = 0;             // of those, how many train contains
+  long test_rows_seen = 0;   // test tuples whose combination on these factors train contains
 };
 
 struct CoverageReport {

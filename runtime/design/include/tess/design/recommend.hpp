@@ -14,13 +14,13 @@ struct RecommendOptions {
   const CoverageModel* model = nullptr;  // null: the seen-pair prior
   std::vector<Tuple> given;              // collected already: never returned, counted as training
   uint64_t seed = 0;
-  int restarts = 2;                      // random starts searched beside the greedy one
+  int restarts = 2;  // random starts searched beside the greedy one
 };
 
 struct Recommendation {
-  Design design;              // the budget new tuples, first factor slowest
-  double predicted_ood = 0;   // mean predicted success over the tuples outside given + design
-  double given_ood = 0;       // the same for the given tuples alone (NaN without given)
+  Design design;             // the budget new tuples, first factor slowest
+  double predicted_ood = 0;  // mean predicted success over the tuples outside given + design
+  double given_ood = 0;      // the same for the given tuples alone (NaN without given)
 };
 
 // Greedy construction, then first-improvement swaps of one chosen tuple for one other, from

@@ -10,8 +10,8 @@
 namespace tess::design {
 
 struct Level {
-  std::string name;               // as written: `cube`, `"red"`, `3`
-  std::optional<double> number;   // set when the level is numeric (orderable with < <= > >=)
+  std::string name;              // as written: `cube`, `"red"`, `3`
+  std::optional<double> number;  // set when the level is numeric (orderable with < <= > >=)
 };
 
 struct Factor {
@@ -24,9 +24,9 @@ struct Factor {
 struct Term {
   enum class Kind { Factor, Level, Number };
   Kind kind = Kind::Level;
-  int factor = -1;        // Kind::Factor: index into Space::factors
-  std::string text;       // Kind::Level: the level name; Kind::Number: its spelling
-  double number = 0.0;    // Kind::Number
+  int factor = -1;      // Kind::Factor: index into Space::factors
+  std::string text;     // Kind::Level: the level name; Kind::Number: its spelling
+  double number = 0.0;  // Kind::Number
 };
 
 enum class CmpOp { Eq, Ne, Lt, Le, Gt, Ge };
@@ -34,12 +34,12 @@ enum class CmpOp { Eq, Ne, Lt, Le, Gt, Ge };
 struct Constraint {
   enum class Kind { Compare, In, And, Or, Not, Implies, Bool };
   Kind kind = Kind::Bool;
-  CmpOp cmp = CmpOp::Eq;          // Compare
-  Term lhs, rhs;                  // Compare; In uses lhs with `set`
-  std::vector<Term> set;          // In
-  std::vector<Constraint> kids;   // And/Or/Implies: 2, Not: 1
-  bool value = true;              // Bool
-  std::string source;             // the constraint as written, for messages
+  CmpOp cmp = CmpOp::Eq;         // Compare
+  Term lhs, rhs;                 // Compare; In uses lhs with `set`
+  std::vector<Term> set;         // In
+  std::vector<Constraint> kids;  // And/Or/Implies: 2, Not: 1
+  bool value = true;             // Bool
+  std::string source;            // the constraint as written, for messages
 };
 
 // Three-valued truth for partial tuples: Unknown when an unassigned factor decides it.

@@ -16,9 +16,10 @@ Design l_shape(const Space& s, std::optional<Tuple> base = std::nullopt);
 // Stair: from the base, step through the factors in turn, moving each to its next level
 // (cyclically) and keeping the others, so consecutive tuples differ in one factor. Steps
 // that reach an invalid or repeated tuple are taken but not collected; when a lap returns to
-// where it began, the next lap starts at the first valid tuple not yet collected. Without `size` the
-// stair ends once every level that a valid tuple uses has been collected; with it, after
-// `size` tuples.
-Design stair(const Space& s, std::optional<size_t> size = std::nullopt, std::optional<Tuple> base = std::nullopt);
+// where it began, the next lap starts at the first valid tuple not yet collected. Without `size`
+// the stair ends once every level that a valid tuple uses has been collected; with it, after `size`
+// tuples.
+Design stair(const Space& s, std::optional<size_t> size = std::nullopt,
+             std::optional<Tuple> base = std::nullopt);
 
 }  // namespace tess::design

@@ -39,7 +39,8 @@ class CacheLock {
   // Waits until this process owns "<entry>.lock" (taking it over from a dead owner).
   CacheLock(std::filesystem::path entry, CacheLockOptions options = {});
   // Owns the lock if it is free now, else returns null without waiting.
-  static std::unique_ptr<CacheLock> try_take(std::filesystem::path entry, CacheLockOptions options = {});
+  static std::unique_ptr<CacheLock> try_take(std::filesystem::path entry,
+                                             CacheLockOptions options = {});
   ~CacheLock();  // releases it
   CacheLock(const CacheLock&) = delete;
   CacheLock& operator=(const CacheLock&) = delete;
@@ -73,7 +74,8 @@ class CacheLock {
 // Locks the cache entry `file` unless `made()`, before or after waiting for another run that
 // makes it: null means it is made. Waiting is reported on stderr as stage `stage`, and
 // `interrupt` (set by Ctrl-C) ends it.
-std::unique_ptr<CacheLock> lock_unless_made(const std::filesystem::path& file, const std::string& stage,
+std::unique_ptr<CacheLock> lock_unless_made(const std::filesystem::path& file,
+                                            const std::string& stage,
                                             const std::function<bool()>& made,
                                             const std::atomic<bool>* interrupt = nullptr);
 

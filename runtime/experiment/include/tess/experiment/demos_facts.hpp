@@ -26,8 +26,8 @@ std::string tuple_key(const std::vector<std::string>& levels);
 
 struct DemosFacts {
   std::string task;
-  sim::SceneSpec scene;           // level names, table, yaw limit, sleep, camera
-  sim::EpisodeOptions episode;    // horizon, and render: whether demos have images
+  sim::SceneSpec scene;         // level names, table, yaw limit, sleep, camera
+  sim::EpisodeOptions episode;  // horizon, and render: whether demos have images
   planner::PlannerSettings planner;
   Vocabulary vocab;
   std::map<std::string, std::vector<std::string>> instructions;  // tuple_key -> names

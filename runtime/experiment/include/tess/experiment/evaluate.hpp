@@ -64,11 +64,11 @@ struct EvalSpec {
   sim::SceneSpec scene;
   std::vector<EvalTuple> tuples;
   int trials = 10;
-  std::uint64_t seed = 0;   // episode e of tuple i uses a seed derived from (seed, i, e)
+  std::uint64_t seed = 0;  // episode e of tuple i uses a seed derived from (seed, i, e)
   int horizon = 500;
   int jobs = 1;
-  int videos = 0;           // recorded episodes per tuple (the first `videos` trials)
-  std::string video_dir;    // where "<tuple>_<trial>.mp4" go
+  int videos = 0;         // recorded episodes per tuple (the first `videos` trials)
+  std::string video_dir;  // where "<tuple>_<trial>.mp4" go
   bool progress = true;
   // Episodes run in lockstep in one worker (one batched inference call per step); episodes that
   // record a video run alone. The grouping never depends on jobs.
@@ -93,10 +93,10 @@ struct TupleResult {
 };
 
 struct EvalResult {
-  std::vector<Episode> episodes;     // tuple-major, trial-minor
-  std::vector<TupleResult> tuples;   // parallel to EvalSpec::tuples
-  double total = 0, id = 0, ood = 0; // success percent over all / train / held-out tuples
-                                     // (NaN when the set is empty)
+  std::vector<Episode> episodes;      // tuple-major, trial-minor
+  std::vector<TupleResult> tuples;    // parallel to EvalSpec::tuples
+  double total = 0, id = 0, ood = 0;  // success percent over all / train / held-out tuples
+                                      // (NaN when the set is empty)
   // Two-stage task (the paper's same-container violation: o1 put into c2, given a first
   // placement): of the episodes whose first object was placed into some receptacle
   // (TupleResult::first_placements), the percent whose first object ended where the second
@@ -117,6 +117,7 @@ std::uint64_t episode_seed(std::uint64_t seed, int tuple, int trial);
 EvalResult summarize(const EvalSpec& spec, std::vector<Episode> episodes);
 
 // `make_agent` is called once in each worker process.
-EvalResult evaluate(const std::function<std::unique_ptr<Agent>()>& make_agent, const EvalSpec& spec);
+EvalResult evaluate(const std::function<std::unique_ptr<Agent>()>& make_agent,
+                    const EvalSpec& spec);
 
 }  // namespace tess::experiment

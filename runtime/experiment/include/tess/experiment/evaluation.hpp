@@ -24,7 +24,7 @@ struct Evaluation {
   EvalSpec spec;                      // scene, tuples, trials, seed, horizon, videos, video_dir
   AgentOptions agent;                 // how a policy's chunks become actions
   std::vector<PolicyInput> policies;  // empty: the oracle
-  ResultData base;                    // task, label, factors, stage names, tuples (with seen), budget, trials
+  ResultData base;  // task, label, factors, stage names, tuples (with seen), budget, trials
 };
 
 // The description its cache key is made of: policy keys, task, tuples, trials, seed, horizon,

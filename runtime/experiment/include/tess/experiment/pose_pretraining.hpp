@@ -21,7 +21,8 @@ struct PretrainedEncoder {
 // there. Its seed is fixed, as a downloaded encoder's weights would be: every policy trained
 // on `d` shares one encoder, whatever its own seed. Beside the cache file, `.json` records how
 // well it locates each entity in held-out demos.
-PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const data::Dataset& d, const DemosFacts& facts,
-                                          int height, int width, int steps, int layouts);
+PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const data::Dataset& d,
+                                          const DemosFacts& facts, int height, int width, int steps,
+                                          int layouts);
 
 }  // namespace tess::experiment

@@ -12,8 +12,8 @@ namespace tess::experiment {
 struct TupleSummary {
   std::vector<std::string> tuple;  // level names
   bool in_train = false;
-  int seen = 0;                    // seen-pair count (strength 2) against the training design
-  int episodes = 0, successes = 0; // over every policy evaluated
+  int seen = 0;                     // seen-pair count (strength 2) against the training design
+  int episodes = 0, successes = 0;  // over every policy evaluated
   double success() const { return episodes ? 100.0 * successes / episodes : 0.0; }
 };
 
@@ -31,15 +31,17 @@ struct ResultData {
   int trials = 0;
   std::vector<RunSummary> runs;
   double total = 0, id = 0, ood = 0;  // means over runs (percent; NaN: no such tuples)
-  // Same-receptacle violations given a first placement (two-stage tasks), over all / ID / OOD tuples.
+  // Same-receptacle violations given a first placement (two-stage tasks), over all / ID / OOD
+  // tuples.
   double same_receptacle = 0, same_receptacle_id = 0, same_receptacle_ood = 0;
-  double total_sem = 0, id_sem = 0, ood_sem = 0;           // standard errors over runs (0 for one run)
+  double total_sem = 0, id_sem = 0, ood_sem = 0;  // standard errors over runs (0 for one run)
   std::vector<TupleSummary> tuples;
-  std::vector<int> stage_reached;                          // episodes that reached stage i
-  std::map<std::string, int> failures;                     // class -> episodes
-  std::map<std::string, int> flow;                         // "k:class": episodes that reached k stages and ended so
+  std::vector<int> stage_reached;       // episodes that reached stage i
+  std::map<std::string, int> failures;  // class -> episodes
+  std::map<std::string, int> flow;      // "k:class": episodes that reached k stages and ended so
   int episodes = 0;
-  double seen_correlation = 0;  // Pearson r of seen pairs and success over OOD tuples (NaN if undefined)
+  double seen_correlation =
+      0;  // Pearson r of seen pairs and success over OOD tuples (NaN if undefined)
   std::vector<std::string> videos;
 };
 

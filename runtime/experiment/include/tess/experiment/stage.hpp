@@ -4,9 +4,9 @@
 // file. A stage is written to a small spec file and read back, so that another process
 // (`tessera stage SPEC`, a cluster job) runs it and writes the same bytes as running it here.
 //
-// Spec file (JSON): {"format": "tessera-stage-1", "kind": "demos" | "train" | "finetune" | "evaluate", "key": "...",
-// "output": "path", "inputs": {... the kind's inputs ...}}. Paths are as the run that built the
-// stage gave them: relative ones are relative to its working directory.
+// Spec file (JSON): {"format": "tessera-stage-1", "kind": "demos" | "train" | "finetune" |
+// "evaluate", "key": "...", "output": "path", "inputs": {... the kind's inputs ...}}. Paths are as
+// the run that built the stage gave them: relative ones are relative to its working directory.
 #pragma once
 #include <filesystem>
 #include <string>
@@ -21,9 +21,9 @@ namespace tess::experiment {
 
 struct Stage {
   std::variant<DemoShard, Training, Evaluation> inputs;  // the kind, with its inputs and parameters
-  std::string key;                                       // content key: the output is cached under it
-  std::filesystem::path output;                          // the file run() writes
-  const char* kind() const;                              // "demos", "train", "finetune", "evaluate"
+  std::string key;               // content key: the output is cached under it
+  std::filesystem::path output;  // the file run() writes
+  const char* kind() const;      // "demos", "train", "finetune", "evaluate"
 };
 
 // The stage of a demo shard, keyed by its inputs, writing `output`.

@@ -19,13 +19,15 @@ namespace tess::experiment {
 
 struct Training {
   bool finetune = false;
-  std::string description;     // the JSON text its key is made of (the arguments as the script gave them)
-  std::string data;            // the dataset file
-  std::string obs = "state";   // train: "state" or "rgb"
-  std::string pose_encoder;    // train, rgb: the pretrained pose encoder's file; empty: the random encoder
-  nn::PolicyConfig config;     // train: the network
-  nn::TrainOptions options;    // the schedule; progress, checkpoint and resume are set when it runs
-  std::string base;            // finetune: the policy file it continues
+  std::string
+      description;   // the JSON text its key is made of (the arguments as the script gave them)
+  std::string data;  // the dataset file
+  std::string obs = "state";  // train: "state" or "rgb"
+  std::string
+      pose_encoder;  // train, rgb: the pretrained pose encoder's file; empty: the random encoder
+  nn::PolicyConfig config;   // train: the network
+  nn::TrainOptions options;  // the schedule; progress, checkpoint and resume are set when it runs
+  std::string base;          // finetune: the policy file it continues
   // What the process that built the stage has in memory already; a spec file holds the paths.
   std::shared_ptr<const data::Dataset> loaded_data;
   std::shared_ptr<const nn::PoseEncoder> loaded_encoder;
@@ -42,7 +44,8 @@ struct TrainingData {
 // the frozen encoder's features of a dataset are computed once.
 class TrainingDataCache {
  public:
-  std::shared_ptr<const TrainingData> get(const data::Dataset& d, const std::string& obs, const nn::PoseEncoder* pose);
+  std::shared_ptr<const TrainingData> get(const data::Dataset& d, const std::string& obs,
+                                          const nn::PoseEncoder* pose);
 
  private:
   std::map<std::string, std::shared_ptr<const TrainingData>> converted_;
@@ -57,8 +60,8 @@ nn::EncoderConfig encoder_for(const DemosFacts& f);
 // Trains (or finetunes) and writes the policy to `output` (checkpoint and sidecar), its key `key`.
 // Training checkpoints go to "<output>.partial" and training resumes from one; an unreadable one
 // is reported, removed, and training starts again from step 0. `converted` may be null.
-TrainedPolicy run_training(const Training& t, const std::string& key, const std::filesystem::path& output,
-                           TrainingDataCache* converted);
+TrainedPolicy run_training(const Training& t, const std::string& key,
+                           const std::filesystem::path& output, TrainingDataCache* converted);
 
 // The policy of `t`: from the cache, or trained (another run training it is waited for).
 TrainedPolicy trained_policy(const StageContext& context, Training t, TrainingDataCache* converted);
