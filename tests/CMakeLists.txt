@@ -28,3 +28,10 @@ if(TARGET tessera)
   set_tests_properties(scripts/quickstart_smoke PROPERTIES PASS_REGULAR_EXPRESSION "report: .*index.html"
                                                      FIXTURES_REQUIRED quickstart_out)
 endif()
+
+# The tree is formatted (.clang-format); clang-format comes from .ci/packages/format.txt.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME format/clang_format
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
+endif()
