@@ -43,19 +43,6 @@ std::string factor_list(const std::vector<std::string>& names) {
   return "(" + out + ")";
 }
 
-// Runs a design-library call; its "op: message" errors become "op(): message".
-template <class F>
-auto advised(const CallArgs& a, F&& f) {
-  try {
-    return f();
-  } catch (const design::DesignError& e) {
-    std::string message = e.what();
-    if (message.rfind(a.function() + ": ", 0) == 0)
-      message = message.substr(a.function().size() + 2);
-    throw lang::Error(a.function() + "(): " + message);
-  }
-}
-
 const design::CoverageModel* model_arg(const CallArgs& a, const Value* v) {
   if (!v || v->is_nil()) return nullptr;
   if (v->type() == Type::Native)
@@ -284,7 +271,7 @@ void define_advisor_builtins(Interpreter& in) {
         o.ridge = a.get_number(CallArgs::keyword_only, "ridge", o.ridge);
         auto [space, sets] = measured(rs);
         return lang::make_native<ModelValue>(
-            advised(a, [&] { return design::fit(space, sets, o); }));
+            guarded(a, [&] { return design::fit(space, sets, o); }));
       });
   def(in, "predict(model, S, train)",
       "Every tuple of S's predicted success with a 95% interval, and the ID and OOD means, for "
@@ -295,7 +282,7 @@ void define_advisor_builtins(Interpreter& in) {
         const design::CoverageModel* m = model_arg(a, &a[0]);
         auto s = space_arg(a, 1, "S");
         const design::Design& train = design_arg(a, 2, "train");
-        return advised(a, [&] {
+        return guarded(a, [&] {
           design::check_same_space(design::Design{s, {}, {}}, train, "predict(S, train)");
           return lang::make_native<PredictionValue>(design::predict(m, *s, train.rows), s);
         });
@@ -319,7 +306,7 @@ void define_advisor_builtins(Interpreter& in) {
         if (const Value* g = a.keyword("given"); g && !g->is_nil()) {
           if (g->type() == Type::Native)
             if (auto* d = dynamic_cast<DesignValue*>(g->as<lang::NativeObject>()))
-              advised(a, [&] {
+              guarded(a, [&] {
                 design::check_same_space(design::Design{s, {}, {}}, d->design,
                                          "recommend(S, given:)");
                 return 0;
@@ -327,7 +314,7 @@ void define_advisor_builtins(Interpreter& in) {
           o.given = tuples_arg(a, *s, *g, "given");
         }
         o.seed = seed_of(in, a);
-        design::Recommendation r = advised(a, [&] { return design::recommend(*s, o); });
+        design::Recommendation r = guarded(a, [&] { return design::recommend(*s, o); });
         std::string note = std::string("recommended by the ") +
                            (o.model ? "fitted model" : "seen-pair prior") + " (seed " +
                            std::to_string(o.seed) + "): predicted OOD success " +
@@ -352,7 +339,7 @@ void define_advisor_builtins(Interpreter& in) {
           size = static_cast<size_t>(n);
         }
         auto base = base_arg(a, *s);
-        return advised(
+        return guarded(
             a, [&] { return lang::make_native<DesignValue>(design::stair(*s, size, base)); });
       });
   def(in, "l_shape(S, base: nil)",
@@ -361,7 +348,7 @@ void define_advisor_builtins(Interpreter& in) {
         a.expect_count(1, 1);
         auto s = space_arg(a, 0, "S");
         auto base = base_arg(a, *s);
-        return advised(a,
+        return guarded(a,
                        [&] { return lang::make_native<DesignValue>(design::l_shape(*s, base)); });
       });
   def(in, "read_results(path)",

@@ -15,20 +15,6 @@ namespace {
 
 constexpr size_t kShownRows = 40;  // printing a design shows at most this many rows
 
-// Runs a design-library call, turning its errors into script errors naming the builtin.
-template <class F>
-auto guarded(const CallArgs& a, F&& f) {
-  try {
-    return f();
-  } catch (const design::DesignError& e) {
-    std::string message = e.what();
-    // The library names its operation already ("sample: ..."); say it the script's way.
-    if (message.rfind(a.function() + ": ", 0) == 0)
-      message = message.substr(a.function().size() + 2);
-    throw lang::Error(a.function() + "(): " + message);
-  }
-}
-
 Value wrap(design::Design d) { return lang::make_native<DesignValue>(std::move(d)); }
 
 // Tables end with a line break; a printed value does not.

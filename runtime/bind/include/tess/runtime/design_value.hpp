@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "tess/design/designs.hpp"
+#include "tess/design/error.hpp"
 #include "tess/lang/interpreter.hpp"
 
 namespace tess::runtime {
@@ -34,6 +35,20 @@ lang::Value string_list(const std::vector<std::string>& xs);
 
 // The script form of a tuple: a record {factor: level} in factor order.
 lang::Value tuple_value(const design::Space& s, const design::Tuple& t);
+
+// Runs a design-library call, turning its errors into script errors naming the builtin.
+template <class F>
+auto guarded(const lang::CallArgs& a, F&& f) {
+  try {
+    return f();
+  } catch (const design::DesignError& e) {
+    std::string message = e.what();
+    // The library names its operation already ("sample: ..."); say it the script's way.
+    if (message.rfind(a.function() + ": ", 0) == 0)
+      message = message.substr(a.function().size() + 2);
+    throw lang::Error(a.function() + "(): " + message);
+  }
+}
 
 // The design argument i of a builtin, or an error naming the builtin.
 const design::Design& design_arg(const lang::CallArgs& a, size_t i, std::string_view name);
