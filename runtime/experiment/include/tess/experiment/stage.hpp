@@ -1,8 +1,8 @@
 // A stage: one costly step of an experiment (the demos of one shard of tuples, a training run,
-// a finetune, an evaluation)
-// as a plain value: its kind with its inputs and parameters, its content key and its output
-// file. A stage is written to a small spec file and read back, so that another process
-// (`tessera stage SPEC`, a cluster job) runs it and writes the same bytes as running it here.
+// a finetune, an evaluation) as a plain value: its kind with its inputs and parameters, its
+// content key and its output file. A stage is written to a small spec file and read back, so
+// that another process (`tessera stage SPEC`, a cluster job) runs it and writes the same bytes
+// as running it here.
 //
 // Spec file (JSON): {"format": "tessera-stage-1", "kind": "demos" | "train" | "finetune" |
 // "evaluate", "key": "...", "output": "path", "inputs": {... the kind's inputs ...}}. Paths are as
