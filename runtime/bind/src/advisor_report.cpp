@@ -5,7 +5,7 @@
 #include <map>
 
 #include "tess/report/report.hpp"
-#include "tess/runtime/advisor_value.hpp"
+#include "tess/runtime/advisor_results.hpp"
 
 namespace tess::runtime {
 

@@ -32,13 +32,6 @@ std::vector<std::string> names_arg(const CallArgs& a, size_t i, std::string_view
   return out;
 }
 
-uint64_t seed_arg(Interpreter& in, const CallArgs& a, size_t i) {
-  int64_t seed = a.get_int(i, "seed", in.options().seed);
-  if (seed < 0)
-    throw lang::Error(a.function() + "(): seed must be 0 or more, got " + std::to_string(seed));
-  return static_cast<uint64_t>(seed);
-}
-
 int strength_arg(const CallArgs& a, size_t i, int max) {
   int64_t t = a.get_int(i, "strength", 2);
   if (t < 1 || t > max)
@@ -248,6 +241,13 @@ bool DesignValue::equals(const NativeObject& other) const {
   return true;
 }
 
+uint64_t seed_of(Interpreter& in, const CallArgs& a) {
+  int64_t seed = a.get_int(CallArgs::keyword_only, "seed", in.options().seed);
+  if (seed < 0)
+    throw lang::Error(a.function() + "(): seed must be 0 or more, got " + std::to_string(seed));
+  return static_cast<uint64_t>(seed);
+}
+
 void define_design_builtins(Interpreter& in) {
   def(in, "full(S)", "Every valid tuple of S, first factor slowest.",
       [](Interpreter&, CallArgs& a) {
@@ -275,7 +275,7 @@ void define_design_builtins(Interpreter& in) {
         auto s = space_arg(a, 0, "S");
         design::CoveringOptions o;
         o.strength = strength_arg(a, lang::CallArgs::keyword_only, 4);
-        o.seed = seed_arg(in, a, lang::CallArgs::keyword_only);
+        o.seed = seed_of(in, a);
         if (const Value* inc = a.keyword("include"); inc && !inc->is_nil())
           o.include = rows_arg(*s, a, lang::CallArgs::keyword_only, "include");
         o.time_limit = a.get_number(lang::CallArgs::keyword_only, "time_limit", 1.5);
@@ -295,7 +295,7 @@ void define_design_builtins(Interpreter& in) {
           return wrap(design::sample(*s, static_cast<size_t>(n),
                                      design::parse_sample_cover(a.get_string(
                                          lang::CallArgs::keyword_only, "cover", "marginals")),
-                                     seed_arg(in, a, lang::CallArgs::keyword_only)));
+                                     seed_of(in, a)));
         });
       });
   def(in, "cover_pairs(S, factors, distinct: 4, size: 12, seed: nil)",
@@ -311,7 +311,7 @@ void define_design_builtins(Interpreter& in) {
         return guarded(a, [&] {
           return wrap(design::cover_pairs(*s, names_arg(a, 1, "factors"),
                                           static_cast<size_t>(distinct), static_cast<size_t>(size),
-                                          seed_arg(in, a, lang::CallArgs::keyword_only)));
+                                          seed_of(in, a)));
         });
       });
   def(in, "design(S, rows)",

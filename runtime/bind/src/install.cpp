@@ -1,7 +1,7 @@
 // Everything the runtime adds to an interpreter.
 #include "tess/runtime/install.hpp"
 
-#include "tess/runtime/advisor_value.hpp"
+#include "tess/runtime/advisor_results.hpp"
 #include "tess/runtime/dataset_value.hpp"
 #include "tess/runtime/policy_value.hpp"
 #include "tess/runtime/result_value.hpp"
@@ -16,7 +16,7 @@ void install_heavy(lang::Interpreter& in) {
   define_result_builtins(in);
   define_save_load_builtins(in);
   define_report_builtins(in);
-  define_advisor_builtins(in);
+  define_fit_builtins(in);
   define_model_save_load(in);
 }
 

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "tess/design/output.hpp"
-#include "tess/runtime/advisor_value.hpp"
+#include "tess/runtime/advisor_results.hpp"
 #include "tess/runtime/task_value.hpp"
 
 namespace tess::runtime {

@@ -9,6 +9,7 @@
 #include "tess/experiment/training.hpp"
 #include "tess/nn/observation.hpp"
 #include "tess/runtime/dataset_value.hpp"
+#include "tess/runtime/design_value.hpp"
 #include "tess/runtime/task_value.hpp"
 
 namespace tess::runtime {

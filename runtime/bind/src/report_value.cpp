@@ -7,7 +7,7 @@
 #include <map>
 
 #include "tess/report/report.hpp"
-#include "tess/runtime/advisor_value.hpp"
+#include "tess/runtime/advisor_results.hpp"
 #include "tess/runtime/result_value.hpp"
 #include "tess/runtime/task_value.hpp"
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "tess/report/csv.hpp"
-#include "tess/runtime/advisor_value.hpp"
+#include "tess/runtime/advisor_results.hpp"
 
 namespace tess::runtime {
 

@@ -212,12 +212,6 @@ Value outcome_value(const sim::Task& task, const sim::Outcome& o) {
   return rec;
 }
 
-uint64_t seed_of(Interpreter& in, const CallArgs& a) {
-  int64_t seed = a.get_int(CallArgs::keyword_only, "seed", in.options().seed);
-  if (seed < 0) throw lang::Error(a.function() + "(): seed must be 0 or more");
-  return static_cast<uint64_t>(seed);
-}
-
 int horizon_arg(const CallArgs& a) {
   const int64_t horizon =
       a.get_int(CallArgs::keyword_only, "horizon", sim::EpisodeOptions{}.horizon);

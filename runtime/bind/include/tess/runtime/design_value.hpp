@@ -50,6 +50,9 @@ auto guarded(const lang::CallArgs& a, F&& f) {
   }
 }
 
+// The `seed:` keyword, defaulting to the script's seed (0 or more).
+uint64_t seed_of(lang::Interpreter& in, const lang::CallArgs& a);
+
 // The design argument i of a builtin, or an error naming the builtin.
 const design::Design& design_arg(const lang::CallArgs& a, size_t i, std::string_view name);
 

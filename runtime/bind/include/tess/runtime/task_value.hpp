@@ -63,9 +63,6 @@ const TaskValue& task_arg(const lang::CallArgs& a, size_t i);
 // The script record of an episode's outcome: success, stages [{stage, step}], failure, steps.
 lang::Value outcome_value(const sim::Task& task, const sim::Outcome& o);
 
-// The `seed:` keyword, defaulting to the script's seed.
-uint64_t seed_of(lang::Interpreter& in, const lang::CallArgs& a);
-
 // The most control steps an episode may run, in rollout, demos and evaluate alike.
 inline constexpr int kMaxHorizon = 100000;
 // The `horizon:` keyword (default sim::EpisodeOptions's), checked against 1 to kMaxHorizon.
