@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
                 << "(), which the light half defines; a stub cannot fall back to it\n";
       return 1;
     }
-    out += "{" + literal(b->group) + ", " + literal(b->signature) + ", " + literal(b->doc) + "},\n";
+    out += "{" + literal(b->group) + ", " + literal(b->signature) + ", " + literal(b->doc) + ", " +
+           (b->takes_deferred ? "true" : "false") + "},\n";
   }
   tess::base::write_file_atomic(argv[1], out);
   return 0;

@@ -13,6 +13,7 @@ struct StubEntry {
   const char* group;
   const char* signature;
   const char* doc;
+  bool takes_deferred;
 };
 
 // Generated at build time by tessera_builtin_table from the heavy half's own definitions.
@@ -67,7 +68,8 @@ void install_lazy_runtime(lang::Interpreter& in, std::string module_path) {
   for (const StubEntry& e : kHeavyBuiltins) {
     std::string signature = e.signature;
     std::string name = signature.substr(0, signature.find('('));
-    in.define(e.group, signature, e.doc, LazyBuiltin{name, module_path});
+    in.define(lang::Builtin{name, signature, e.doc, LazyBuiltin{name, module_path}, e.group,
+                            e.takes_deferred});
   }
 }
 

@@ -27,8 +27,12 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  run FILE [--seed N] [--out DIR] [--jobs N] [--set NAME=VALUE]...\n"
+    "           [--executor local|slurm|inline] [--slurm \"SBATCH OPTIONS\"]\n"
     "                                               run a script (param(NAME, default) reads "
     "--set)\n"
+    "  plan FILE [run's options] [--cores N]... [--calibrate]\n"
+    "                                               the stage graph and its cost; runs nothing "
+    "costly\n"
     "  -e CODE                                      run CODE as a script\n"
     "  repl                                         interactive session (the default on a "
     "terminal)\n"
@@ -91,7 +95,12 @@ int report(const tess::lang::ScriptError& e) {
   return 1;
 }
 
+int plan_command(tess::lang::Options o, const std::string& file, bool calibrate);
+
+// run FILE [options], and plan FILE [the same options] [--cores N]... [--calibrate].
 int run_command(const std::vector<std::string>& args) {
+  const bool plan = args[0] == "plan";
+  bool calibrate = false;
   tess::lang::Options o = base_options();
   std::string file;
   for (size_t i = 1; i < args.size(); ++i) {
@@ -114,18 +123,31 @@ int run_command(const std::vector<std::string>& args) {
         o.jobs = std::stoi(text, &used);
         if (used != text.size()) throw std::invalid_argument(a);
         if (o.jobs < 1) return usage_error("--jobs must be 1 or more, got " + text);
-      } else if (a == "--set") {
+      } else if (a == "--executor") {
+        o.executor = value("--executor");
+        if (o.executor != "local" && o.executor != "slurm" && o.executor != "inline")
+          return usage_error("--executor must be local, slurm or inline, got '" + o.executor + "'");
+      } else if (a == "--slurm")
+        o.slurm = value("--slurm");
+      else if (plan && a == "--cores") {
+        const std::string& text = value("--cores");
+        o.plan_cores.push_back(std::stoi(text, &used));
+        if (used != text.size()) throw std::invalid_argument(a);
+        if (o.plan_cores.back() < 1) return usage_error("--cores must be 1 or more, got " + text);
+      } else if (plan && a == "--calibrate")
+        calibrate = true;
+      else if (a == "--set") {
         const std::string& kv = value("--set");
         size_t eq = kv.find('=');
         if (eq == std::string::npos || eq == 0)
           return usage_error("--set needs NAME=VALUE, got '" + kv + "'");
         o.params[kv.substr(0, eq)] = kv.substr(eq + 1);
       } else if (!a.empty() && a[0] == '-')
-        return usage_error("unknown option '" + a + "' for run");
+        return usage_error("unknown option '" + a + "' for " + args[0]);
       else if (file.empty())
         file = a;
       else
-        return usage_error("run takes one script, got '" + file + "' and '" + a + "'");
+        return usage_error(args[0] + " takes one script, got '" + file + "' and '" + a + "'");
     } catch (const std::invalid_argument& e) {
       return usage_error(std::string(e.what()).find("needs") != std::string::npos
                              ? e.what()
@@ -134,13 +156,44 @@ int run_command(const std::vector<std::string>& args) {
       return usage_error("option " + a + ": number out of range");
     }
   }
-  if (file.empty()) return usage_error("run needs a script file");
+  if (file.empty()) return usage_error(args[0] + " needs a script file");
+  if (!o.slurm.empty() && o.executor != "slurm")
+    return usage_error("--slurm gives sbatch options: it needs --executor slurm");
+  if (plan) return plan_command(o, file, calibrate);
   auto in = make_interpreter(o);
   try {
     in->run_file(file);
   } catch (const tess::lang::ScriptError& e) {
     return report(e);
   }
+  return 0;
+}
+
+// tessera plan: the script runs with its stage calls recorded (stage_plan.hpp) and its own output
+// hidden; the plan is printed when the interpreter goes. With --calibrate, a shrunk run of every
+// stage call into <out>/calibration comes first.
+int plan_command(tess::lang::Options o, const std::string& file, bool calibrate) {
+  // Runs the script with its output hidden; a script that stops (for example where it reads
+  // what a stage not made would give) ends the pass with a note, not a failure.
+  auto pass = [&](const tess::lang::Options& options, const char* note) {
+    std::ostream hidden(nullptr);
+    auto in = make_interpreter(options);
+    in->set_out(&hidden);
+    try {
+      in->run_file(file);
+    } catch (const tess::lang::ScriptError& e) {
+      std::cerr << "note: " << note << " where the script stopped:\n";
+      report(e);
+    }
+  };  // the plan is printed as its interpreter goes
+  if (calibrate) {
+    tess::lang::Options c = o;
+    c.executor = "calibrate";
+    c.out_dir = (std::filesystem::path(o.out_dir) / "calibration").string();
+    pass(c, "the calibration stops");
+  }
+  o.executor = "plan";
+  pass(o, "the plan lists the stages up to");
   return 0;
 }
 
@@ -209,7 +262,7 @@ int real_main(std::vector<std::string> args, const std::string& exe_dir) {
     std::cout << "tessera " << TESS_VERSION << "\n";
     return 0;
   }
-  if (cmd == "run") return run_command(args);
+  if (cmd == "run" || cmd == "plan") return run_command(args);
   if (cmd == "-e") {
     if (args.size() != 2) return usage_error("-e takes one argument, the code");
     auto in = make_interpreter(base_options());

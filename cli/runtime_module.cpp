@@ -18,5 +18,5 @@ extern "C" __attribute__((visibility("default"))) void tessera_run_stage(const s
   context.out_dir = out_dir;
   context.jobs = jobs;
   context.interrupt = &tess::lang::Interpreter::interrupt_requested;
-  tess::experiment::run(tess::experiment::read_spec(spec), context);
+  tess::experiment::run_locked(tess::experiment::read_spec(spec), context);
 }

@@ -1,6 +1,6 @@
 # Unit tests per module (tests/<area>/), golden script tests, benchmarks, fuzz harness.
 include(GoogleTest)
-foreach(area base cli interpreter runtime sim planner policy experiments golden bench fuzz)
+foreach(area base cli interpreter runtime sim planner policy experiments cluster golden bench fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

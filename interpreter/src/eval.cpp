@@ -89,7 +89,7 @@ bool contains(Machine& m, SourcePos pos, const Value& item, const Value& contain
         for (const Value& v : container.as<ListObj>()->items)
           if (values_equal(v, item)) return true;
       } catch (const Error& e) {
-        m.fail(pos, e.what());  // a cyclic or too deeply nested list, as '==' reports it
+        m.fail(pos, e);  // a cyclic or too deeply nested list, as '==' reports it
       }
       return false;
     case Type::Record:
@@ -115,7 +115,7 @@ bool contains(Machine& m, SourcePos pos, const Value& item, const Value& contain
       try {
         if (container.as<NativeObject>()->contains(m.in, item, out)) return out;
       } catch (const Error& e) {
-        m.fail(pos, e.what());
+        m.fail(pos, e);
       }
       break;
     }
@@ -229,7 +229,7 @@ Value arithmetic(Machine& m, SourcePos pos, Op op, const Value& a, const Value& 
     try {
       if (ta == Type::Native && a.as<NativeObject>()->binary(m.in, c, b, out)) return out;
     } catch (const Error& e) {
-      m.fail(pos, e.what());
+      m.fail(pos, e);
     }
   }
   operand_error(m, pos, op, a, b);
@@ -242,7 +242,7 @@ Value set_operation(Machine& m, SourcePos pos, Op op, const Value& a, const Valu
     try {
       if (a.as<NativeObject>()->binary(m.in, c, b, out)) return out;
     } catch (const Error& e) {
-      m.fail(pos, e.what());
+      m.fail(pos, e);
     }
   }
   if (a.is_bool() && b.is_bool())
@@ -283,7 +283,13 @@ Value field_of(Machine& m, SourcePos pos, const Value& object, const std::string
     }
   } else if (object.type() == Type::Native) {
     Value out;
-    if (object.as<NativeObject>()->get_field(name, out)) {
+    bool has = false;
+    try {
+      has = object.as<NativeObject>()->get_field(name, out);
+    } catch (const Error& e) {
+      m.fail(pos, e);  // a stage that failed
+    }
+    if (has) {
       if (found) *found = true;
       return out;
     }
@@ -465,7 +471,7 @@ Value Binary::eval(Machine& m) const {
       try {
         eq = values_equal(a, b);
       } catch (const Error& e) {
-        m.fail(pos, e.what());
+        m.fail(pos, e);
       }
       return Value::boolean(op == Op::Eq ? eq : !eq);
     }
@@ -574,7 +580,7 @@ Value Index::eval(Machine& m) const {
       try {
         if (obj.as<NativeObject>()->index(m.in, k, out)) return out;
       } catch (const Error& e) {
-        m.fail(key->pos, e.what());
+        m.fail(key->pos, e);
       }
       break;
     }
@@ -721,13 +727,19 @@ Value For::eval(Machine& m) const {
     case Type::Native: {
       auto* native = seq.as<NativeObject>();
       int64_t n = 0;
-      if (!native->length(n)) break;
+      bool has = false;
+      try {
+        has = native->length(n);
+      } catch (const Error& e) {
+        m.fail(iterable->pos, e);  // a stage that failed
+      }
+      if (!has) break;
       for (int64_t i = 0; i < n; ++i) {
         Value item;
         try {
           native->index(m.in, Value::integer(i), item);
         } catch (const Error& e) {
-          m.fail(iterable->pos, e.what());
+          m.fail(iterable->pos, e);
         }
         if (!iteration(m, *this, std::move(item))) break;
       }

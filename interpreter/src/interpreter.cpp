@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -86,6 +87,7 @@ Value call_builtin(Machine& m, FunctionObj& f, Value* base,
   }
   CallArgs call_args(f.name, std::move(args), std::move(keywords));
   std::string message;
+  std::optional<SourcePos> at;  // of the call that made a stage which failed
   {
     // The builtin's frame shows in tracebacks of script functions it calls (map, sort...).
     m.frames.push_back(Machine::Frame{&f.name, pos});
@@ -94,11 +96,19 @@ Value call_builtin(Machine& m, FunctionObj& f, Value* base,
       ~Pop() { frames.pop_back(); }
     } pop{m.frames};
     try {
+      if (!f.builtin->takes_deferred) {
+        for (Value& v : call_args.positional()) v = settle(v);
+        for (auto& kv : call_args.keywords()) kv.second = settle(kv.second);
+      }
       return f.builtin->fn(m.in, call_args);
+    } catch (const ErrorAt& e) {
+      message = e.what();
+      at = e.pos;
     } catch (const Error& e) {
       message = e.what();
     }
   }
+  if (at) throw ScriptError(Diagnostic{*at, message, {}});
   m.fail(pos, message);
 }
 
@@ -231,6 +241,12 @@ std::vector<StackEntry> Machine::traceback(SourcePos pos) const {
 
 void Machine::fail(SourcePos pos, const std::string& message) {
   throw ScriptError(Diagnostic{pos, message, traceback(pos)});
+}
+
+void Machine::fail(SourcePos pos, const Error& e) {
+  if (const auto* at = dynamic_cast<const ErrorAt*>(&e))
+    throw ScriptError(Diagnostic{at->pos, e.what(), {}});
+  fail(pos, std::string(e.what()));
 }
 
 void Machine::interrupted(SourcePos pos) {
@@ -558,6 +574,7 @@ Interpreter::Interpreter(Options options)
 Interpreter::~Interpreter() {
   machine_.reset();
   builtins_.clear();
+  at_end_.clear();  // what they hold goes before the heap
   heap_.reset();
 }
 
@@ -612,10 +629,23 @@ void Interpreter::run_file(const std::string& path) {
   Module& m = main_module(*machine_, dir.empty() ? "." : dir);
   m.dir = dir.empty() ? "." : dir;
   machine_->run(std::make_shared<Source>(path, std::move(text)), m);
+  run_at_end();
 }
 
 Value Interpreter::run_text(const std::string& name, const std::string& text) {
-  return machine_->run(std::make_shared<Source>(name, text), main_module(*machine_, "."));
+  Value v = machine_->run(std::make_shared<Source>(name, text), main_module(*machine_, "."));
+  run_at_end();
+  return v;
+}
+
+void Interpreter::run_at_end() {
+  try {
+    for (const auto& f : at_end_) f();
+  } catch (const ErrorAt& e) {
+    throw ScriptError(Diagnostic{e.pos, e.what(), {}});
+  } catch (const Error& e) {
+    throw ScriptError(Diagnostic{SourcePos{&command_line(), 0, 0}, e.what(), {}});
+  }
 }
 
 std::vector<Diagnostic> Interpreter::check_file(const std::string& path) {
@@ -655,6 +685,20 @@ std::string Interpreter::type_of(const std::string& expression) {
 }
 
 std::ostream& Interpreter::out() { return *out_; }
+
+SourcePos Interpreter::call_pos() const {
+  for (auto f = machine_->frames.rbegin(); f != machine_->frames.rend(); ++f)
+    if (f->call_site.source) return f->call_site;
+  return {};
+}
+
+std::string Interpreter::call_site() const {
+  for (auto f = machine_->frames.rbegin(); f != machine_->frames.rend(); ++f)
+    if (f->call_site.source)
+      return f->call_site.source->name + ":" + std::to_string(f->call_site.line) + ":" +
+             std::to_string(f->call_site.col);
+  return "";
+}
 void Interpreter::set_out(std::ostream* out) { out_ = out; }
 
 }  // namespace tess::lang

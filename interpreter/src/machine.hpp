@@ -43,6 +43,8 @@ class Machine {
   std::vector<std::unique_ptr<Program>> programs;          // kept alive: closures point into them
 
   [[noreturn]] void fail(SourcePos pos, const std::string& message);
+  // At `pos`, or at the place an ErrorAt names.
+  [[noreturn]] void fail(SourcePos pos, const Error& e);
   void poll(SourcePos pos) {
     if (Interpreter::interrupt_requested.load(std::memory_order_relaxed)) interrupted(pos);
     if (step_limit && ++steps > step_limit) fail(pos, "step limit exceeded");

@@ -77,6 +77,57 @@ bool NativeObject::index(Interpreter&, const Value&, Value&) const { return fals
 bool NativeObject::binary(Interpreter&, char, const Value&, Value&) const { return false; }
 bool NativeObject::contains(Interpreter&, const Value&, bool&) const { return false; }
 
+namespace {
+const NativeObject* resolved_native(const Deferred& d, Value& keep) {
+  keep = d.resolve();
+  return keep.type() == Type::Native ? keep.as<NativeObject>() : nullptr;
+}
+}  // namespace
+
+std::string Deferred::type_name() const { return lang::type_name(resolve()); }
+std::string Deferred::repr() const { return lang::repr(resolve()); }
+bool Deferred::get_field(const std::string& name, Value& out) const {
+  Value v;
+  const NativeObject* n = resolved_native(*this, v);
+  return n && n->get_field(name, out);
+}
+std::vector<std::string> Deferred::field_names() const {
+  Value v;
+  const NativeObject* n = resolved_native(*this, v);
+  return n ? n->field_names() : std::vector<std::string>{};
+}
+bool Deferred::length(int64_t& out) const {
+  Value v;
+  const NativeObject* n = resolved_native(*this, v);
+  return n && n->length(out);
+}
+bool Deferred::index(Interpreter& in, const Value& key, Value& out) const {
+  Value v;
+  const NativeObject* n = resolved_native(*this, v);
+  return n && n->index(in, key, out);
+}
+bool Deferred::binary(Interpreter& in, char op, const Value& other, Value& out) const {
+  Value v;
+  const NativeObject* n = resolved_native(*this, v);
+  return n && n->binary(in, op, settle(other), out);
+}
+bool Deferred::contains(Interpreter& in, const Value& item, bool& out) const {
+  Value v;
+  const NativeObject* n = resolved_native(*this, v);
+  return n && n->contains(in, item, out);
+}
+bool Deferred::equals(const NativeObject& other) const {
+  Value v;
+  const NativeObject* n = resolved_native(*this, v);
+  return n && n->equals(other);
+}
+
+Value settle(const Value& v) {
+  if (v.type() != Type::Native) return v;
+  if (const auto* d = dynamic_cast<const Deferred*>(v.as<NativeObject>())) return d->resolve();
+  return v;
+}
+
 Value make_string(std::string s) { return Value(new StringObj(std::move(s))); }
 Value make_list(std::vector<Value> items) { return Value(new ListObj(std::move(items))); }
 Value make_record() { return Value(new RecordObj()); }
@@ -248,8 +299,11 @@ bool equal(const Value& a, const Value& b, int depth) {
       }
       return true;
     }
-    case Type::Native:
-      return a.as<NativeObject>()->equals(*b.as<NativeObject>());
+    case Type::Native: {
+      const Value x = settle(a), y = settle(b);
+      if (x.type() != Type::Native || y.type() != Type::Native) return equal(x, y, depth + 1);
+      return x.as<NativeObject>()->equals(*y.as<NativeObject>());
+    }
     default:
       return a.as_object() == b.as_object();
   }

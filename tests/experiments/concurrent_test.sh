@@ -56,7 +56,8 @@ kill -INT "$b"
 status=0
 wait "$b" || status=$?
 [ "$status" = 1 ] || { echo "FAIL: the interrupted waiter exited $status, not 1"; cat "$work/waiter.err"; exit 1; }
-grep -q "error: demos(): interrupted while waiting for '.*demos-.*\.hdf5\.lock' (held by .* pid $a since " "$work/waiter.err" ||
+# The lock's holder is the owner's stage worker (a child of the run $a).
+grep -Eq "error: demos\(\): interrupted while waiting for '.*demos-.*\.hdf5\.lock' \(held by .* pid [0-9]+ since " "$work/waiter.err" ||
   { echo "FAIL: the interrupted waiter did not say what it waited for"; cat "$work/waiter.err"; exit 1; }
 wait "$a" || { echo "FAIL: the owner failed after its waiter was interrupted"; cat "$work/owner.err"; exit 1; }
 echo "PASS"

@@ -78,7 +78,8 @@ cmp "$work/resumed.tpol.json" "$policy.json" || { echo "FAIL: the resumed policy
 pid=$!
 worker=""
 for _ in $(seq 1 600); do
-  worker="$(pgrep -P "$pid" | head -n 1)" && [ -n "$worker" ] && break
+  # The evaluation's worker processes are children of the stage's worker, the driver's child.
+  worker="$(for stage in $(pgrep -P "$pid"); do pgrep -P "$stage"; done | sed -n 1p)" && [ -n "$worker" ] && break
   sleep 0.05
 done
 [ -n "$worker" ] || { echo "FAIL: the evaluation started no worker"; exit 1; }

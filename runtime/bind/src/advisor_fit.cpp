@@ -24,7 +24,8 @@ std::string factor_list(const std::vector<std::string>& names) {
 // The results among the positional arguments (each a result or a list of results).
 std::vector<const ResultData*> results_args(const CallArgs& a) {
   std::vector<const ResultData*> out;
-  auto take = [&](const Value& v) {
+  auto take = [&](Value v) {
+    v = lang::settle(v);  // a handle of an evaluation still running
     auto* r =
         v.type() == Type::Native ? dynamic_cast<ResultValue*>(v.as<lang::NativeObject>()) : nullptr;
     if (!r)

@@ -207,20 +207,21 @@ Value open_dataset(const std::string& path) {
       "load", [&] { return std::make_shared<const data::Dataset>(data::Dataset::open(path)); }));
 }
 
-void define_dataset_builtins(Interpreter& in) {
-  in.define("experiments",
-            "demos(T, D, per_tuple: 10, seed: nil, images: true, horizon: 500, planner: nil)",
-            "Ipopt-planned demonstrations of every tuple of D, per_tuple each, as a robomimic HDF5 "
-            "dataset "
-            "(cached: the same call reuses the file).",
-            [](Interpreter& in, CallArgs& a) {
-              a.expect_count(2, 2);
-              experiment::DemosRequest r = demos_request(in, a);
-              return lang::make_native<DatasetValue>(guarded("demos", [&] {
-                const std::filesystem::path path = experiment::make_demos(stage_context(in), r);
-                return std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
-              }));
-            });
+void define_dataset_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& calls) {
+  define_stage_builtin(
+      in, calls, "experiments",
+      "demos(T, D, per_tuple: 10, seed: nil, images: true, horizon: 500, planner: nil)",
+      "Ipopt-planned demonstrations of every tuple of D, per_tuple each, as a robomimic HDF5 "
+      "dataset "
+      "(cached: the same call reuses the file).",
+      [](Interpreter& in, CallArgs& a) {
+        a.expect_count(2, 2);
+        experiment::DemosRequest r = demos_request(in, a);
+        return lang::make_native<DatasetValue>(guarded("demos", [&] {
+          const std::filesystem::path path = experiment::make_demos(stage_context(in), r);
+          return std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
+        }));
+      });
   in.define(
       "experiments", "show(data, i, path: nil)",
       "Writes demo i of a dataset as an MP4 (both cameras side by side); returns the path.",

@@ -11,9 +11,10 @@ namespace tess::runtime {
 
 void install_heavy(lang::Interpreter& in) {
   define_task_builtins(in);
-  define_dataset_builtins(in);
-  define_policy_builtins(in);
-  define_result_builtins(in);
+  const auto calls = stage_calls();  // one scheduler for the stage calls of this interpreter
+  define_dataset_builtins(in, calls);
+  define_policy_builtins(in, calls);
+  define_result_builtins(in, calls);
   define_save_load_builtins(in);
   define_report_builtins(in);
   define_fit_builtins(in);

@@ -165,11 +165,17 @@ Value load_policy_value(const std::string& path) {
   });
 }
 
-void define_policy_builtins(Interpreter& in) {
+// A training run takes as many cores as its threads.
+int training_cores(const CallArgs& a) {
+  const Value* t = a.keyword("threads");
+  return t && t->is_int() ? static_cast<int>(t->as_int()) : 1;
+}
+
+void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& calls) {
   // Datasets this interpreter converted into training data, shared by its train and finetune calls.
   auto converted = std::make_shared<experiment::TrainingDataCache>();
-  in.define(
-      "experiments",
+  define_stage_builtin(
+      in, calls, "experiments",
       "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
       "start_repeat: 16, "
@@ -208,9 +214,21 @@ void define_policy_builtins(Interpreter& in) {
               {"kind", "pose"}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
         nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
         return guarded("train_policy", [&] {
-          const experiment::StageContext context = stage_context(in);
           const experiment::DemosFacts facts = experiment::demos_facts(*d.data);
           const int entities = facts.entities();
+          std::vector<int> levels;
+          for (const auto& slot : facts.vocab) levels.push_back(static_cast<int>(slot.size()));
+          // The pose encoder estimates the state tokens, so its policy is shaped as a state one.
+          nn::PolicyConfig cfg =
+              obs == "rgb" && !pose
+                  ? nn::rgb_config(nn::FrozenEncoder(experiment::encoder_for(facts)), levels)
+                  : nn::state_config(entities, levels);
+          // Object positions seen from the hand: the same function in every layout.
+          cfg.relative_positions =
+              a.get_bool(CallArgs::keyword_only, "relative", obs == "state" || pose);
+          apply_model(a, cfg);
+          describe["model"] = cfg.describe();
+          const experiment::StageContext context = stage_context(in);
           experiment::Training t;
           t.data = d.data->path();
           t.loaded_data = d.data;
@@ -224,61 +242,52 @@ void define_policy_builtins(Interpreter& in) {
             t.loaded_encoder = e.encoder;
             describe["encoder"]["weights"] = experiment::weights_key(*e.encoder);
           }
-          std::vector<int> levels;
-          for (const auto& slot : facts.vocab) levels.push_back(static_cast<int>(slot.size()));
-          // The pose encoder estimates the state tokens, so its policy is shaped as a state one.
-          nn::PolicyConfig cfg =
-              obs == "rgb" && !pose
-                  ? nn::rgb_config(nn::FrozenEncoder(experiment::encoder_for(facts)), levels)
-                  : nn::state_config(entities, levels);
-          // Object positions seen from the hand: the same function in every layout.
-          cfg.relative_positions =
-              a.get_bool(CallArgs::keyword_only, "relative", obs == "state" || pose);
-          apply_model(a, cfg);
-          describe["model"] = cfg.describe();
           t.config = cfg;
           t.options = opts;
           t.description = describe.dump();
           return lang::make_native<PolicyValue>(
               experiment::trained_policy(context, std::move(t), converted.get()));
         });
-      });
-  in.define("experiments",
-            "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: "
-            "\"uniform\", "
-            "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16, "
-            "checkpoint_every: 1000)",
-            "Continues training a policy on new data from its weights, optimizer and normalisation "
-            "(cached).",
-            [converted](Interpreter& in, CallArgs& a) {
-              a.expect_count(2, 2);
-              const PolicyValue& base = policy_arg(a, 0, "policy");
-              const DatasetValue& d = dataset_arg(a, 1, "data");
-              json describe{{"policy", base.key}, {"data", d.data->info().key}};
-              nn::TrainOptions opts = train_options(in, a, describe, 1000, 1e-3);
-              if (const Value* f = a.keyword("freeze"); f && !f->is_nil()) {
-                if (f->type() != Type::List)
-                  a.type_error("freeze", "a list of parameter-name prefixes", *f);
-                for (const Value& v : f->as<lang::ListObj>()->items) {
-                  if (v.type() != Type::String)
-                    a.type_error("freeze", "a list of parameter-name prefixes", v);
-                  opts.freeze.push_back(v.as<lang::StringObj>()->text);
-                }
-              }
-              describe["freeze"] = opts.freeze;
-              return guarded("finetune", [&] {
-                experiment::Training t;
-                t.finetune = true;
-                t.data = d.data->path();
-                t.loaded_data = d.data;
-                t.base = base.path;
-                t.loaded_base = std::make_shared<const experiment::TrainedPolicy>(base);
-                t.options = opts;
-                t.description = describe.dump();
-                return lang::make_native<PolicyValue>(
-                    experiment::trained_policy(stage_context(in), std::move(t), converted.get()));
-              });
-            });
+      },
+      training_cores);
+  define_stage_builtin(
+      in, calls, "experiments",
+      "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: "
+      "\"uniform\", "
+      "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16, "
+      "checkpoint_every: 1000)",
+      "Continues training a policy on new data from its weights, optimizer and normalisation "
+      "(cached).",
+      [converted](Interpreter& in, CallArgs& a) {
+        a.expect_count(2, 2);
+        const PolicyValue& base = policy_arg(a, 0, "policy");
+        const DatasetValue& d = dataset_arg(a, 1, "data");
+        json describe{{"policy", base.key}, {"data", d.data->info().key}};
+        nn::TrainOptions opts = train_options(in, a, describe, 1000, 1e-3);
+        if (const Value* f = a.keyword("freeze"); f && !f->is_nil()) {
+          if (f->type() != Type::List)
+            a.type_error("freeze", "a list of parameter-name prefixes", *f);
+          for (const Value& v : f->as<lang::ListObj>()->items) {
+            if (v.type() != Type::String)
+              a.type_error("freeze", "a list of parameter-name prefixes", v);
+            opts.freeze.push_back(v.as<lang::StringObj>()->text);
+          }
+        }
+        describe["freeze"] = opts.freeze;
+        return guarded("finetune", [&] {
+          experiment::Training t;
+          t.finetune = true;
+          t.data = d.data->path();
+          t.loaded_data = d.data;
+          t.base = base.path;
+          t.loaded_base = std::make_shared<const experiment::TrainedPolicy>(base);
+          t.options = opts;
+          t.description = describe.dump();
+          return lang::make_native<PolicyValue>(
+              experiment::trained_policy(stage_context(in), std::move(t), converted.get()));
+        });
+      },
+      training_cores);
 }
 
 }  // namespace tess::runtime

@@ -291,7 +291,8 @@ void define_report_builtins(Interpreter& in) {
           rs.push_back(&dynamic_cast<ResultValue*>(list.as<lang::NativeObject>())->data);
         } else {
           if (list.type() != Type::List) a.type_error("results", "a list of results", list);
-          for (const Value& v : list.as<lang::ListObj>()->items) {
+          for (Value& v : list.as<lang::ListObj>()->items) {
+            v = lang::settle(v);  // a handle of an evaluation still running
             auto* r = v.type() == Type::Native
                           ? dynamic_cast<ResultValue*>(v.as<lang::NativeObject>())
                           : nullptr;

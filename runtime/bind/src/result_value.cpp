@@ -220,9 +220,9 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
   return true;
 }
 
-void define_result_builtins(Interpreter& in) {
-  in.define(
-      "experiments",
+void define_result_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& calls) {
+  define_stage_builtin(
+      in, calls, "experiments",
       "evaluate(policy, T, D, train: nil, trials: 10, seed: nil, horizon: 500, video: 0, label: "
       "\"\", "
       "execute: 8, sample_steps: 10, ensemble: nil)",

@@ -7,11 +7,13 @@
 
 #include "tess/experiment/demos_facts.hpp"
 #include "tess/experiment/evaluate.hpp"
+#include "tess/experiment/slurm.hpp"
 #include "tess/experiment/workers.hpp"
 #include "tess/planner/planner.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/policy_value.hpp"
 #include "tess/runtime/space_value.hpp"
+#include "tess/runtime/stage_jobs.hpp"
 #include "tess/sim/episode.hpp"
 #include "tess/sim/oracle.hpp"
 #include "tess/sim/renderer.hpp"
@@ -221,10 +223,18 @@ int horizon_arg(const CallArgs& a) {
 }
 
 experiment::StageContext stage_context(const Interpreter& in) {
+  if (stage_worker_state().checking) throw ArgumentsChecked{};  // the costly part starts here
   experiment::StageContext c;
   c.out_dir = in.options().out_dir;
   c.jobs = in.options().jobs > 0 ? in.options().jobs : experiment::default_jobs();
+  if (stage_worker_state().jobs > 0) c.jobs = stage_worker_state().jobs;  // in a stage worker
+  // Read back after its worker made it (and logged it), or only planned: no stages.csv lines.
+  c.log_stages = !stage_worker_state().reading_back && !stage_worker_state().planning;
+  c.dry_run = stage_worker_state().planning;
   c.interrupt = &Interpreter::interrupt_requested;
+  if (in.options().executor == "slurm")
+    c.slurm = std::make_shared<const experiment::SlurmSettings>(
+        experiment::slurm_settings(in.options().slurm));
   return c;
 }
 

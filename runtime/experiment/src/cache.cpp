@@ -28,21 +28,24 @@ std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_
   return h;
 }
 
-StageTimer::StageTimer(const StageContext& context, std::string stage, std::filesystem::path file)
-    : log_(context.out_dir / "stages.csv"),
+StageTimer::StageTimer(const StageContext& context, std::string stage, std::filesystem::path file,
+                       int cores)
+    : log_(context.log_stages ? context.out_dir / "stages.csv" : std::filesystem::path()),
       file_(std::move(file)),
       stage_(std::move(stage)),
+      cores_(cores > 0 ? cores : context.jobs),
       start_(std::chrono::steady_clock::now()) {}
 
 void StageTimer::write(const char* status, long items, const std::string& unit) const {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (log_.empty()) return;
   const bool fresh = !std::filesystem::exists(log_);
   std::FILE* f = std::fopen(log_.string().c_str(), "a");
   if (!f) return;  // the log is a convenience; a read-only --out must not fail the run
-  if (fresh) std::fputs("stage,file,status,items,unit,seconds\n", f);
-  std::fprintf(f, "%s,%s,%s,%ld,%s,%.2f\n", stage_.c_str(), file_.filename().string().c_str(),
-               status, items, unit.c_str(), seconds);
+  if (fresh) std::fputs("stage,file,status,items,unit,seconds,cores\n", f);
+  std::fprintf(f, "%s,%s,%s,%ld,%s,%.2f,%d\n", stage_.c_str(), file_.filename().string().c_str(),
+               status, items, unit.c_str(), seconds, cores_);
   std::fclose(f);
 }
 

@@ -6,6 +6,7 @@
 
 #include "tess/experiment/cache_lock.hpp"
 #include "tess/experiment/progress.hpp"
+#include "tess/experiment/slurm.hpp"
 #include "tess/experiment/stage.hpp"
 #include "tess/experiment/workers.hpp"
 #include "tess/sim/renderer.hpp"
@@ -102,6 +103,8 @@ fs::path make_demos(const StageContext& context, const DemosRequest& r) {
   const std::string& task = r.facts.task;
   const fs::path path = context.cache_dir() / ("demos-" + task + "-" + key + ".hdf5");
   const StageTimer timer(context, "demos", path);
+  if (context.dry_run && !fs::exists(path))
+    throw StageNotMade{"demos", static_cast<long>(r.jobs.size()), "demos", context.jobs};
   // Another run making the same file is waited for; then its file is used.
   const auto lock = lock_unless_made(
       path, "demos", [&] { return fs::exists(path); }, context.interrupt);
@@ -143,13 +146,20 @@ fs::path make_demos(const StageContext& context, const DemosRequest& r) {
   progress.update(already);
   StageContext inner = context;
   inner.jobs = 1;  // each shard runs in one worker
-  parallel_map(
-      context.jobs, static_cast<int>(missing.size()),
-      [&](int item) {
-        run(stages[missing[item]], inner);
-        return std::string();
-      },
-      [&](int done) { progress.update(std::min(n, already + done * kShardDemos)); });
+  auto shown = [&](int done) { progress.update(std::min(n, already + done * kShardDemos)); };
+  if (context.slurm) {
+    std::vector<const Stage*> todo;
+    for (int s : missing) todo.push_back(&stages[s]);
+    run_on_slurm(*context.slurm, todo, context, shown);
+  } else {
+    parallel_map(
+        context.jobs, static_cast<int>(missing.size()),
+        [&](int item) {
+          run(stages[missing[item]], inner);
+          return std::string();
+        },
+        shown);
+  }
   progress.finish();
 
   std::vector<std::string> shard_paths;

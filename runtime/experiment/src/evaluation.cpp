@@ -3,12 +3,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "oracle_agent.hpp"
 #include "tess/design/output.hpp"
 #include "tess/experiment/cache_lock.hpp"
+#include "tess/experiment/slurm.hpp"
 #include "tess/experiment/stage.hpp"
 #include "tess/nn/checkpoint.hpp"
 
@@ -60,21 +62,39 @@ ResultData evaluation_result(const StageContext& context, Evaluation e) {
   const Evaluation& ev = std::get<Evaluation>(stage.inputs);
   const fs::path& path = stage.output;
   const StageTimer timer(context, "evaluate", path);
-  const auto lock = lock_unless_made(
-      path, "evaluate", [&] { return fs::exists(path); }, context.interrupt);
-  if (!lock) {
+  if (context.dry_run && !fs::exists(path))
+    throw StageNotMade{
+        "evaluate",
+        static_cast<long>(std::max<size_t>(1, ev.policies.size()) * ev.spec.tuples.size()) *
+            ev.spec.trials,
+        "episodes", context.jobs};
+  auto read = [&] {
     std::ifstream file(path);
     std::stringstream text;
     text << file.rdbuf();
-    ResultData cached = result_from_json(text.str(), path.string());
+    return result_from_json(text.str(), path.string());
+  };
+  auto episodes = [&](const ResultData& out) {
+    return static_cast<long>(out.runs.size() * ev.spec.tuples.size()) * ev.spec.trials;
+  };
+  if (context.slurm) {  // the job's worker takes the entry's lock
+    const bool cached = made(stage);
+    if (!cached) run_on_slurm(*context.slurm, {&stage}, context);
+    ResultData out = read();
+    cached ? timer.cached() : timer.made(episodes(out), "episodes");
+    return out;
+  }
+  const auto lock = lock_unless_made(
+      path, "evaluate", [&] { return fs::exists(path); }, context.interrupt);
+  if (!lock) {
+    ResultData cached = read();
     timer.cached();
     return cached;
   }
   lock->remove_temporaries(path);
   lock->remove_temporaries_in(ev.spec.video_dir);  // videos a killed run was writing
   ResultData out = run_evaluation(ev, path, context.jobs);
-  timer.made(static_cast<long>(out.runs.size() * ev.spec.tuples.size()) * ev.spec.trials,
-             "episodes");
+  timer.made(episodes(out), "episodes");
   return out;
 }
 

@@ -212,6 +212,8 @@ PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const dat
                       {"seed", cfg.seed}};
   const fs::path path = context.cache_dir() / ("encoder-" + cache_key(describe.dump()) + ".tenc");
   const StageTimer timer(context, "pretrain", path);
+  if (context.dry_run && !(fs::exists(path) && fs::exists(path.string() + ".json")))
+    throw StageNotMade{"pretrain", steps, "steps", context.jobs};
   const auto lock = lock_unless_made(
       path, "pretrain", [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); },
       context.interrupt);

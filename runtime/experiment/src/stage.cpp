@@ -8,6 +8,9 @@
 
 #include "spec_json.hpp"
 #include "tess/base/atomic_file.hpp"
+#include "tess/data/dataset.hpp"
+#include "tess/experiment/cache_lock.hpp"
+#include "tess/experiment/policy_file.hpp"
 
 namespace tess::experiment {
 
@@ -163,6 +166,41 @@ void run(const Stage& stage, const StageContext& context) {
     run_training(*t, stage.key, stage.output, nullptr);
   else
     run_evaluation(std::get<Evaluation>(stage.inputs), stage.output, context.jobs);
+}
+
+bool run_locked(const Stage& stage, const StageContext& context) {
+  const auto lock = lock_unless_made(
+      stage.output, stage.kind(), [&] { return made(stage); }, context.interrupt);
+  if (!lock) return false;
+  for (const char* suffix : {"", ".json", ".partial"})
+    lock->remove_temporaries(stage.output.string() + suffix);  // of a killed job
+  if (const auto* e = std::get_if<Evaluation>(&stage.inputs))
+    lock->remove_temporaries_in(e->spec.video_dir);
+  run(stage, context);
+  return true;
+}
+
+bool made(const Stage& stage) {
+  if (!fs::exists(stage.output)) return false;
+  return !std::holds_alternative<Training>(stage.inputs) ||
+         fs::exists(stage.output.string() + ".json");
+}
+
+void verify_output(const Stage& stage) {
+  const std::string path = stage.output.string();
+  if (const auto* shard = std::get_if<DemoShard>(&stage.inputs)) {
+    const int size = data::Dataset::open(path).size();
+    if (size != static_cast<int>(shard->jobs.size()))
+      throw std::runtime_error("demo shard '" + path + "' holds " + std::to_string(size) +
+                               " demos, not " + std::to_string(shard->jobs.size()));
+  } else if (std::holds_alternative<Training>(stage.inputs)) {
+    load_trained_policy(path);
+  } else {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    result_from_json(text.str(), path);
+  }
 }
 
 std::string to_spec(const Stage& stage) {

@@ -6,6 +6,7 @@
 #include "tess/base/fnv1a.hpp"
 #include "tess/experiment/cache_lock.hpp"
 #include "tess/experiment/progress.hpp"
+#include "tess/experiment/slurm.hpp"
 #include "tess/experiment/stage.hpp"
 #include "tess/experiment/tokens.hpp"
 #include "tess/nn/checkpoint.hpp"
@@ -191,7 +192,16 @@ TrainedPolicy trained_policy(const StageContext& context, Training t,
   const Training& tr = std::get<Training>(stage.inputs);
   const fs::path& path = stage.output;
   const std::string name = stage.kind();
-  const StageTimer timer(context, name, path);
+  const StageTimer timer(context, name, path, tr.options.threads);
+  if (context.dry_run && !made(stage))
+    throw StageNotMade{name, tr.options.steps, "steps", tr.options.threads};
+  if (context.slurm) {  // the job's worker takes the entry's lock
+    const bool cached = made(stage);
+    if (!cached) run_on_slurm(*context.slurm, {&stage}, context);
+    TrainedPolicy p = load_trained_policy(path.string());
+    cached ? timer.cached() : timer.made(tr.options.steps, "steps");
+    return p;
+  }
   const auto lock = lock_unless_made(
       path, name, [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); },
       context.interrupt);

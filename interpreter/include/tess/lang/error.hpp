@@ -58,6 +58,14 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An Error that belongs at another place of the script than where it surfaced: the failure of
+// a stage that ran in the background belongs at the call that made it.
+class ErrorAt : public Error {
+ public:
+  ErrorAt(SourcePos at, const std::string& message) : Error(message), pos(at) {}
+  SourcePos pos;
+};
+
 // Ctrl-C while a script runs.
 class Interrupted : public std::runtime_error {
  public:

@@ -33,6 +33,7 @@ class CallArgs {
   const Value& operator[](size_t i) const { return positional_[i]; }
   std::vector<Value>& positional() { return positional_; }
   const std::vector<std::pair<std::string, Value>>& keywords() const { return keywords_; }
+  std::vector<std::pair<std::string, Value>>& keywords() { return keywords_; }
 
   // Positional i, or the keyword of that name, or nullptr.
   const Value* find(size_t i, std::string_view name) const;
@@ -63,7 +64,8 @@ struct Builtin {
   std::string signature;  // "sample(S, n, cover: \"marginals\", seed: 0)"; keywords after ':'
   std::string doc;        // one line
   NativeFn fn;
-  std::string group = "core";                 // heading in the reference
+  std::string group = "core";   // heading in the reference
+  bool takes_deferred = false;  // its arguments are given as they are, Deferred ones too
   std::vector<std::string> keywords() const;  // derived from the signature
 };
 
@@ -76,8 +78,11 @@ struct Options {
   std::vector<std::string> stdlib_dirs;
   std::vector<std::string> module_dirs;  // TESS_PATH: searched by import after the script's folder
   int64_t seed = 0;
-  std::string out_dir = "out";                // where experiments write their files
-  int jobs = 0;                               // worker processes; 0 = one per core
+  std::string out_dir = "out";     // where experiments write their files
+  int jobs = 0;                    // worker processes; 0 = one per core
+  std::string executor = "local";  // where stages run: "local", "slurm" or "inline" (one by one)
+  std::string slurm;               // --slurm: sbatch options of the slurm executor
+  std::vector<int> plan_cores;     // tessera plan --cores: the core counts to estimate for
   std::map<std::string, std::string> params;  // --set NAME=VALUE, read by param(NAME, default)
 };
 
@@ -124,6 +129,12 @@ class Interpreter {
   static std::atomic<bool> interrupt_requested;
 
   Machine& machine() { return *machine_; }
+  // "file:line:col" of the builtin call running now, for messages that come later.
+  std::string call_site() const;
+  SourcePos call_pos() const;
+  // Runs `f` after each script, -e text or REPL input has run (to wait for work it started);
+  // an Error it throws is the script's error.
+  void at_end(std::function<void()> f) { at_end_.push_back(std::move(f)); }
 
  private:
   Options options_;
@@ -132,6 +143,8 @@ class Interpreter {
   std::map<std::string, std::shared_ptr<const Builtin>> builtins_;
   SpaceMaker space_maker_;
   std::ostream* out_;
+  std::vector<std::function<void()>> at_end_;
+  void run_at_end();
   friend class Machine;
 };
 

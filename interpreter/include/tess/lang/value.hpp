@@ -235,6 +235,26 @@ class NativeObject : public Object {
   virtual bool equals(const NativeObject& other) const { return this == &other; }
 };
 
+// A value still being made elsewhere (a stage running in a worker process). Reading it in any
+// way (a field, print, a comparison, an argument of a builtin that does not take it as it is)
+// waits for it: resolve() gives the value, or throws Error saying why it could not be made.
+class Deferred : public NativeObject {
+ public:
+  virtual Value resolve() const = 0;
+  std::string type_name() const override;
+  std::string repr() const override;
+  bool get_field(const std::string& name, Value& out) const override;
+  std::vector<std::string> field_names() const override;
+  bool length(int64_t& out) const override;
+  bool index(Interpreter& in, const Value& key, Value& out) const override;
+  bool binary(Interpreter& in, char op, const Value& other, Value& out) const override;
+  bool contains(Interpreter& in, const Value& item, bool& out) const override;
+  bool equals(const NativeObject& other) const override;
+};
+
+// v itself, or the value a Deferred v resolves to (waiting for it).
+Value settle(const Value& v);
+
 // Construction helpers.
 Value make_string(std::string s);
 Value make_list(std::vector<Value> items = {});

@@ -5,6 +5,7 @@
 
 #include "tess/data/dataset.hpp"
 #include "tess/lang/interpreter.hpp"
+#include "tess/runtime/stage_jobs.hpp"
 
 namespace tess::runtime {
 
@@ -28,6 +29,6 @@ const DatasetValue& dataset_arg(const lang::CallArgs& a, size_t i, std::string_v
 // Opens a dataset file for load(); errors name the file and the key.
 lang::Value open_dataset(const std::string& path);
 
-void define_dataset_builtins(lang::Interpreter& in);
+void define_dataset_builtins(lang::Interpreter& in, const std::shared_ptr<StageCalls>& calls);
 
 }  // namespace tess::runtime

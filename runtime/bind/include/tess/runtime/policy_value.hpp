@@ -6,6 +6,7 @@
 
 #include "tess/experiment/policy_file.hpp"
 #include "tess/lang/interpreter.hpp"
+#include "tess/runtime/stage_jobs.hpp"
 
 namespace tess::runtime {
 
@@ -33,6 +34,6 @@ void check_vocab(lang::Interpreter& in, const PolicyValue& p, const TaskValue& t
 void save_policy_value(const PolicyValue& p, const std::string& path);
 lang::Value load_policy_value(const std::string& path);
 
-void define_policy_builtins(lang::Interpreter& in);
+void define_policy_builtins(lang::Interpreter& in, const std::shared_ptr<StageCalls>& calls);
 
 }  // namespace tess::runtime

@@ -5,6 +5,7 @@
 
 #include "tess/experiment/result.hpp"
 #include "tess/lang/interpreter.hpp"
+#include "tess/runtime/stage_jobs.hpp"
 
 namespace tess::runtime {
 
@@ -26,7 +27,7 @@ class ResultValue : public lang::NativeObject {
   ResultData data;
 };
 
-void define_result_builtins(lang::Interpreter& in);
+void define_result_builtins(lang::Interpreter& in, const std::shared_ptr<StageCalls>& calls);
 // save(x, path) and load(path) for datasets, policies and results.
 void define_save_load_builtins(lang::Interpreter& in);
 // report(results, path): the HTML page of plots and tables.

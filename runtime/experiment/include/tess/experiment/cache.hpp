@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
+#include <memory>
 #include <string>
 
 namespace tess::experiment {
@@ -20,21 +21,38 @@ std::string cache_key(const std::string& description);
 // gets the same seed whatever else the run does.
 std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_t> indices);
 
+struct SlurmSettings;
+
 // Where stages run: the cache folder they read and write, the run's output folder (for its
-// stages.csv and videos), the worker processes they may use, and the flag Ctrl-C sets.
+// stages.csv and videos), the worker processes they may use, the flag Ctrl-C sets, and the
+// cluster they are submitted to (null: this machine).
 struct StageContext {
   std::filesystem::path out_dir;
   int jobs = 1;
   const std::atomic<bool>* interrupt = nullptr;
+  std::shared_ptr<const SlurmSettings> slurm;
+  bool log_stages = true;  // whether stages append their lines to <out>/stages.csv
+  bool dry_run = false;    // `tessera plan`: a stage not made throws StageNotMade instead
   std::filesystem::path cache_dir() const;  // <out_dir>/cache, created on first use
 };
 
+// What a dry run throws instead of making a stage: its kind, its size in its unit, and the cores
+// it takes.
+struct StageNotMade {
+  std::string kind;
+  long items = 0;
+  std::string unit;
+  int cores = 1;
+};
+
 // Where a run's time went: started when a stage (demos, train, finetune, evaluate) begins, and
-// finished with cached() or made(); each appends a line "stage,file,status,items,unit,seconds"
-// to <out>/stages.csv.
+// finished with cached() or made(); each appends a line
+// "stage,file,status,items,unit,seconds,cores" to <out>/stages.csv (cores: the stage's threads
+// or worker processes; 0 means the context's jobs).
 class StageTimer {
  public:
-  StageTimer(const StageContext& context, std::string stage, std::filesystem::path file);
+  StageTimer(const StageContext& context, std::string stage, std::filesystem::path file,
+             int cores = 0);
   void cached() const { write("cached", 0, ""); }
   void made(long items, const std::string& unit) const { write("made", items, unit); }
 
@@ -42,6 +60,7 @@ class StageTimer {
   void write(const char* status, long items, const std::string& unit) const;
   std::filesystem::path log_, file_;
   std::string stage_;
+  int cores_;
   std::chrono::steady_clock::time_point start_;
 };
 

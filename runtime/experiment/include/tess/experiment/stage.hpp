@@ -37,6 +37,14 @@ Stage make_stage(Evaluation e, const StageContext& context);
 
 // Runs the stage and writes its output file (atomically), whether or not it is there already.
 void run(const Stage& stage, const StageContext& context);
+// As run(), as the worker command does it: under the output's cache lock, and not at all when
+// the output is made already (by another job of the same stage). False when it was made.
+bool run_locked(const Stage& stage, const StageContext& context);
+// True when the stage's output files are there (a training run's: the policy and its sidecar).
+bool made(const Stage& stage);
+// Reads the output back; throws std::runtime_error naming the file when it is truncated or is
+// not what the stage writes.
+void verify_output(const Stage& stage);
 
 std::string to_spec(const Stage& stage);  // JSON text
 // Throws std::runtime_error naming `path` when the text is not a stage spec.

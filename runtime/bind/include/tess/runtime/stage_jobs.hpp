@@ -1,0 +1,51 @@
+// Stages as handles: demos, train_policy, finetune and evaluate return at once with a Deferred
+// value, and their work runs in forked worker processes while the script goes on. The script
+// waits only where it reads a value (a field, print, report, a comparison).
+//
+// A call's work starts as soon as the handles among its arguments are made and cores are free:
+// the run's --jobs N cores are shared among the calls that are ready, in call order; a training
+// run takes its `threads`, the others take what is free when they start alone and one core
+// otherwise. The worker runs the builtin itself, which makes its cache entries; the handle's
+// value is then the same builtin run in the driver, which finds them made. A stage's bytes
+// depend only on its inputs, so the results are those of running the calls one by one, in any
+// order they finish. A worker's messages go to <out>/logs/PID-N-NAME.log and are shown when it
+// ends. A call's arguments are checked when it is made, unless they hold handles; a failure
+// found later is reported where the value is read (or at the script's end), at the position of
+// the call that made it. A worker killed by a signal runs again once.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "tess/lang/interpreter.hpp"
+
+namespace tess::runtime {
+
+// The cores a call takes, from its arguments; 0: what is free when it starts alone, else one.
+using CoresOf = std::function<int(const lang::CallArgs&)>;
+
+// The stage calls of one interpreter: made once, given to each define_stage_builtin.
+class StageCalls;
+std::shared_ptr<StageCalls> stage_calls();
+
+// Defines a builtin whose calls become handles as above (unless --executor inline); in a worker,
+// and with --executor inline, it is `fn` itself.
+void define_stage_builtin(lang::Interpreter& in, const std::shared_ptr<StageCalls>& calls,
+                          const std::string& group, const std::string& signature, std::string doc,
+                          lang::NativeFn fn, CoresOf cores = {});
+
+// In a worker: the worker processes its stage may use (0: the run's --jobs). In the driver,
+// while a finished call is read back: its worker logged its stages already; while a call's
+// arguments are checked before it becomes a handle: stage_context() throws ArgumentsChecked.
+struct StageWorkerState {
+  int jobs = 0;
+  bool reading_back = false;
+  bool checking = false;
+  bool planning = false;  // tessera plan: stage_context() makes a dry-run context
+};
+StageWorkerState& stage_worker_state();
+
+// Thrown through the builtin (it is no std::exception) once its arguments are checked.
+struct ArgumentsChecked {};
+
+}  // namespace tess::runtime

@@ -1,0 +1,439 @@
+// Stage calls as handles run by forked workers (see stage_jobs.hpp).
+#include "tess/runtime/stage_jobs.hpp"
+
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "tess/experiment/workers.hpp"
+#include "tess/runtime/stage_plan.hpp"
+
+namespace tess::runtime {
+
+using lang::CallArgs;
+using lang::Interpreter;
+using lang::Value;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+StageWorkerState& stage_worker_state() {
+  static StageWorkerState state;
+  return state;
+}
+
+namespace {
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct Job {
+  std::string what;     // "train_policy() at q1.tess:31:5"
+  lang::SourcePos pos;  // of the call
+  std::string name;     // "train_policy"
+  lang::NativeFn fn;
+  std::optional<CallArgs> args;
+  int cores = 0;  // 0: flexible
+  std::vector<std::shared_ptr<Job>> inputs;
+  enum class State { Queued, Running, Done, Failed } state = State::Queued;
+  pid_t pid = 0;
+  int given = 0;     // cores it was started with
+  int attempts = 0;  // workers started
+  fs::path log;
+  std::streamoff shown = 0;  // bytes of the log passed on
+  Value result;
+  std::string error;
+  Clock::time_point started;
+};
+
+class Scheduler;
+
+// The handle a stage call returns.
+class PendingValue : public lang::Deferred {
+ public:
+  PendingValue(std::shared_ptr<Job> job, Scheduler* s) : job_(std::move(job)), scheduler_(s) {}
+  Value resolve() const override;
+  const std::shared_ptr<Job>& job() const { return job_; }
+  // At the heap's end its objects go in any order: the job's values must not outlive them.
+  void clear_children() override {
+    job_->args.reset();
+    job_->result = Value();
+  }
+
+ private:
+  std::shared_ptr<Job> job_;
+  Scheduler* scheduler_;
+};
+
+const PendingValue* pending(const Value& v) {
+  return v.type() == lang::Type::Native
+             ? dynamic_cast<const PendingValue*>(v.as<lang::NativeObject>())
+             : nullptr;
+}
+
+// Calls each handle among the arguments (and in lists among them) with `f(value)`.
+template <class F>
+void each_argument(CallArgs& args, F f) {
+  auto visit = [&](Value& v) {
+    f(v);
+    if (v.type() == lang::Type::List)
+      for (Value& item : v.as<lang::ListObj>()->items) f(item);
+  };
+  for (Value& v : args.positional()) visit(v);
+  for (auto& kv : args.keywords()) visit(kv.second);
+}
+
+class Scheduler {
+ public:
+  explicit Scheduler(Interpreter& in) : in_(in) {
+    const auto& o = in.options();
+    cores_ = o.executor == "slurm" ? 64 : o.jobs > 0 ? o.jobs : experiment::default_jobs();
+    progress_ = isatty(2) && !std::getenv("TESS_NO_PROGRESS") && !std::getenv("TESSERA_GOLDEN");
+  }
+  // Children left when the interpreter goes (a script error stopped it) are not waited for.
+  ~Scheduler() {
+    for (auto& j : jobs_)
+      if (j->state == Job::State::Running) kill(-j->pid, SIGTERM);
+  }
+
+  Value submit(Interpreter& in, CallArgs args, const lang::NativeFn& fn, const CoresOf& cores) {
+    auto job = std::make_shared<Job>();
+    job->name = args.function();
+    job->what = job->name + "() at " + in.call_site();
+    job->pos = in.call_pos();
+    job->fn = fn;
+    job->cores = cores ? std::max(1, std::min(cores_, cores(args))) : 0;
+    each_argument(args, [&](Value& v) {
+      if (const PendingValue* p = pending(v)) job->inputs.push_back(p->job());
+    });
+    if (job->inputs.empty())
+      if (std::optional<Value> v = until_costly(in, args, fn)) return *v;
+    job->args.emplace(std::move(args));
+    // Named by this driver's pid too: two runs may share one --out.
+    job->log = fs::path(in.options().out_dir) / "logs" /
+               (std::to_string(getpid()) + "-" + std::to_string(jobs_.size() + 1) + "-" +
+                job->name + ".log");
+    jobs_.push_back(job);
+    pump(false);
+    return lang::make_native<PendingValue>(job, this);
+  }
+
+  Value wait(Job& job) {
+    while (job.state == Job::State::Queued || job.state == Job::State::Running) pump(true);
+    if (job.state == Job::State::Failed) throw lang::ErrorAt(job.pos, job.error);
+    return job.result;
+  }
+
+  // Waits for every call (the script's end), so that its stages are made even when nothing read
+  // them, or until one fails: then the script stops as it would have at that call, and the
+  // workers still running are stopped with the interpreter.
+  void drain() {
+    const Job* failed = nullptr;
+    while (!failed) {
+      bool waiting = false;
+      for (auto& j : jobs_) {
+        if (j->state == Job::State::Failed && !failed) failed = j.get();
+        if (j->state == Job::State::Queued || j->state == Job::State::Running) waiting = true;
+      }
+      if (!waiting || failed) break;
+      pump(true);
+    }
+    clear_line();
+    if (failed) {
+      const lang::ErrorAt e(failed->pos, failed->error);
+      jobs_.clear();
+      throw e;
+    }
+    jobs_.clear();
+  }
+
+ private:
+  // Runs fn up to its costly part, so that bad arguments are reported at the call; its value
+  // when it finished without one (it was cheap), nothing when it stopped there.
+  static std::optional<Value> until_costly(Interpreter& in, const CallArgs& args,
+                                           const lang::NativeFn& fn) {
+    struct Checking {
+      Checking() { stage_worker_state().checking = true; }
+      ~Checking() { stage_worker_state().checking = false; }
+    } checking;
+    try {
+      CallArgs copy = args;
+      return fn(in, copy);
+    } catch (const ArgumentsChecked&) {
+      return std::nullopt;
+    }
+  }
+
+  bool busy() const {
+    for (const auto& j : jobs_)
+      if (j->state == Job::State::Running) return true;
+    return false;
+  }
+
+  // Starts what is ready and fits, then reaps one finished worker (waiting for one if `block`).
+  void pump(bool block) {
+    start_ready();
+    if (!busy()) return;
+    if (Interpreter::interrupt_requested && !interrupted_) {  // Ctrl-C: the workers stop too
+      interrupted_ = true;
+      for (auto& j : jobs_)
+        if (j->state == Job::State::Running) kill(-j->pid, SIGINT);
+    }
+    // Polls rather than blocks in waitpid, to pass on the workers' messages as they come.
+    for (int polls = 0;; ++polls) {
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, WNOHANG);
+      if (pid > 0) {
+        for (auto& j : jobs_)
+          if (j->state == Job::State::Running && j->pid == pid) finished(*j, status);
+        break;
+      }
+      for (auto& j : jobs_)
+        if (j->state == Job::State::Running) show_log(*j, false);
+      if (!block || pid < 0) break;
+      if (polls % 10 == 0) draw();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (Interpreter::interrupt_requested && !interrupted_) break;  // forward it first
+    }
+    start_ready();
+    draw();
+  }
+
+  void start_ready() {
+    for (size_t i = 0; i < jobs_.size(); ++i) {
+      Job& j = *jobs_[i];
+      if (j.state != Job::State::Queued) continue;
+      bool ready = true;
+      for (const auto& input : j.inputs) {
+        if (input->state == Job::State::Failed) {  // the input's failure is this one's too
+          j.state = Job::State::Failed;
+          j.error = input->error;
+          j.pos = input->pos;
+        }
+        if (input->state != Job::State::Done) ready = false;
+      }
+      if (!ready) continue;
+      const int free = cores_ - used_;
+      const int want = j.cores > 0 ? j.cores : (ready_after(i) ? 1 : std::max(1, free));
+      if (used_ > 0 && want > free) return;  // in call order: later calls wait their turn
+      start(j, want);
+    }
+  }
+
+  // Whether a call after jobs_[i] is ready too (then a flexible call leaves it cores).
+  bool ready_after(size_t i) const {
+    for (size_t k = i + 1; k < jobs_.size(); ++k) {
+      if (jobs_[k]->state != Job::State::Queued) continue;
+      bool ready = true;
+      for (const auto& input : jobs_[k]->inputs) ready = ready && input->state == Job::State::Done;
+      if (ready) return true;
+    }
+    return false;
+  }
+
+  void start(Job& j, int cores) {
+    // The handles among its arguments are made: it reads their values.
+    each_argument(*j.args, [](Value& v) {
+      if (const PendingValue* p = pending(v)) v = p->job()->result;
+    });
+    j.inputs.clear();
+    fs::create_directories(j.log.parent_path());
+    fs::remove(j.log.string() + ".error");
+    std::cout.flush();
+    in_.out().flush();
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid < 0) throw lang::Error(j.what + ": fork failed: " + std::strerror(errno));
+    if (pid == 0) run_worker(j, cores);
+    setpgid(pid, pid);  // as the worker does: no race with a signal to its group
+    j.pid = pid;
+    j.shown = 0;
+    j.given = cores;
+    j.attempts += 1;
+    j.started = Clock::now();
+    j.state = Job::State::Running;
+    used_ += cores;
+  }
+
+  [[noreturn]] void run_worker(Job& j, int cores) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed driver takes its workers with it
+    // Its own process group, with its workers: Ctrl-C reaches it once, from the driver (a second
+    // SIGINT would end it at once).
+    setpgid(0, 0);
+    const int fd = open(j.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    stage_worker_state().jobs = cores;
+    int code = 0;
+    try {
+      j.fn(in_, *j.args);
+    } catch (const std::exception& e) {
+      std::ofstream(j.log.string() + ".error") << e.what();
+      code = 1;
+    }
+    std::cout.flush();
+    in_.out().flush();
+    std::fflush(nullptr);
+    _exit(code);  // no exit handlers: they belong to the driver
+  }
+
+  void finished(Job& j, int status) {
+    used_ -= j.given;
+    show_log(j, true);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      stage_worker_state().reading_back = true;
+      try {
+        j.result = j.fn(in_, *j.args);
+        j.state = Job::State::Done;
+      } catch (const std::exception& e) {
+        j.error = e.what();
+        j.state = Job::State::Failed;
+      }
+      stage_worker_state().reading_back = false;
+      times_.push_back(std::chrono::duration<double>(Clock::now() - j.started).count());
+      return;
+    }
+    if (WIFEXITED(status)) {
+      j.error = read_text(j.log.string() + ".error");
+      if (j.error.empty())
+        j.error = j.name + "(): its worker exited with status " +
+                  std::to_string(WEXITSTATUS(status)) + " (log: " + j.log.string() + ")";
+      j.state = Job::State::Failed;
+      return;
+    }
+    const int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+    const std::string how = "its worker " + std::to_string(j.pid) + " was killed by signal " +
+                            std::to_string(sig) + " (" + strsignal(sig) + ")";
+    if (j.attempts < 2 && !Interpreter::interrupt_requested) {
+      clear_line();
+      std::fprintf(stderr, "warning: %s: %s; it runs again in a new worker\n", j.what.c_str(),
+                   how.c_str());
+      j.state = Job::State::Queued;
+      return;
+    }
+    j.error = j.name + "(): " + how + ", twice (log: " + j.log.string() + ")";
+    j.state = Job::State::Failed;
+  }
+
+  // A worker's messages, shown when it ends so that workers running together do not mix them.
+  // A worker's messages, passed on a whole line at a time (so that workers running together
+  // mix only lines), and what is left of them when it ends (`all`).
+  void show_log(Job& j, bool all) {
+    std::ifstream in(j.log, std::ios::binary);
+    in.seekg(j.shown);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!all) text.erase(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+    if (text.empty()) return;
+    j.shown += static_cast<std::streamoff>(text.size());
+    clear_line();
+    std::fputs(text.c_str(), stderr);
+    if (text.back() != '\n') std::fputc('\n', stderr);
+  }
+
+  void clear_line() {
+    if (drawn_) std::fputs("\r\033[K", stderr);
+    drawn_ = false;
+  }
+
+  // On a terminal: the calls done, running and queued, the time so far and an estimate of the
+  // time left from the mean time of the calls done.
+  void draw() {
+    if (!progress_) return;
+    int done = 0, running = 0, queued = 0;
+    std::string names;
+    for (const auto& j : jobs_) {
+      if (j->state == Job::State::Done || j->state == Job::State::Failed) ++done;
+      if (j->state == Job::State::Queued) ++queued;
+      if (j->state == Job::State::Running) {
+        ++running;
+        names += (names.empty() ? "" : ", ") + j->name;
+      }
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - begun_).count();
+    std::string left;
+    if (!times_.empty() && running + queued > 0) {
+      double mean = 0;
+      for (double t : times_) mean += t;
+      mean /= static_cast<double>(times_.size());
+      const double parallel = std::max(1, running);
+      left = ", about " + std::to_string(static_cast<int>(mean * (running + queued) / parallel)) +
+             " s left";
+    }
+    std::fprintf(stderr, "\r\033[Kstages: %d done, %d running (%s), %d queued, %.0f s%s", done,
+                 running, names.c_str(), queued, elapsed, left.c_str());
+    drawn_ = true;
+  }
+
+  Interpreter& in_;
+  std::vector<std::shared_ptr<Job>> jobs_;
+  int cores_ = 1, used_ = 0;
+  bool progress_ = false, drawn_ = false, interrupted_ = false;
+  std::vector<double> times_;
+  Clock::time_point begun_ = Clock::now();
+};
+
+Value PendingValue::resolve() const { return scheduler_->wait(*job_); }
+
+}  // namespace
+
+class StageCalls {
+ public:
+  std::unique_ptr<Scheduler> scheduler;  // made on the first call that becomes a handle
+  std::shared_ptr<StagePlan> plan;       // tessera plan: made on the first call
+};
+
+std::shared_ptr<StageCalls> stage_calls() { return std::make_shared<StageCalls>(); }
+
+void define_stage_builtin(Interpreter& in, const std::shared_ptr<StageCalls>& calls,
+                          const std::string& group, const std::string& signature, std::string doc,
+                          lang::NativeFn fn, CoresOf cores) {
+  lang::Builtin b;
+  b.name = signature.substr(0, signature.find('('));
+  b.signature = signature;
+  b.doc = std::move(doc);
+  b.group = group;
+  b.takes_deferred = true;
+  b.fn = [fn, cores, calls](Interpreter& in, CallArgs& args) -> Value {
+    const std::string& executor = in.options().executor;
+    if (executor == "plan" || executor == "calibrate") {
+      if (!calls->plan) {
+        calls->plan = make_stage_plan(in);
+        if (executor == "plan") in.at_end([calls] { print_plan(*calls->plan); });
+      }
+      return plan_call(*calls->plan, in, args, fn);
+    }
+    const StageWorkerState& state = stage_worker_state();
+    if (in.options().executor == "inline" || state.jobs > 0 || state.reading_back) {
+      each_argument(args, [](Value& v) { v = lang::settle(v); });
+      return fn(in, args);
+    }
+    if (!calls->scheduler) {
+      calls->scheduler = std::make_unique<Scheduler>(in);
+      in.at_end([calls] { calls->scheduler->drain(); });
+    }
+    return calls->scheduler->submit(in, args, fn, cores);
+  };
+  in.define(std::move(b));
+}
+
+}  // namespace tess::runtime

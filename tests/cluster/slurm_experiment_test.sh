@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# The Slurm executor on a real one-node cluster that this test starts (slurm_cluster.sh):
+# - toy.tess run with --executor slurm gives the same printed results, policies and result files,
+#   bit for bit, as with --executor inline (in this process, one stage at a time) and with the
+#   default local executor (forked workers, stages at the same time);
+# - a second run submits nothing and prints the same;
+# - without sbatch on PATH, with a cancelled job, with the controller down and with a truncated
+#   output, the run stops with an error naming the stage (and the job's log), and a rerun
+#   resumes;
+# - under a MaxArraySize of 1 the shards of one call go as several arrays.
+# The cluster is stopped however the test ends; the test ends by itself within 280 s.
+# usage: slurm_experiment_test.sh TESSERA
+set -euo pipefail
+[ -n "${SLURM_EXPERIMENT_TEST_TIMED:-}" ] || SLURM_EXPERIMENT_TEST_TIMED=1 exec timeout 280 bash "$0" "$@"
+tessera="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
+here="$(cd "$(dirname "$0")" && pwd)"
+work="$(mktemp -d)"
+trap '"$here/slurm_cluster.sh" stop "$work/cluster"; rm -rf "$work"' EXIT
+trap 'exit 1' INT TERM # so that timeout's SIGTERM still runs the EXIT trap
+cd "$work"
+
+env="$("$here/slurm_cluster.sh" start "$work/cluster")"
+eval "$env"
+
+"$tessera" run "$here/toy.tess" --out inline --executor inline > inline.txt
+"$tessera" run "$here/toy.tess" --out local > local.txt
+"$tessera" run "$here/toy.tess" --out slurm --executor slurm > slurm.txt 2> slurm.err ||
+  { echo "FAIL: the slurm run failed"; cat slurm.err; exit 1; }
+for run in local slurm; do
+  cmp inline.txt $run.txt || { echo "FAIL: --executor $run printed other results"; exit 1; }
+  for f in inline/cache/*.tpol inline/cache/*.tpol.json inline/cache/result-*.json; do
+    cmp "$f" "$run/cache/$(basename "$f")" ||
+      { echo "FAIL: --executor $run made another $(basename "$f")"; exit 1; }
+  done
+done
+logs="$(ls slurm/cache/slurm/logs | wc -l)"
+[ "$logs" = 5 ] || { echo "FAIL: expected 5 job logs (2 shards, 2 trainings, 1 evaluation), got $logs"; exit 1; }
+grep -c ",made," slurm/stages.csv | grep -qx 4 || { echo "FAIL: stages.csv lacks the made stages"; cat slurm/stages.csv; exit 1; }
+
+"$tessera" run "$here/toy.tess" --out slurm --executor slurm > again.txt
+cmp inline.txt again.txt || { echo "FAIL: the rerun printed other results"; exit 1; }
+[ "$(ls slurm/cache/slurm/logs | wc -l)" = "$logs" ] || { echo "FAIL: the rerun submitted jobs"; exit 1; }
+
+# No sbatch on PATH: the run stops before anything runs.
+if env PATH=/nonexistent "$tessera" run "$here/toy.tess" --out nosbatch --executor slurm > /dev/null 2> nosbatch.err; then
+  echo "FAIL: the run without sbatch succeeded"; exit 1
+fi
+grep -q "error: demos(): --executor slurm: sbatch is not on PATH" nosbatch.err ||
+  { echo "FAIL: no error naming the missing sbatch"; cat nosbatch.err; exit 1; }
+
+# A training job cancelled while it runs: the error names the stage, the job's state and its log.
+"$tessera" run "$here/toy.tess" --out cancel --executor slurm --set steps=100000 > /dev/null 2> cancel.err &
+driver=$!
+job=""
+for _ in $(seq 1 300); do
+  job="$(squeue -h -n tessera-train -t R -o %i | head -n 1)"
+  [ -n "$job" ] && break
+  sleep 0.2
+done
+[ -n "$job" ] || { echo "FAIL: no training job ran"; cat cancel.err; exit 1; }
+scancel "$job"
+if wait "$driver"; then echo "FAIL: the run with a cancelled job succeeded"; exit 1; fi
+scancel -n tessera-train 2> /dev/null || true # the other training run
+grep -Eq "error: train_policy\(\): slurm: train stage [0-9a-f]+ \(job ${job}, CANCELLED[^)]*\): it wrote no .*policy-.*\.tpol; log: .*/train-${job}\.log" cancel.err ||
+  { echo "FAIL: the cancelled job's error does not name its stage, state and log"; cat cancel.err; exit 1; }
+grep -q "^demos,.*,made," cancel/stages.csv || { echo "FAIL: the demos were not made"; exit 1; }
+
+# The controller down: sbatch cannot submit, and the error names the stage.
+"$tessera" run "$here/toy.tess" --out slurm --executor slurm --set steps=150 > /dev/null 2> down_ok.err
+kill -9 "$(cat cluster/slurmctld.pid)"
+if "$tessera" run "$here/toy.tess" --out slurm --executor slurm --set steps=300 > /dev/null 2> down.err; then
+  echo "FAIL: the run without a controller succeeded"; exit 1
+fi
+grep -Eq "error: train_policy\(\): slurm: sbatch did not take the 1 train stage\(s\), first train stage [0-9a-f]+: .*(contact|connect)" down.err ||
+  { echo "FAIL: no error naming the stage sbatch could not submit"; cat down.err; exit 1; }
+
+# Resumes: a rerun of the cancelled run with the controller back reuses the demos. The new
+# controller's MaxArraySize is 1: the two demo shards of a new run go as two arrays.
+"$here/slurm_cluster.sh" stop "$work/cluster"
+eval "$(SLURM_MAX_ARRAY_SIZE=1 "$here/slurm_cluster.sh" start "$work/cluster")"
+"$tessera" run "$here/toy.tess" --out cancel --executor slurm > resumed.txt 2> resumed.err ||
+  { echo "FAIL: the rerun after the cancelled job failed"; cat resumed.err; exit 1; }
+grep -q "^demos,.*,cached," cancel/stages.csv || { echo "FAIL: the rerun made the demos again"; exit 1; }
+"$tessera" run "$here/toy.tess" --out split --executor slurm > split.txt
+cmp inline.txt split.txt || { echo "FAIL: the run with split arrays printed other results"; exit 1; }
+[ "$(ls split/cache/slurm/logs/demos-*_0.log | wc -l)" = 2 ] ||
+  { echo "FAIL: the demo shards did not go as two arrays of one"; ls split/cache/slurm/logs; exit 1; }
+
+# A node whose output arrives truncated: the error names the stage and the file, which is moved
+# aside; a rerun makes it again. The jobs run a wrapper (TESSERA_WORKER) that cuts the
+# evaluation's result short.
+cat > truncating.sh << EOF
+#!/bin/sh
+"$tessera" "\$@" || exit
+grep -q '"kind": "evaluate"' "\$2" || exit 0
+truncate -s 100 "\$(sed -n 's/^ "output": "\(.*\)",\{0,1\}\$/\1/p' "\$2")"
+EOF
+chmod +x truncating.sh
+if TESSERA_WORKER="$work/truncating.sh" "$tessera" run "$here/toy.tess" --out truncated --executor slurm > /dev/null 2> truncated.err; then
+  echo "FAIL: the run with a truncated result succeeded"; exit 1
+fi
+grep -Eq "error: evaluate\(\): slurm: evaluate stage [0-9a-f]+ \(job [0-9_]+, COMPLETED[^)]*\): its output is damaged: .*result-.*\.json.*\(moved aside to .*\.bad\)" truncated.err ||
+  { echo "FAIL: the truncated result was not named"; cat truncated.err; exit 1; }
+"$tessera" run "$here/toy.tess" --out truncated --executor slurm > truncated.txt
+cmp inline.txt truncated.txt || { echo "FAIL: the rerun after the truncated result printed other results"; exit 1; }
+echo "PASS"

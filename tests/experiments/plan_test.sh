@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# `tessera plan` runs nothing costly: on a fresh --out it makes no cache entry and lists every
+# stage as planned; after the script has run, every stage is cached and none is planned. With
+# --calibrate it runs each stage call shrunk into <out>/calibration, keeps a rate for each, and
+# the plan then has a cost for every stage.
+# usage: plan_test.sh TESSERA SCRIPT
+set -euo pipefail
+tessera="$1"
+script="$2"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+"$tessera" plan "$script" --out "$work/out" --cores 2 > "$work/plan.txt" 2> /dev/null
+[ -z "$(ls "$work/out/cache" 2> /dev/null)" ] || { echo "FAIL: plan made cache entries"; ls "$work/out/cache"; exit 1; }
+grep -Eq "^demos +1 +0 " "$work/plan.txt" && grep -Eq "^train +2 +0 " "$work/plan.txt" &&
+  grep -Eq "^evaluate +1 +0 " "$work/plan.txt" || { echo "FAIL: the plan does not list the stages"; cat "$work/plan.txt"; exit 1; }
+
+"$tessera" run "$script" --out "$work/out" > /dev/null
+"$tessera" plan "$script" --out "$work/out" > "$work/cached.txt" 2> /dev/null
+grep -Eq "^train +0 +2 " "$work/cached.txt" && ! grep -q "^  #" "$work/cached.txt" ||
+  { echo "FAIL: after the run the plan does not find every stage cached"; cat "$work/cached.txt"; exit 1; }
+
+"$tessera" plan "$script" --out "$work/fresh" --calibrate --cores 2 > "$work/calibrated.txt" 2> /dev/null
+[ "$(tail -n +2 "$work/fresh/calibration/rates.csv" | cut -d, -f1 | sort -u | wc -l)" = 4 ] ||
+  { echo "FAIL: the calibration did not rate each of the 4 calls"; cat "$work/fresh/calibration/rates.csv"; exit 1; }
+if grep -q "no rate" "$work/calibrated.txt"; then echo "FAIL: a stage has no rate after calibrating"; cat "$work/calibrated.txt"; exit 1; fi
+[ -z "$(ls "$work/fresh/cache" 2> /dev/null)" ] || { echo "FAIL: calibrating made cache entries outside calibration/"; exit 1; }
+echo "PASS"
