@@ -50,7 +50,7 @@ struct Job {
   std::string name;     // "train_policy"
   lang::NativeFn fn;
   std::optional<CallArgs> args;
-  int cores = 0;  // 0: flexible
+  int cores = 0;  // a training run's threads; 0: demos or an evaluation
   std::vector<std::shared_ptr<Job>> inputs;
   enum class State { Queued, Running, Done, Failed } state = State::Queued;
   pid_t pid = 0;
@@ -217,6 +217,7 @@ class Scheduler {
   }
 
   void start_ready() {
+    bool waiting = false;  // a training run waits for cores
     for (size_t i = 0; i < jobs_.size(); ++i) {
       Job& j = *jobs_[i];
       if (j.state != Job::State::Queued) continue;
@@ -231,24 +232,23 @@ class Scheduler {
       }
       if (!ready) continue;
       const int free = cores_ - used_;
-      const int want = j.cores > 0 ? j.cores : (ready_after(i) ? 1 : std::max(1, free));
-      if (used_ > 0 && want > free) return;  // in call order: later calls wait their turn
-      start(j, want);
+      if (free <= 0) return;
+      if (j.cores > 0) {  // a training run starts with all its threads' cores, in call order
+        if (waiting || (used_ > 0 && j.cores > free)) {
+          waiting = true;  // later calls that take any cores use the free ones meanwhile
+          continue;
+        }
+        start(j, j.cores, j.cores);
+      } else {
+        // Demos and evaluations spread over worker processes: each may use every core, and
+        // counts as one, so that stages running together keep the cores busy to the end.
+        start(j, 1, cores_);
+      }
     }
   }
 
-  // Whether a call after jobs_[i] is ready too (then a flexible call leaves it cores).
-  bool ready_after(size_t i) const {
-    for (size_t k = i + 1; k < jobs_.size(); ++k) {
-      if (jobs_[k]->state != Job::State::Queued) continue;
-      bool ready = true;
-      for (const auto& input : jobs_[k]->inputs) ready = ready && input->state == Job::State::Done;
-      if (ready) return true;
-    }
-    return false;
-  }
-
-  void start(Job& j, int cores) {
+  // Starts j in a worker that counts `cores` of the run's and may use `jobs` worker processes.
+  void start(Job& j, int cores, int jobs) {
     // The handles among its arguments are made: it reads their values.
     each_argument(*j.args, [](Value& v) {
       if (const PendingValue* p = pending(v)) v = p->job()->result;
@@ -261,7 +261,7 @@ class Scheduler {
     std::fflush(nullptr);
     const pid_t pid = fork();
     if (pid < 0) throw lang::Error(j.what + ": fork failed: " + std::strerror(errno));
-    if (pid == 0) run_worker(j, cores);
+    if (pid == 0) run_worker(j, jobs);
     setpgid(pid, pid);  // as the worker does: no race with a signal to its group
     j.pid = pid;
     j.shown = 0;
@@ -272,7 +272,7 @@ class Scheduler {
     used_ += cores;
   }
 
-  [[noreturn]] void run_worker(Job& j, int cores) {
+  [[noreturn]] void run_worker(Job& j, int jobs) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed driver takes its workers with it
     // Its own process group, with its workers: Ctrl-C reaches it once, from the driver (a second
     // SIGINT would end it at once).
@@ -283,7 +283,7 @@ class Scheduler {
       dup2(fd, 2);
       close(fd);
     }
-    stage_worker_state().jobs = cores;
+    stage_worker_state().jobs = jobs;
     int code = 0;
     try {
       j.fn(in_, *j.args);

@@ -90,6 +90,14 @@ struct Rate {
   double per_item() const { return items > 0 ? cpu_seconds / static_cast<double>(items) : 0; }
 };
 
+// The comma-separated cells of a CSV line (tessera's own files: no quoting).
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string c; std::getline(in, c, ',');) out.push_back(c);
+  return out;
+}
+
 // The made stages of a stages.csv, by kind ("cores" is 1 in files older than that column).
 std::map<std::string, Rate> rates_of(const fs::path& csv) {
   std::map<std::string, Rate> out;
@@ -97,9 +105,7 @@ std::map<std::string, Rate> rates_of(const fs::path& csv) {
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream cells(line);
-    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    const std::vector<std::string> f = cells(line);
     if (f.size() < 6 || f[2] != "made") continue;
     const long items = std::atol(f[3].c_str());
     const double cores = f.size() > 6 ? std::max(1, std::atoi(f[6].c_str())) : 1;
@@ -140,7 +146,6 @@ class StagePlan {
     const int call = ++calls_;
     const std::string name = args.function();
     const std::string what = name + "() at " + in.call_site();
-    if (calibrating_) return calibrate(in, call, args, fn);
     std::vector<size_t> needs;
     auto visit = [&](const Value& v) {
       if (const PlannedValue* p = planned(v)) needs.push_back(p->stage());
@@ -150,6 +155,14 @@ class StagePlan {
     };
     for (const Value& v : args.positional()) visit(v);
     for (const auto& kv : args.keywords()) visit(kv.second);
+    // A calibration runs every call until two evaluations have run (so that it rates what they
+    // read), then the first two calls of each builtin: the others take the mean rate of their
+    // kind.
+    if (calibrating_ && needs.empty() && (calibrated_["evaluate"] < 2 || calibrated_[name] < 2)) {
+      ++calibrated_[name];
+      return calibrate(in, call, args, fn);
+    }
+    if (calibrating_) return lang::make_native<PlannedValue>(0, what, "");
     const Value* label = args.keyword("label");
     const std::string label_text =
         label && label->type() == lang::Type::String ? lang::str(*label) : "";
@@ -185,11 +198,23 @@ class StagePlan {
     std::ostream& out = std::cout;
     const auto measured = rates_of(fs::path(out_dir_) / "stages.csv");
     std::map<int, std::map<std::string, Rate>> calibrated = calibration();
+    std::map<std::string, Rate> calibrated_kinds;  // the calls not calibrated take these
+    for (const auto& [call, kinds] : calibrated)
+      for (const auto& [kind, r] : kinds) {
+        calibrated_kinds[kind].cpu_seconds += r.cpu_seconds;
+        calibrated_kinds[kind].items += r.items;
+      }
     auto rate = [&](const PlannedStage& s) -> double {
       auto c = calibrated.find(s.call);
       if (c != calibrated.end() && c->second.count(s.kind)) return c->second[s.kind].per_item();
-      auto m = measured.find(s.kind);
-      return m != measured.end() ? m->second.per_item() : -1;
+      using Rates = std::map<std::string, Rate>;
+      for (const Rates* by_kind :
+           std::initializer_list<const Rates*>{&calibrated_kinds, &measured}) {
+        auto m = by_kind->find(s.kind);
+        if (m == by_kind->end() && s.kind == "finetune") m = by_kind->find("train");  // a step
+        if (m != by_kind->end()) return m->second.per_item();
+      }
+      return -1.0;
     };
     out << "stages (" << calls_ << " calls):\n";
     std::map<std::string, std::array<long, 3>> by_kind;  // planned, cached, items
@@ -351,9 +376,7 @@ class StagePlan {
     std::string line;
     std::getline(in, line);
     while (std::getline(in, line)) {
-      std::vector<std::string> f;
-      std::stringstream cells(line);
-      for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+      const std::vector<std::string> f = cells(line);
       if (f.size() != 5) continue;
       Rate& r = out[std::atoi(f[0].c_str())][f[1]];
       r.items += std::atol(f[2].c_str());
@@ -391,9 +414,7 @@ class StagePlan {
     if (fs::file_size(fs::path(out_dir_) / "rates.csv") == 0)
       rates << "call,kind,items,seconds,cores\n";
     for (size_t i = before; i < lines.size(); ++i) {
-      std::vector<std::string> f;
-      std::stringstream cells(lines[i]);
-      for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+      const std::vector<std::string> f = cells(lines[i]);
       if (f.size() >= 7 && f[2] == "made")
         rates << call << "," << f[0] << "," << f[3] << "," << f[5] << "," << f[6] << "\n";
     }
@@ -414,6 +435,7 @@ class StagePlan {
   int calls_ = 0;
   std::vector<PlannedStage> stages_;
   std::map<std::string, size_t> encoders_;  // planned pretraining stages by dataset and size
+  std::map<std::string, int> calibrated_;   // calls calibrated, by builtin
 };
 
 std::shared_ptr<StagePlan> make_stage_plan(Interpreter& in) {

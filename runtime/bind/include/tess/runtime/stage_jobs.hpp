@@ -3,15 +3,19 @@
 // waits only where it reads a value (a field, print, report, a comparison).
 //
 // A call's work starts as soon as the handles among its arguments are made and cores are free:
-// the run's --jobs N cores are shared among the calls that are ready, in call order; a training
-// run takes its `threads`, the others take what is free when they start alone and one core
-// otherwise. The worker runs the builtin itself, which makes its cache entries; the handle's
-// value is then the same builtin run in the driver, which finds them made. A stage's bytes
-// depend only on its inputs, so the results are those of running the calls one by one, in any
-// order they finish. A worker's messages go to <out>/logs/PID-N-NAME.log and are shown when it
-// ends. A call's arguments are checked when it is made, unless they hold handles; a failure
-// found later is reported where the value is read (or at the script's end), at the position of
-// the call that made it. A worker killed by a signal runs again once.
+// the run's --jobs N cores are shared among the calls that are ready, in call order. A training
+// run takes its `threads` (and waits until they are free, while later calls may use the free
+// cores); demos and evaluations count as one core each and spread over --jobs worker processes,
+// so that the cores stay busy when fewer stages than cores are left.
+//
+// The worker runs the builtin itself, which makes its cache entries; the handle's value is then
+// the same builtin run in the driver, which finds them made. A stage's bytes depend only on its
+// inputs, so the results are those of running the calls one by one, in any order they finish.
+// A worker's messages go to <out>/logs/PID-N-NAME.log and are passed on, whole lines at a time,
+// as they come. A call's arguments are checked when it is made, unless they hold handles; a
+// failure found later is reported where the value is read (or at the script's end), at the
+// position of the call that made it. A worker killed by a signal runs again once; Ctrl-C reaches
+// the workers through the driver.
 #pragma once
 #include <functional>
 #include <memory>
@@ -21,7 +25,7 @@
 
 namespace tess::runtime {
 
-// The cores a call takes, from its arguments; 0: what is free when it starts alone, else one.
+// The cores a call takes, from its arguments; 0: one, its work spread over --jobs workers.
 using CoresOf = std::function<int(const lang::CallArgs&)>;
 
 // The stage calls of one interpreter: made once, given to each define_stage_builtin.

@@ -6,11 +6,12 @@
 // its size and the stages it needs, the stages by kind with how many are cached, and the
 // CPU-hours and the wall time on each --cores count.
 //
-// A stage's cost is its size times a rate in CPU-seconds per item of its kind: from
-// <out>/calibration.csv when `plan --calibrate` made it for this call, else the mean of the made
-// stages of that kind in <out>/stages.csv. --calibrate runs every stage call once for real,
-// shrunk (one demo per tuple, at most 100 training and 100 encoder steps, one trial of two tuples),
-// into <out>/calibration/, and writes the rates it measured to <out>/calibration.csv.
+// A stage's cost is its size times a rate in CPU-seconds per item of its kind: the rate measured
+// for its call by `plan --calibrate` (<out>/calibration/rates.csv), else the mean of its kind
+// there, else the mean of the made stages of its kind in <out>/stages.csv (a finetune with none
+// takes a training step's). --calibrate runs the calls up to the second evaluation, and the first
+// two of each stage builtin, for real and shrunk (one demo per tuple, at most 100 training and 100
+// encoder steps, one trial of two tuples), into <out>/calibration/.
 #pragma once
 #include <memory>
 
