@@ -107,11 +107,8 @@ class Scheduler {
     cores_ = o.executor == "slurm" ? 64 : o.jobs > 0 ? o.jobs : experiment::default_jobs();
     progress_ = isatty(2) && !std::getenv("TESS_NO_PROGRESS") && !std::getenv("TESSERA_GOLDEN");
   }
-  // Children left when the interpreter goes (a script error stopped it) are not waited for.
-  ~Scheduler() {
-    for (auto& j : jobs_)
-      if (j->state == Job::State::Running) kill(-j->pid, SIGTERM);
-  }
+  // Workers left when the interpreter goes (a script error stopped it) are stopped.
+  ~Scheduler() { stop_running(); }
 
   Value submit(Interpreter& in, CallArgs args, const lang::NativeFn& fn, const CoresOf& cores) {
     auto job = std::make_shared<Job>();
@@ -156,12 +153,14 @@ class Scheduler {
       pump(true);
     }
     clear_line();
-    if (failed) {
-      const lang::ErrorAt e(failed->pos, failed->error);
+    if (!failed) {
       jobs_.clear();
-      throw e;
+      return;
     }
+    const lang::ErrorAt e(failed->pos, failed->error);
+    stop_running();  // a REPL goes on after the error: nothing of this input keeps running
     jobs_.clear();
+    throw e;
   }
 
  private:
@@ -179,6 +178,17 @@ class Scheduler {
     } catch (const ArgumentsChecked&) {
       return std::nullopt;
     }
+  }
+
+  // Stops the running workers (their cache entries stay unfinished; a rerun resumes them).
+  void stop_running() {
+    for (auto& j : jobs_)
+      if (j->state == Job::State::Running) {
+        kill(-j->pid, SIGTERM);
+        waitpid(j->pid, nullptr, 0);
+        j->state = Job::State::Failed;
+        j->error = j->name + "(): stopped: the script stopped before it was made";
+      }
   }
 
   bool busy() const {
