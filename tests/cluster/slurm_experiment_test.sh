@@ -3,11 +3,14 @@
 # - toy.tess run with --executor slurm gives the same printed results, policies and result files,
 #   bit for bit, as with --executor inline (in this process, one stage at a time) and with the
 #   default local executor (forked workers, stages at the same time);
+# - the trainings are queued behind the demos' merge job and the evaluation behind the trainings
+#   (sbatch --dependency=afterok), before the demos are made;
 # - a second run submits nothing and prints the same;
 # - without sbatch on PATH, with a cancelled job, with the controller down and with a truncated
 #   output, the run stops with an error naming the stage (and the job's log), and a rerun
 #   resumes;
-# - under a MaxArraySize of 1 the shards of one call go as several arrays.
+# - under a MaxArraySize of 1 the shards of one call go as several arrays;
+# - a failed demo shard cancels the jobs queued behind it, and the error names the shard's stage.
 # The cluster is stopped however the test ends; the test ends by itself within 280 s.
 # usage: slurm_experiment_test.sh TESSERA
 set -euo pipefail
@@ -21,6 +24,15 @@ cd "$work"
 
 env="$("$here/slurm_cluster.sh" start "$work/cluster")"
 eval "$env"
+# sbatch through a wrapper that logs when it was called, and with what.
+mkdir bin
+cat > bin/sbatch << EOF
+#!/bin/sh
+echo "\$(date +%s.%N) \$*" >> "$work/sbatch.log"
+exec "$(command -v sbatch)" "\$@"
+EOF
+chmod +x bin/sbatch
+export PATH="$work/bin:$PATH"
 
 "$tessera" run "$here/toy.tess" --out inline --executor inline > inline.txt
 "$tessera" run "$here/toy.tess" --out local > local.txt
@@ -34,7 +46,18 @@ for run in local slurm; do
   done
 done
 logs="$(ls slurm/cache/slurm/logs | wc -l)"
-[ "$logs" = 5 ] || { echo "FAIL: expected 5 job logs (2 shards, 2 trainings, 1 evaluation), got $logs"; exit 1; }
+[ "$logs" = 6 ] || { echo "FAIL: expected 6 job logs (2 shards, their merge, 2 trainings, 1 evaluation), got $logs"; exit 1; }
+# Each call was queued behind the jobs of the values it reads, before those were made.
+grep -c -- "--job-name=tessera-merge .*--dependency=afterok:[0-9]* " sbatch.log | grep -qx 1 ||
+  { echo "FAIL: the merge was not queued behind the shards"; cat sbatch.log; exit 1; }
+grep -c -- "--job-name=tessera-train .*--dependency=afterok:[0-9]* " sbatch.log | grep -qx 2 ||
+  { echo "FAIL: the trainings were not queued behind the merge"; cat sbatch.log; exit 1; }
+grep -c -- "--job-name=tessera-evaluate .*--dependency=afterok:[0-9]*:[0-9]* " sbatch.log | grep -qx 1 ||
+  { echo "FAIL: the evaluation was not queued behind both trainings"; cat sbatch.log; exit 1; }
+made="$(date -r slurm/cache/demos-*.hdf5 +%s.%N)"
+last_train="$(grep -- "--job-name=tessera-train " sbatch.log | tail -n 1 | cut -d' ' -f1)"
+awk -v a="$last_train" -v b="$made" 'BEGIN { exit !(a < b) }' ||
+  { echo "FAIL: the trainings were submitted after the demos were made"; exit 1; }
 grep -c ",made," slurm/stages.csv | grep -qx 4 || { echo "FAIL: stages.csv lacks the made stages"; cat slurm/stages.csv; exit 1; }
 
 "$tessera" run "$here/toy.tess" --out slurm --executor slurm > again.txt
@@ -103,4 +126,21 @@ grep -Eq "error: evaluate\(\): slurm: evaluate stage [0-9a-f]+ \(job [0-9_]+, CO
   { echo "FAIL: the truncated result was not named"; cat truncated.err; exit 1; }
 "$tessera" run "$here/toy.tess" --out truncated --executor slurm > truncated.txt
 cmp inline.txt truncated.txt || { echo "FAIL: the rerun after the truncated result printed other results"; exit 1; }
+# A demo shard that fails: the jobs queued behind it are cancelled, not left pending, and the
+# error is the shard's, at the demos() call. A rerun resumes.
+cat > failing.sh << EOF
+#!/bin/sh
+! grep -q '"kind": "demos"' "\$2" || { echo "shard planner crashed" >&2; exit 3; }
+exec "$tessera" "\$@"
+EOF
+chmod +x failing.sh
+if TESSERA_WORKER="$work/failing.sh" "$tessera" run "$here/toy.tess" --out failing --executor slurm > /dev/null 2> failing.err; then
+  echo "FAIL: the run with a failing shard succeeded"; exit 1
+fi
+grep -Eq "toy.tess:6:[0-9]+: error: demos\(\): slurm: demos stage [0-9a-f]+ \(job [0-9_]+, FAILED, exit code 3:0\): it wrote no .*shard-0\.hdf5; log: " failing.err ||
+  { echo "FAIL: the failed shard's error is not the demos call's"; cat failing.err; exit 1; }
+for _ in $(seq 1 150); do [ -z "$(squeue -h -o %i)" ] && break; sleep 0.2; done
+[ -z "$(squeue -h -o %i)" ] || { echo "FAIL: jobs are left in the queue"; squeue; exit 1; }
+"$tessera" run "$here/toy.tess" --out failing --executor slurm > failing.txt
+cmp inline.txt failing.txt || { echo "FAIL: the rerun after the failed shard printed other results"; exit 1; }
 echo "PASS"

@@ -7,6 +7,7 @@
 
 #include "tess/base/fnv1a.hpp"
 #include "tess/experiment/demos.hpp"
+#include "tess/experiment/stage.hpp"
 #include "tess/planner/planner.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/task_value.hpp"
@@ -135,13 +136,16 @@ std::string demo_checksum(const data::DemoRecord& d) {
 
 }  // namespace
 
-std::string DatasetValue::repr() const { return data->summary(); }
+std::string DatasetValue::repr() const {
+  return data ? data->summary() : "dataset (being made: " + promised_path_ + ")";
+}
 
 std::vector<std::string> DatasetValue::field_names() const {
   return {"path", "demos", "steps", "tuples", "planner_success", "key", "env_args"};
 }
 
 bool DatasetValue::get_field(const std::string& name, Value& out) const {
+  if (!data) return false;
   if (name == "path")
     out = lang::make_string(data->path());
   else if (name == "demos")
@@ -171,11 +175,13 @@ bool DatasetValue::get_field(const std::string& name, Value& out) const {
 }
 
 bool DatasetValue::length(int64_t& out) const {
+  if (!data) return false;
   out = data->size();
   return true;
 }
 
 bool DatasetValue::index(Interpreter&, const Value& key, Value& out) const {
+  if (!data) return false;
   if (!key.is_int()) return false;
   int64_t i = key.as_int();
   if (i < 0) i += data->size();
@@ -221,7 +227,11 @@ void define_dataset_builtins(Interpreter& in, const std::shared_ptr<StageCalls>&
           const std::filesystem::path path = experiment::make_demos(stage_context(in), r);
           return std::make_shared<const data::Dataset>(data::Dataset::open(path.string()));
         }));
-      });
+      },
+      {.promise = [](const experiment::Stage& merge, const CallArgs&) {
+        return lang::make_native<DatasetValue>(merge.output.string(),
+                                               std::get<experiment::DemoMerge>(merge.inputs).info);
+      }});
   in.define(
       "experiments", "show(data, i, path: nil)",
       "Writes demo i of a dataset as an MP4 (both cameras side by side); returns the path.",

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "tess/experiment/pose_pretraining.hpp"
+#include "tess/experiment/stage.hpp"
 #include "tess/experiment/training.hpp"
 #include "tess/nn/observation.hpp"
 #include "tess/runtime/dataset_value.hpp"
@@ -165,6 +166,21 @@ Value load_policy_value(const std::string& path) {
   });
 }
 
+// The policy a training stage submitted to a cluster will be: its file and what is known of it
+// before (a network of its shape, untrained, stands in for the weights).
+Value promised_policy(const experiment::Stage& stage, const nn::PolicyConfig& config,
+                      const std::string& obs, const experiment::Vocabulary& vocab) {
+  experiment::TrainedPolicy p;
+  p.policy = std::make_shared<const nn::Policy>(config);
+  p.obs = obs;
+  p.vocab = vocab;
+  p.key = stage.key;
+  p.path = stage.output.string();
+  Value v = lang::make_native<PolicyValue>(std::move(p));
+  static_cast<PolicyValue*>(v.as<lang::NativeObject>())->promised = true;
+  return v;
+}
+
 // A training run takes as many cores as its threads.
 int training_cores(const CallArgs& a) {
   const Value* t = a.keyword("threads");
@@ -189,7 +205,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
         std::string obs = a.get_string(CallArgs::keyword_only, "obs", "state");
         if (obs != "state" && obs != "rgb")
           throw lang::Error("train_policy(): obs must be \"state\" or \"rgb\"");
-        json describe{{"data", d.data->info().key}, {"obs", obs}};
+        json describe{{"data", d.info().key}, {"obs", obs}};
         // rgb: the pose encoder pretrained on the dataset's frames, or the frozen random one.
         const std::string encoder = a.get_string(CallArgs::keyword_only, "encoder", "pose");
         const int encoder_steps =
@@ -214,7 +230,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
               {"kind", "pose"}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
         nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
         return guarded("train_policy", [&] {
-          const experiment::DemosFacts facts = experiment::demos_facts(*d.data);
+          const experiment::DemosFacts facts = experiment::demos_facts(d.info(), d.path());
           const int entities = facts.entities();
           std::vector<int> levels;
           for (const auto& slot : facts.vocab) levels.push_back(static_cast<int>(slot.size()));
@@ -230,7 +246,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           describe["model"] = cfg.describe();
           const experiment::StageContext context = stage_context(in);
           experiment::Training t;
-          t.data = d.data->path();
+          t.data = d.path();
           t.loaded_data = d.data;
           t.obs = obs;
           if (pose) {
@@ -249,7 +265,24 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
               experiment::trained_policy(context, std::move(t), converted.get()));
         });
       },
-      training_cores);
+      {.cores = training_cores,
+       .promise =
+           [](const experiment::Stage& stage, const CallArgs& a) {
+             const auto& t = std::get<experiment::Training>(stage.inputs);
+             const DatasetValue& d = dataset_arg(a, 0, "data");
+             return promised_policy(stage, t.config, t.obs,
+                                    experiment::demos_facts(d.info(), d.path()).vocab);
+           },
+       // The pose encoder is pretrained on the dataset's frames: those must be made first.
+       .takes_promises =
+           [](const CallArgs& a) {
+             const Value* obs = a.keyword("obs");
+             const Value* encoder = a.keyword("encoder");
+             auto is = [](const Value* v, const char* text) {
+               return v && v->type() == Type::String && v->as<lang::StringObj>()->text == text;
+             };
+             return !is(obs, "rgb") || is(encoder, "random");
+           }});
   define_stage_builtin(
       in, calls, "experiments",
       "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: "
@@ -262,7 +295,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
         a.expect_count(2, 2);
         const PolicyValue& base = policy_arg(a, 0, "policy");
         const DatasetValue& d = dataset_arg(a, 1, "data");
-        json describe{{"policy", base.key}, {"data", d.data->info().key}};
+        json describe{{"policy", base.key}, {"data", d.info().key}};
         nn::TrainOptions opts = train_options(in, a, describe, 1000, 1e-3);
         if (const Value* f = a.keyword("freeze"); f && !f->is_nil()) {
           if (f->type() != Type::List)
@@ -277,17 +310,24 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
         return guarded("finetune", [&] {
           experiment::Training t;
           t.finetune = true;
-          t.data = d.data->path();
+          t.data = d.path();
           t.loaded_data = d.data;
           t.base = base.path;
-          t.loaded_base = std::make_shared<const experiment::TrainedPolicy>(base);
+          if (!base.promised)
+            t.loaded_base = std::make_shared<const experiment::TrainedPolicy>(base);
           t.options = opts;
           t.description = describe.dump();
           return lang::make_native<PolicyValue>(
               experiment::trained_policy(stage_context(in), std::move(t), converted.get()));
         });
       },
-      training_cores);
+      {.cores = training_cores,
+       .promise =
+           [](const experiment::Stage& stage, const CallArgs& a) {
+             const PolicyValue& base = policy_arg(a, 0, "policy");
+             return promised_policy(stage, base.policy->config, base.obs, base.vocab);
+           },
+       .takes_promises = [](const CallArgs&) { return true; }});
 }
 
 }  // namespace tess::runtime

@@ -44,7 +44,8 @@ std::vector<const PolicyValue*> policies_arg(const CallArgs& a) {
 experiment::Evaluation eval_request(Interpreter& in, const CallArgs& a) {
   experiment::Evaluation r;
   const std::vector<const PolicyValue*> policies = policies_arg(a);
-  for (const PolicyValue* p : policies) r.policies.push_back({p->path, p->key, p->policy});
+  for (const PolicyValue* p : policies)
+    r.policies.push_back({p->path, p->key, p->promised ? nullptr : p->policy});
 
   const TaskValue& t = task_arg(a, 1);
   const design::Design& test = design_arg(a, 2, "D");
@@ -237,7 +238,8 @@ void define_result_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
         return lang::make_native<ResultValue>(guarded("evaluate", [&] {
           return experiment::evaluation_result(stage_context(in), std::move(r));
         }));
-      });
+      },
+      {.takes_promises = [](const CallArgs&) { return true; }});
 }
 
 }  // namespace tess::runtime

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "tess/experiment/stage.hpp"
 #include "tess/experiment/workers.hpp"
 #include "tess/runtime/stage_plan.hpp"
 
@@ -49,9 +50,16 @@ struct Job {
   lang::SourcePos pos;  // of the call
   std::string name;     // "train_policy"
   lang::NativeFn fn;
+  StageTraits traits;
   std::optional<CallArgs> args;
   int cores = 0;  // a training run's threads; 0: demos or an evaluation
   std::vector<std::shared_ptr<Job>> inputs;
+  // --executor slurm: its value as promised once its job is submitted, that job and file; and
+  // the promised inputs it was started on, queued behind their jobs.
+  Value promise;
+  PromisedInput promised;
+  std::vector<PromisedInput> after;
+  std::vector<std::shared_ptr<Job>> queued_behind;
   enum class State { Queued, Running, Done, Failed } state = State::Queued;
   pid_t pid = 0;
   int given = 0;     // cores it was started with
@@ -75,6 +83,7 @@ class PendingValue : public lang::Deferred {
   void clear_children() override {
     job_->args.reset();
     job_->result = Value();
+    job_->promise = Value();
   }
 
  private:
@@ -88,13 +97,15 @@ const PendingValue* pending(const Value& v) {
              : nullptr;
 }
 
-// Calls each handle among the arguments (and in lists among them) with `f(value)`.
+// Calls `f(value)` on each argument and each item of a list among them. A list is copied first:
+// the script's own list keeps its values.
 template <class F>
 void each_argument(CallArgs& args, F f) {
   auto visit = [&](Value& v) {
     f(v);
-    if (v.type() == lang::Type::List)
-      for (Value& item : v.as<lang::ListObj>()->items) f(item);
+    if (v.type() != lang::Type::List) return;
+    v = lang::make_list(v.as<lang::ListObj>()->items);
+    for (Value& item : v.as<lang::ListObj>()->items) f(item);
   };
   for (Value& v : args.positional()) visit(v);
   for (auto& kv : args.keywords()) visit(kv.second);
@@ -104,19 +115,22 @@ class Scheduler {
  public:
   explicit Scheduler(Interpreter& in) : in_(in) {
     const auto& o = in.options();
-    cores_ = o.executor == "slurm" ? 64 : o.jobs > 0 ? o.jobs : experiment::default_jobs();
+    slurm_ = o.executor == "slurm";
+    cores_ = slurm_ ? 64 : o.jobs > 0 ? o.jobs : experiment::default_jobs();
     progress_ = isatty(2) && !std::getenv("TESS_NO_PROGRESS") && !std::getenv("TESSERA_GOLDEN");
   }
   // Workers left when the interpreter goes (a script error stopped it) are stopped.
   ~Scheduler() { stop_running(); }
 
-  Value submit(Interpreter& in, CallArgs args, const lang::NativeFn& fn, const CoresOf& cores) {
+  Value submit(Interpreter& in, CallArgs args, const lang::NativeFn& fn,
+               const StageTraits& traits) {
     auto job = std::make_shared<Job>();
     job->name = args.function();
     job->what = job->name + "() at " + in.call_site();
     job->pos = in.call_pos();
     job->fn = fn;
-    job->cores = cores ? std::max(1, std::min(cores_, cores(args))) : 0;
+    job->traits = traits;
+    job->cores = traits.cores ? std::max(1, std::min(cores_, traits.cores(args))) : 0;
     each_argument(args, [&](Value& v) {
       if (const PendingValue* p = pending(v)) job->inputs.push_back(p->job());
     });
@@ -134,7 +148,10 @@ class Scheduler {
 
   Value wait(Job& job) {
     while (job.state == Job::State::Queued || job.state == Job::State::Running) pump(true);
-    if (job.state == Job::State::Failed) throw lang::ErrorAt(job.pos, job.error);
+    if (job.state == Job::State::Failed) {
+      const Job& failed = culprit(job);
+      throw lang::ErrorAt(failed.pos, failed.error);
+    }
     return job.result;
   }
 
@@ -157,6 +174,7 @@ class Scheduler {
       jobs_.clear();
       return;
     }
+    failed = &culprit(*failed);
     const lang::ErrorAt e(failed->pos, failed->error);
     stop_running();  // a REPL goes on after the error: nothing of this input keeps running
     jobs_.clear();
@@ -191,6 +209,16 @@ class Scheduler {
       }
   }
 
+  // The call whose failure j's is: a promised input it was queued behind that failed (which
+  // cancels j's jobs), once those inputs are finished; else j.
+  const Job& culprit(const Job& j) {
+    for (const auto& input : j.queued_behind) {
+      while (input->state == Job::State::Queued || input->state == Job::State::Running) pump(true);
+      if (input->state == Job::State::Failed) return culprit(*input);
+    }
+    return j;
+  }
+
   bool busy() const {
     for (const auto& j : jobs_)
       if (j->state == Job::State::Running) return true;
@@ -217,6 +245,7 @@ class Scheduler {
       }
       for (auto& j : jobs_)
         if (j->state == Job::State::Running) show_log(*j, false);
+      if (read_promises()) break;  // the calls reading them may start
       if (!block || pid < 0) break;
       if (polls % 10 == 0) draw();
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -232,13 +261,16 @@ class Scheduler {
       Job& j = *jobs_[i];
       if (j.state != Job::State::Queued) continue;
       bool ready = true;
+      const bool on_promises =
+          slurm_ && j.traits.takes_promises && j.traits.takes_promises(*j.args);
       for (const auto& input : j.inputs) {
         if (input->state == Job::State::Failed) {  // the input's failure is this one's too
           j.state = Job::State::Failed;
           j.error = input->error;
           j.pos = input->pos;
         }
-        if (input->state != Job::State::Done) ready = false;
+        if (input->state != Job::State::Done && !(on_promises && !input->promise.is_nil()))
+          ready = false;
       }
       if (!ready) continue;
       const int free = cores_ - used_;
@@ -259,13 +291,23 @@ class Scheduler {
 
   // Starts j in a worker that counts `cores` of the run's and may use `jobs` worker processes.
   void start(Job& j, int cores, int jobs) {
-    // The handles among its arguments are made: it reads their values.
-    each_argument(*j.args, [](Value& v) {
-      if (const PendingValue* p = pending(v)) v = p->job()->result;
+    // The handles among its arguments are made, or promised: it reads their values.
+    each_argument(*j.args, [&j](Value& v) {
+      const PendingValue* p = pending(v);
+      if (!p) return;
+      const std::shared_ptr<Job> input = p->job();
+      if (input->state == Job::State::Done) {
+        v = input->result;
+        return;
+      }
+      j.after.push_back(input->promised);
+      j.queued_behind.push_back(input);
+      v = input->promise;
     });
     j.inputs.clear();
     fs::create_directories(j.log.parent_path());
     fs::remove(j.log.string() + ".error");
+    fs::remove(promise_file(j));
     std::cout.flush();
     in_.out().flush();
     std::fflush(nullptr);
@@ -294,6 +336,12 @@ class Scheduler {
       close(fd);
     }
     stage_worker_state().jobs = jobs;
+    stage_worker_state().after = j.after;
+    if (slurm_) {
+      stage_worker_state().promise_file = promise_file(j).string();
+      // Stopped by the driver: it cancels its cluster jobs (as on Ctrl-C) before it goes.
+      std::signal(SIGTERM, [](int) { Interpreter::interrupt_requested = true; });
+    }
     int code = 0;
     try {
       j.fn(in_, *j.args);
@@ -310,6 +358,7 @@ class Scheduler {
   void finished(Job& j, int status) {
     used_ -= j.given;
     show_log(j, true);
+    fs::remove(promise_file(j));
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
       stage_worker_state().reading_back = true;
       try {
@@ -345,7 +394,36 @@ class Scheduler {
     j.state = Job::State::Failed;
   }
 
-  // A worker's messages, shown when it ends so that workers running together do not mix them.
+  static fs::path promise_file(const Job& j) { return j.log.string() + ".promise"; }
+
+  // The promises the running workers have written since the last look (a job id, then the
+  // stage spec of the value): true when there are new ones.
+  bool read_promises() {
+    if (!slurm_) return false;
+    bool any = false;
+    for (auto& j : jobs_) {
+      if (j->state != Job::State::Running || !j->traits.promise || !j->promise.is_nil()) continue;
+      const fs::path file = promise_file(*j);
+      if (!fs::exists(file)) continue;
+      const std::string text = read_text(file);
+      const auto newline = text.find('\n');
+      try {
+        if (newline == std::string::npos) throw std::runtime_error("no job id");
+        const experiment::Stage stage =
+            experiment::stage_from_spec(text.substr(newline + 1), file.string());
+        j->promise = j->traits.promise(stage, *j->args);
+        j->promised = {text.substr(0, newline), stage.output.string()};
+        any = true;
+      } catch (const std::exception& e) {  // the calls reading it wait until it is made
+        j->traits.promise = nullptr;
+        clear_line();
+        std::fprintf(stderr, "warning: %s: its promise '%s' cannot be read: %s\n", j->what.c_str(),
+                     file.c_str(), e.what());
+      }
+    }
+    return any;
+  }
+
   // A worker's messages, passed on a whole line at a time (so that workers running together
   // mix only lines), and what is left of them when it ends (`all`).
   void show_log(Job& j, bool all) {
@@ -397,6 +475,7 @@ class Scheduler {
   Interpreter& in_;
   std::vector<std::shared_ptr<Job>> jobs_;
   int cores_ = 1, used_ = 0;
+  bool slurm_ = false;
   bool progress_ = false, drawn_ = false, interrupted_ = false;
   std::vector<double> times_;
   Clock::time_point begun_ = Clock::now();
@@ -416,14 +495,14 @@ std::shared_ptr<StageCalls> stage_calls() { return std::make_shared<StageCalls>(
 
 void define_stage_builtin(Interpreter& in, const std::shared_ptr<StageCalls>& calls,
                           const std::string& group, const std::string& signature, std::string doc,
-                          lang::NativeFn fn, CoresOf cores) {
+                          lang::NativeFn fn, StageTraits traits) {
   lang::Builtin b;
   b.name = signature.substr(0, signature.find('('));
   b.signature = signature;
   b.doc = std::move(doc);
   b.group = group;
   b.takes_deferred = true;
-  b.fn = [fn, cores, calls](Interpreter& in, CallArgs& args) -> Value {
+  b.fn = [fn, traits, calls](Interpreter& in, CallArgs& args) -> Value {
     const std::string& executor = in.options().executor;
     if (executor == "plan" || executor == "calibrate") {
       if (!calls->plan) {
@@ -441,7 +520,7 @@ void define_stage_builtin(Interpreter& in, const std::shared_ptr<StageCalls>& ca
       calls->scheduler = std::make_unique<Scheduler>(in);
       in.at_end([calls] { calls->scheduler->drain(); });
     }
-    return calls->scheduler->submit(in, args, fn, cores);
+    return calls->scheduler->submit(in, args, fn, traits);
   };
   in.define(std::move(b));
 }

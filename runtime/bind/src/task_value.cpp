@@ -5,9 +5,11 @@
 
 #include "tess/runtime/task_value.hpp"
 
+#include "tess/base/atomic_file.hpp"
 #include "tess/experiment/demos_facts.hpp"
 #include "tess/experiment/evaluate.hpp"
 #include "tess/experiment/slurm.hpp"
+#include "tess/experiment/stage.hpp"
 #include "tess/experiment/workers.hpp"
 #include "tess/planner/planner.hpp"
 #include "tess/runtime/design_value.hpp"
@@ -232,9 +234,23 @@ experiment::StageContext stage_context(const Interpreter& in) {
   c.log_stages = !stage_worker_state().reading_back && !stage_worker_state().planning;
   c.dry_run = stage_worker_state().planning;
   c.interrupt = &Interpreter::interrupt_requested;
-  if (in.options().executor == "slurm")
+  if (in.options().executor == "slurm") {
     c.slurm = std::make_shared<const experiment::SlurmSettings>(
         experiment::slurm_settings(in.options().slurm));
+    const StageWorkerState& worker = stage_worker_state();
+    // An input made meanwhile (a policy with its sidecar) has nothing left to wait for.
+    auto made = [](const std::filesystem::path& f) {
+      return std::filesystem::exists(f) &&
+             (f.extension() != ".tpol" || std::filesystem::exists(f.string() + ".json"));
+    };
+    for (const PromisedInput& p : worker.after)
+      if (!made(p.path)) c.slurm_after.push_back(p.job);
+    if (!worker.promise_file.empty())
+      c.slurm_submitted = [file = worker.promise_file](const experiment::Stage& stage,
+                                                       const std::string& job) {
+        base::write_file_atomic(file, job + "\n" + experiment::to_spec(stage));
+      };
+  }
   return c;
 }
 

@@ -98,32 +98,20 @@ void run_demo_shard(const DemoShard& r, const fs::path& output) {
   writer.finish();
 }
 
-fs::path make_demos(const StageContext& context, const DemosRequest& r) {
-  const std::string key = cache_key(describe(r));
-  const std::string& task = r.facts.task;
-  const fs::path path = context.cache_dir() / ("demos-" + task + "-" + key + ".hdf5");
-  const StageTimer timer(context, "demos", path);
-  if (context.dry_run && !fs::exists(path))
-    throw StageNotMade{"demos", static_cast<long>(r.jobs.size()), "demos", context.jobs};
-  // Another run making the same file is waited for; then its file is used.
-  const auto lock = lock_unless_made(
-      path, "demos", [&] { return fs::exists(path); }, context.interrupt);
-  if (!lock) {
-    timer.cached();
-    return path;
-  }
-  lock->remove_temporaries(path);  // left by a run killed while merging
+void run_demo_merge(const DemoMerge& m, const fs::path& output) {
+  data::DatasetInfo info = m.info;
+  info.attempts = 0;  // merge sums the shards' own counts
+  data::merge(m.shards, output.string(), info);
+}
 
-  data::DatasetInfo info = dataset_info(r.facts, key);
-  // Shards already on disk from an interrupted run are complete (written atomically): keep them.
-  const fs::path parts = context.cache_dir() / ("demos-" + task + "-" + key + ".parts");
-  fs::create_directories(parts);
-  lock->remove_temporaries_in(parts);  // of a killed worker
+namespace {
+
+// The request's shard stages, and those not on disk complete (`missing`).
+std::vector<Stage> shard_stages(const DemosRequest& r, const data::DatasetInfo& info,
+                                const fs::path& parts, std::vector<int>& missing, int& already) {
   const int n = static_cast<int>(r.jobs.size());
   const int shards = (n + kShardDemos - 1) / kShardDemos;
   std::vector<Stage> stages;
-  std::vector<int> missing;
-  int already = 0;
   for (int s = 0; s < shards; ++s) {
     stages.push_back(shard_stage(r, info, s, parts));
     const int size = static_cast<int>(std::get<DemoShard>(stages.back().inputs).jobs.size());
@@ -139,6 +127,48 @@ fs::path make_demos(const StageContext& context, const DemosRequest& r) {
     else
       missing.push_back(s);
   }
+  return stages;
+}
+
+}  // namespace
+
+fs::path make_demos(const StageContext& context, const DemosRequest& r) {
+  const std::string key = cache_key(describe(r));
+  const std::string& task = r.facts.task;
+  const fs::path path = context.cache_dir() / ("demos-" + task + "-" + key + ".hdf5");
+  const fs::path parts = context.cache_dir() / ("demos-" + task + "-" + key + ".parts");
+  const StageTimer timer(context, "demos", path);
+  if (context.dry_run && !fs::exists(path))
+    throw StageNotMade{"demos", static_cast<long>(r.jobs.size()), "demos", context.jobs};
+  // Another run making the same file is waited for; then its file is used. On a cluster each
+  // job takes the lock of its own output (the merge job the dataset's).
+  std::unique_ptr<CacheLock> lock;
+  if (!context.slurm) {
+    lock = lock_unless_made(
+        path, "demos", [&] { return fs::exists(path); }, context.interrupt);
+    if (!lock) {
+      timer.cached();
+      return path;
+    }
+    lock->remove_temporaries(path);  // left by a run killed while merging
+  } else if (fs::exists(path)) {
+    fs::remove_all(parts);  // of a run that stopped after the merge job
+    timer.cached();
+    return path;
+  }
+
+  const data::DatasetInfo info = dataset_info(r.facts, key);
+  // Shards already on disk from an interrupted run are complete (written atomically): keep them.
+  fs::create_directories(parts);
+  if (lock) lock->remove_temporaries_in(parts);  // of a killed worker
+  const int n = static_cast<int>(r.jobs.size());
+  std::vector<int> missing;
+  int already = 0;
+  const std::vector<Stage> stages = shard_stages(r, info, parts, missing, already);
+  DemoMerge merge{{}, info};
+  for (const Stage& s : stages) merge.shards.push_back(s.output.string());
+  const Stage merged = make_stage(std::move(merge), path);
+
   Progress progress("demos " + task, n, "demos");
   if (already > 0)
     std::fprintf(stderr, "demos %s: %d of %d demos found from an interrupted run\n", task.c_str(),
@@ -150,7 +180,7 @@ fs::path make_demos(const StageContext& context, const DemosRequest& r) {
   if (context.slurm) {
     std::vector<const Stage*> todo;
     for (int s : missing) todo.push_back(&stages[s]);
-    run_on_slurm(*context.slurm, todo, context, shown);
+    run_on_slurm(*context.slurm, {todo, {&merged}}, context, shown);
   } else {
     parallel_map(
         context.jobs, static_cast<int>(missing.size()),
@@ -159,14 +189,10 @@ fs::path make_demos(const StageContext& context, const DemosRequest& r) {
           return std::string();
         },
         shown);
+    run(merged, context);
   }
-  progress.finish();
-
-  std::vector<std::string> shard_paths;
-  for (const Stage& s : stages) shard_paths.push_back(s.output.string());
-  info.attempts = 0;  // merge sums the shards' own counts
-  data::merge(shard_paths, path.string(), info);
   fs::remove_all(parts);
+  progress.finish();
   timer.made(n - already, "demos");
   return path;
 }

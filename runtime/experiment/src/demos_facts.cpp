@@ -72,21 +72,23 @@ data::DatasetInfo dataset_info(const DemosFacts& f, const std::string& key) {
   return info;
 }
 
-DemosFacts demos_facts(const data::Dataset& d) {
-  const auto& attrs = d.info().attributes;
+DemosFacts demos_facts(const data::Dataset& d) { return demos_facts(d.info(), d.path()); }
+
+DemosFacts demos_facts(const data::DatasetInfo& info, const std::string& path) {
+  const auto& attrs = info.attributes;
   auto vocab = attrs.find("instruction_vocab"), table = attrs.find("instructions");
   if (vocab == attrs.end() || table == attrs.end())
-    throw data::DataError(d.path() + ": data: no instruction attributes (not made by demos())");
+    throw data::DataError(path + ": data: no instruction attributes (not made by demos())");
   DemosFacts f;
   try {
     f.vocab = json::parse(vocab->second).get<Vocabulary>();
     f.instructions =
         json::parse(table->second).get<std::map<std::string, std::vector<std::string>>>();
   } catch (const json::exception& e) {
-    throw data::DataError(d.path() + ": data: malformed instruction attributes: " + e.what());
+    throw data::DataError(path + ": data: malformed instruction attributes: " + e.what());
   }
   try {
-    const json env = json::parse(d.info().env_args);
+    const json env = json::parse(info.env_args);
     f.task = env.at("env_name").get<std::string>();
     const json& kw = env.at("env_kwargs");
     const json& s = kw.at("scene");
@@ -101,7 +103,7 @@ DemosFacts demos_facts(const data::Dataset& d) {
     f.episode.horizon = kw.at("horizon").get<int>();
     f.episode.render = !kw.at("camera_names").empty();
   } catch (const json::exception& e) {
-    throw data::DataError(d.path() + ": data: malformed env_args: " + e.what());
+    throw data::DataError(path + ": data: malformed env_args: " + e.what());
   }
   return f;
 }

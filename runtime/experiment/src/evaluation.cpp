@@ -79,7 +79,7 @@ ResultData evaluation_result(const StageContext& context, Evaluation e) {
   };
   if (context.slurm) {  // the job's worker takes the entry's lock
     const bool cached = made(stage);
-    if (!cached) run_on_slurm(*context.slurm, {&stage}, context);
+    if (!cached) run_on_slurm(*context.slurm, {{&stage}}, context);
     ResultData out = read();
     cached ? timer.cached() : timer.made(episodes(out), "episodes");
     return out;

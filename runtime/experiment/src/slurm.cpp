@@ -107,16 +107,18 @@ struct Array {
   std::vector<const Stage*> stages;
   fs::path logs;
   std::string kind;
+  std::vector<std::string> after;  // the jobs it waited on
   fs::path log(size_t task) const {
     return logs / (kind + "-" + job + "_" + std::to_string(task) + ".log");
   }
 };
 
 Array submit(const SlurmSettings& settings, const std::vector<const Stage*>& stages,
-             const StageContext& context) {
+             const std::vector<std::string>& after, const StageContext& context) {
   const fs::path dir = fs::absolute(context.cache_dir() / "slurm");
   Array a;
   a.stages = stages;
+  a.after = after;
   a.kind = stages.front()->kind();
   a.logs = dir / "logs";
   fs::create_directories(a.logs);
@@ -145,6 +147,12 @@ Array submit(const SlurmSettings& settings, const std::vector<const Stage*>& sta
                                    "--job-name=tessera-" + a.kind,
                                    "--chdir=" + fs::current_path().string(),
                                    "--output=" + (a.logs / (a.kind + "-%A_%a.log")).string()};
+  if (!after.empty()) {
+    std::string ids;
+    for (const std::string& job : after) ids += ":" + job;
+    argv.push_back("--dependency=afterok" + ids);
+    argv.push_back("--kill-on-invalid-dep=yes");  // a failed input cancels it, not strands it
+  }
   argv.insert(argv.end(), settings.sbatch_args.begin(), settings.sbatch_args.end());
   argv.push_back(script.string());
   const CommandResult r = run_command(argv);
@@ -226,19 +234,32 @@ SlurmSettings slurm_settings(const std::string& sbatch_options) {
   return s;
 }
 
-void run_on_slurm(const SlurmSettings& settings, const std::vector<const Stage*>& stages,
-                  const StageContext& context, const std::function<void(int done)>& on_done) {
-  if (stages.empty()) return;
+void run_on_slurm(const SlurmSettings& settings,
+                  const std::vector<std::vector<const Stage*>>& levels, const StageContext& context,
+                  const std::function<void(int done)>& on_done) {
   const size_t chunk = static_cast<size_t>(max_array_size());
   std::vector<Array> arrays;
-  for (size_t i = 0; i < stages.size(); i += chunk)
-    arrays.push_back(
-        submit(settings, {stages.begin() + i, stages.begin() + std::min(stages.size(), i + chunk)},
-               context));
+  std::vector<std::string> after = context.slurm_after;
+  size_t stages = 0;
+  for (const std::vector<const Stage*>& level : levels) {
+    if (level.empty()) continue;
+    std::vector<std::string> jobs;
+    for (size_t i = 0; i < level.size(); i += chunk) {
+      arrays.push_back(
+          submit(settings, {level.begin() + i, level.begin() + std::min(level.size(), i + chunk)},
+                 after, context));
+      jobs.push_back(arrays.back().job);
+    }
+    stages += level.size();
+    after = jobs;
+  }
+  if (arrays.empty()) return;
+  if (context.slurm_submitted)
+    context.slurm_submitted(*arrays.back().stages.front(), arrays.back().job);
   std::map<std::pair<size_t, size_t>, Clock::time_point> left;  // (array, task) -> when it left
   std::set<std::pair<size_t, size_t>> finished;
   Clock::time_point answered = Clock::now();
-  while (finished.size() < stages.size()) {
+  while (finished.size() < stages) {
     if (context.interrupt && context.interrupt->load()) {
       cancel(arrays);
       throw std::runtime_error("slurm: interrupted; the run's jobs were cancelled");
@@ -265,17 +286,20 @@ void run_on_slurm(const SlurmSettings& settings, const std::vector<const Stage*>
         // A file another node wrote may take a moment to show here (NFS attribute caches).
         if (!made(s) && Clock::now() - since < std::chrono::seconds(10)) continue;
         const std::string problem = output_problem(s);
+        std::string waited;
+        for (const std::string& job : a.after) waited += (waited.empty() ? "" : ", ") + job;
         if (!problem.empty())
           throw std::runtime_error("slurm: " + describe_stage(s) + " (job " + a.job + "_" +
                                    std::to_string(t) + ", " +
-                                   how_it_ended(a.job + "_" + std::to_string(t)) + "): " + problem +
-                                   "; log: " + a.log(t).string() +
+                                   how_it_ended(a.job + "_" + std::to_string(t)) +
+                                   (waited.empty() ? "" : ", queued behind job " + waited) +
+                                   "): " + problem + "; log: " + a.log(t).string() +
                                    "; finished stages are kept: run the script again to resume");
         finished.insert(id);
         if (on_done) on_done(static_cast<int>(finished.size()));
       }
     }
-    if (finished.size() < stages.size()) std::this_thread::sleep_for(settings.poll);
+    if (finished.size() < stages) std::this_thread::sleep_for(settings.poll);
   }
 }
 

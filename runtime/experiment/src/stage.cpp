@@ -61,6 +61,14 @@ DemoShard shard_from(const json& j) {
   return s;
 }
 
+json inputs_json(const DemoMerge& m) {
+  return {{"shards", m.shards}, {"info", spec::info(m.info)}};
+}
+
+DemoMerge merge_from(const json& j) {
+  return {j.at("shards").get<std::vector<std::string>>(), spec::info(j.at("info"))};
+}
+
 json inputs_json(const Training& t) {
   return {{"finetune", t.finetune},
           {"description", t.description},
@@ -129,6 +137,7 @@ Evaluation evaluation_from(const json& j, const std::string& path) {
 
 const char* Stage::kind() const {
   if (std::holds_alternative<DemoShard>(inputs)) return "demos";
+  if (std::holds_alternative<DemoMerge>(inputs)) return "merge";
   if (const auto* t = std::get_if<Training>(&inputs)) return t->finetune ? "finetune" : "train";
   return "evaluate";
 }
@@ -137,6 +146,14 @@ Stage make_stage(DemoShard shard, fs::path output) {
   Stage s;
   s.key = cache_key(inputs_json(shard).dump());
   s.inputs = std::move(shard);
+  s.output = std::move(output);
+  return s;
+}
+
+Stage make_stage(DemoMerge merge, fs::path output) {
+  Stage s;
+  s.key = merge.info.key;
+  s.inputs = std::move(merge);
   s.output = std::move(output);
   return s;
 }
@@ -162,6 +179,8 @@ void run(const Stage& stage, const StageContext& context) {
   if (stage.output.has_parent_path()) fs::create_directories(stage.output.parent_path());
   if (const auto* shard = std::get_if<DemoShard>(&stage.inputs))
     run_demo_shard(*shard, stage.output);
+  else if (const auto* m = std::get_if<DemoMerge>(&stage.inputs))
+    run_demo_merge(*m, stage.output);
   else if (const auto* t = std::get_if<Training>(&stage.inputs))
     run_training(*t, stage.key, stage.output, nullptr);
   else
@@ -193,6 +212,8 @@ void verify_output(const Stage& stage) {
     if (size != static_cast<int>(shard->jobs.size()))
       throw std::runtime_error("demo shard '" + path + "' holds " + std::to_string(size) +
                                " demos, not " + std::to_string(shard->jobs.size()));
+  } else if (std::holds_alternative<DemoMerge>(stage.inputs)) {
+    data::Dataset::open(path);
   } else if (std::holds_alternative<Training>(stage.inputs)) {
     load_trained_policy(path);
   } else {
@@ -222,6 +243,8 @@ Stage stage_from_spec(const std::string& text, const std::string& path) {
     const std::string kind = j.at("kind");
     if (kind == "demos")
       s.inputs = shard_from(j.at("inputs"));
+    else if (kind == "merge")
+      s.inputs = merge_from(j.at("inputs"));
     else if (kind == "train" || kind == "finetune")
       s.inputs = training_from(j.at("inputs"));
     else if (kind == "evaluate")

@@ -197,7 +197,7 @@ TrainedPolicy trained_policy(const StageContext& context, Training t,
     throw StageNotMade{name, tr.options.steps, "steps", tr.options.threads};
   if (context.slurm) {  // the job's worker takes the entry's lock
     const bool cached = made(stage);
-    if (!cached) run_on_slurm(*context.slurm, {&stage}, context);
+    if (!cached) run_on_slurm(*context.slurm, {{&stage}}, context);
     TrainedPolicy p = load_trained_policy(path.string());
     cached ? timer.cached() : timer.made(tr.options.steps, "steps");
     return p;

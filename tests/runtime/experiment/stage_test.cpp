@@ -219,6 +219,34 @@ TEST_F(StageTest, ADemoShardFromItsSpecInAFreshProcessWritesTheSameDemos) {
   }
 }
 
+TEST_F(StageTest, AMergeFromItsSpecInAFreshProcessWritesTheSameDataset) {
+  // Two shards of one demo each, merged in order.
+  DemoShard first = demo_shard(), second = demo_shard();
+  first.jobs.resize(1);
+  second.jobs.erase(second.jobs.begin());
+  DemoMerge merge{{}, first.info};
+  for (auto [i, shard] : {std::pair{0, first}, std::pair{1, second}}) {
+    const fs::path file = dir_ / ("shard-" + std::to_string(i) + ".hdf5");
+    run(make_stage(shard, file), context_);
+    merge.shards.push_back(file.string());
+  }
+  const Stage stage = make_stage(merge, dir_ / "merged.hdf5");
+  EXPECT_STREQ(stage.kind(), "merge");
+  EXPECT_EQ(stage.key, first.info.key);
+  EXPECT_EQ(to_spec(stage_from_spec(to_spec(stage), "stage.json")), to_spec(stage));
+  const auto [here, fresh] = run_both_ways(stage);
+  const data::Dataset a = data::Dataset::open(here.string()),
+                      b = data::Dataset::open(fresh.string());
+  ASSERT_EQ(a.size(), 2);
+  ASSERT_EQ(b.size(), 2);
+  EXPECT_EQ(b.info().attributes, a.info().attributes);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(b.read(i).actions, a.read(i).actions);
+    EXPECT_EQ(a.read(i).seed, demo_shard().jobs[i].seed);
+  }
+  EXPECT_NO_THROW(verify_output(stage));
+}
+
 TEST_F(StageTest, ATrainingReadBackFromItsSpecIsTheSameStage) {
   Training t = state_training(dir_ / "demos.hdf5");
   t.options.freeze = {"obs."};

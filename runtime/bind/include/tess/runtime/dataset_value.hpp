@@ -14,6 +14,10 @@ namespace tess::runtime {
 class DatasetValue : public lang::NativeObject {
  public:
   explicit DatasetValue(std::shared_ptr<const data::Dataset> d) : data(std::move(d)) {}
+  // A dataset a cluster job is still making (--executor slurm): its file and attributes, which
+  // a stage call reading it needs to be queued behind that job. Only stage calls see one.
+  DatasetValue(std::string path, data::DatasetInfo info)
+      : promised_path_(std::move(path)), promised_info_(std::move(info)) {}
   std::string type_name() const override { return "dataset"; }
   std::string repr() const override;
   bool get_field(const std::string& name, lang::Value& out) const override;
@@ -21,7 +25,14 @@ class DatasetValue : public lang::NativeObject {
   bool length(int64_t& out) const override;
   bool index(lang::Interpreter& in, const lang::Value& key, lang::Value& out) const override;
 
-  std::shared_ptr<const data::Dataset> data;
+  const std::string& path() const { return data ? data->path() : promised_path_; }
+  const data::DatasetInfo& info() const { return data ? data->info() : promised_info_; }
+
+  std::shared_ptr<const data::Dataset> data;  // null while a job makes it
+
+ private:
+  std::string promised_path_;
+  data::DatasetInfo promised_info_;
 };
 
 const DatasetValue& dataset_arg(const lang::CallArgs& a, size_t i, std::string_view name);

@@ -21,6 +21,10 @@ class PolicyValue : public lang::NativeObject, public experiment::TrainedPolicy 
   std::string repr() const override;
   bool get_field(const std::string& name, lang::Value& out) const override;
   std::vector<std::string> field_names() const override;
+
+  // Still being made by a cluster job (--executor slurm): `policy` is untrained, of its shape.
+  // Only stage calls see one.
+  bool promised = false;
 };
 
 const PolicyValue& policy_arg(const lang::CallArgs& a, size_t i, std::string_view name);

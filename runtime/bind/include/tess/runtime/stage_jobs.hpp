@@ -16,12 +16,22 @@
 // failure found later is reported where the value is read (or at the script's end), at the
 // position of the call that made it. A worker killed by a signal runs again once; Ctrl-C reaches
 // the workers through the driver.
+//
+// Under --executor slurm a call that reads another call's value need not wait for it to be made:
+// once the job making that value is submitted, its worker tells the driver the value's promise
+// (the file it will be, and what is known of it before), and the calls reading it are submitted
+// at once, queued behind that job (sbatch --dependency=afterok).
 #pragma once
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "tess/lang/interpreter.hpp"
+
+namespace tess::experiment {
+struct Stage;
+}
 
 namespace tess::runtime {
 
@@ -32,20 +42,40 @@ using CoresOf = std::function<int(const lang::CallArgs&)>;
 class StageCalls;
 std::shared_ptr<StageCalls> stage_calls();
 
+// What the scheduler knows of a stage builtin's calls besides their function.
+struct StageTraits {
+  CoresOf cores;  // empty: 0
+  // --executor slurm: the value a call promises once the job making it is submitted, from that
+  // job's stage and the call's arguments. Empty: its calls promise nothing.
+  std::function<lang::Value(const experiment::Stage&, const lang::CallArgs&)> promise;
+  // Whether a call with these arguments may be submitted on its inputs' promises (empty: no).
+  std::function<bool(const lang::CallArgs&)> takes_promises;
+};
+
 // Defines a builtin whose calls become handles as above (unless --executor inline); in a worker,
 // and with --executor inline, it is `fn` itself.
 void define_stage_builtin(lang::Interpreter& in, const std::shared_ptr<StageCalls>& calls,
                           const std::string& group, const std::string& signature, std::string doc,
-                          lang::NativeFn fn, CoresOf cores = {});
+                          lang::NativeFn fn, StageTraits traits = {});
+
+// A promised input of a call running in a worker: the job making it, and its file.
+struct PromisedInput {
+  std::string job;
+  std::string path;
+};
 
 // In a worker: the worker processes its stage may use (0: the run's --jobs). In the driver,
 // while a finished call is read back: its worker logged its stages already; while a call's
 // arguments are checked before it becomes a handle: stage_context() throws ArgumentsChecked.
+// Under --executor slurm, in a worker: the promised inputs its jobs are queued behind, and the
+// file its own promise goes to.
 struct StageWorkerState {
   int jobs = 0;
   bool reading_back = false;
   bool checking = false;
   bool planning = false;  // tessera plan: stage_context() makes a dry-run context
+  std::vector<PromisedInput> after;
+  std::string promise_file;
 };
 StageWorkerState& stage_worker_state();
 

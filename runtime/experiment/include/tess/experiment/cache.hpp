@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <initializer_list>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace tess::experiment {
 
@@ -22,6 +24,7 @@ std::string cache_key(const std::string& description);
 std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_t> indices);
 
 struct SlurmSettings;
+struct Stage;
 
 // Where stages run: the cache folder they read and write, the run's output folder (for its
 // stages.csv and videos), the worker processes they may use, the flag Ctrl-C sets, and the
@@ -33,6 +36,11 @@ struct StageContext {
   std::shared_ptr<const SlurmSettings> slurm;
   bool log_stages = true;  // whether stages append their lines to <out>/stages.csv
   bool dry_run = false;    // `tessera plan`: a stage not made throws StageNotMade instead
+  // --executor slurm: the jobs whose success the jobs submitted here wait for in the queue
+  // (sbatch --dependency=afterok), and who is told, once they are submitted, the stage that
+  // makes the call's value with its job (so that the calls reading it can be queued behind it).
+  std::vector<std::string> slurm_after;
+  std::function<void(const Stage& stage, const std::string& job)> slurm_submitted;
   std::filesystem::path cache_dir() const;  // <out_dir>/cache, created on first use
 };
 

@@ -42,11 +42,19 @@ struct DemoShard {
   data::DatasetInfo info;
 };
 
+// The stage that merges a dataset's shard files, in order, into the dataset.
+struct DemoMerge {
+  std::vector<std::string> shards;
+  data::DatasetInfo info;
+};
+
 // The description the dataset's cache key is made of (the env_args, every job and the factors).
 std::string describe(const DemosRequest& r);
 
 // Plans the shard's demos and writes its file, atomically.
 void run_demo_shard(const DemoShard& shard, const std::filesystem::path& output);
+// Merges the shards into `output`, atomically.
+void run_demo_merge(const DemoMerge& merge, const std::filesystem::path& output);
 
 // The dataset of `r`: from the cache, or made shard by shard (missing shards in parallel
 // workers) and merged. Another run making the same file is waited for.

@@ -43,5 +43,7 @@ data::DatasetInfo dataset_info(const DemosFacts& f, const std::string& key);
 // are missing or malformed (a file not made by demos()). Only what the later stages read is
 // filled in: task, scene, episode.horizon and render, vocab and instructions.
 DemosFacts demos_facts(const data::Dataset& d);
+// The same from the attributes of the dataset file at `path` (which need not exist yet).
+DemosFacts demos_facts(const data::DatasetInfo& info, const std::string& path);
 
 }  // namespace tess::experiment

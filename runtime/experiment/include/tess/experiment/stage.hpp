@@ -1,12 +1,13 @@
-// A stage: one costly step of an experiment (the demos of one shard of tuples, a training run,
-// a finetune, an evaluation) as a plain value: its kind with its inputs and parameters, its
-// content key and its output file. A stage is written to a small spec file and read back, so
-// that another process (`tessera stage SPEC`, a cluster job) runs it and writes the same bytes
-// as running it here.
+// A stage: one costly step of an experiment (the demos of one shard of tuples, the merge of a
+// dataset's shards, a training run, a finetune, an evaluation) as a plain value: its kind with its
+// inputs and parameters, its content key and its output file. A stage is written to a small spec
+// file and read back, so that another process (`tessera stage SPEC`, a cluster job) runs it and
+// writes the same bytes as running it here.
 //
-// Spec file (JSON): {"format": "tessera-stage-1", "kind": "demos" | "train" | "finetune" |
-// "evaluate", "key": "...", "output": "path", "inputs": {... the kind's inputs ...}}. Paths are as
-// the run that built the stage gave them: relative ones are relative to its working directory.
+// Spec file (JSON): {"format": "tessera-stage-1", "kind": "demos" | "merge" | "train" |
+// "finetune" | "evaluate", "key": "...", "output": "path", "inputs": {... the kind's inputs ...}}.
+// Paths are as the run that built the stage gave them: relative ones are relative to its working
+// directory.
 #pragma once
 #include <filesystem>
 #include <string>
@@ -20,14 +21,18 @@
 namespace tess::experiment {
 
 struct Stage {
-  std::variant<DemoShard, Training, Evaluation> inputs;  // the kind, with its inputs and parameters
+  // the kind, with its inputs and parameters
+  std::variant<DemoShard, DemoMerge, Training, Evaluation> inputs;
   std::string key;               // content key: the output is cached under it
   std::filesystem::path output;  // the file run() writes
-  const char* kind() const;      // "demos", "train", "finetune", "evaluate"
+  const char* kind() const;      // "demos", "merge", "train", "finetune", "evaluate"
 };
 
 // The stage of a demo shard, keyed by its inputs, writing `output`.
 Stage make_stage(DemoShard shard, std::filesystem::path output);
+// The stage that merges a dataset's shards into the dataset file `output`, keyed by the dataset's
+// key.
+Stage make_stage(DemoMerge merge, std::filesystem::path output);
 // The stage of a training run, keyed by t.description, writing <cache>/policy-KEY.tpol
 // (finetune-KEY.tpol) and its sidecar.
 Stage make_stage(Training t, const StageContext& context);
