@@ -487,8 +487,8 @@ void CallArgs::expect_count(size_t min, size_t max) const {
 
 void CallArgs::type_error(std::string_view name, const char* expected, const Value& got) const {
   // Domain values print as whole tables: their type says enough.
-  std::string shown =
-      got.type() == Type::Native ? type_name(got) : type_name(got) + " " + repr(got);
+  std::string shown = got.type() == Type::Native || got.is_nil() ? type_name(got)
+                                                                 : type_name(got) + " " + repr(got);
   throw Error(function_ + "(): '" + std::string(name) + "' must be " + expected + ", got " + shown);
 }
 

@@ -9,7 +9,8 @@
 # - without sbatch on PATH, with a cancelled job, with the controller down and with a truncated
 #   output, the run stops with an error naming the stage (and the job's log), and a rerun
 #   resumes;
-# - under a MaxArraySize of 1 the shards of one call go as several arrays;
+# - under a MaxArraySize of 1 the shards of one call go as several arrays, and on two nodes with
+#   --slurm "--exclusive" the jobs run on both, with the same results;
 # - a failed demo shard cancels the jobs queued behind it, and the error names the shard's stage.
 # The cluster is stopped however the test ends; the test ends by itself within 280 s.
 # usage: slurm_experiment_test.sh TESSERA
@@ -98,14 +99,17 @@ grep -Eq "error: train_policy\(\): slurm: sbatch did not take the 1 train stage\
   { echo "FAIL: no error naming the stage sbatch could not submit"; cat down.err; exit 1; }
 
 # Resumes: a rerun of the cancelled run with the controller back reuses the demos. The new
-# controller's MaxArraySize is 1: the two demo shards of a new run go as two arrays.
+# cluster has two nodes and a MaxArraySize of 1: the two demo shards of a new run go as two
+# arrays, and its jobs, each taking a whole node, run on both nodes.
 "$here/slurm_cluster.sh" stop "$work/cluster"
-eval "$(SLURM_MAX_ARRAY_SIZE=1 "$here/slurm_cluster.sh" start "$work/cluster")"
+eval "$(SLURM_MAX_ARRAY_SIZE=1 "$here/slurm_cluster.sh" start "$work/cluster" 2)"
 "$tessera" run "$here/toy.tess" --out cancel --executor slurm > resumed.txt 2> resumed.err ||
   { echo "FAIL: the rerun after the cancelled job failed"; cat resumed.err; exit 1; }
 grep -q "^demos,.*,cached," cancel/stages.csv || { echo "FAIL: the rerun made the demos again"; exit 1; }
-"$tessera" run "$here/toy.tess" --out split --executor slurm > split.txt
-cmp inline.txt split.txt || { echo "FAIL: the run with split arrays printed other results"; exit 1; }
+"$tessera" run "$here/toy.tess" --out split --executor slurm --slurm "--exclusive" > split.txt
+cmp inline.txt split.txt || { echo "FAIL: the run with split arrays on two nodes printed other results"; exit 1; }
+nodes="$(scontrol -o show jobs | grep -o " NodeList=n[12] " | sort -u | wc -l)"
+[ "$nodes" = 2 ] || { echo "FAIL: the jobs did not run on both nodes"; scontrol -o show jobs; exit 1; }
 [ "$(ls split/cache/slurm/logs/demos-*_0.log | wc -l)" = 2 ] ||
   { echo "FAIL: the demo shards did not go as two arrays of one"; ls split/cache/slurm/logs; exit 1; }
 

@@ -162,10 +162,10 @@ class StagePlan {
       ++calibrated_[name];
       return calibrate(in, call, args, fn);
     }
-    if (calibrating_) return lang::make_native<PlannedValue>(0, what, "");
     const Value* label = args.keyword("label");
     const std::string label_text =
         label && label->type() == lang::Type::String ? lang::str(*label) : "";
+    if (calibrating_) return lang::make_native<PlannedValue>(0, what, label_text);
     auto planned_value = [&] {
       return lang::make_native<PlannedValue>(stages_.size() - 1, what, label_text);
     };
