@@ -5,6 +5,8 @@
 #   default local executor (forked workers, stages at the same time);
 # - the trainings are queued behind the demos' merge job and the evaluation behind the trainings
 #   (sbatch --dependency=afterok), before the demos are made;
+# - a camera training's pose encoder is pretrained by a job of its own, queued behind the merge,
+#   and gives the same encoder, policy and result as inline;
 # - a second run submits nothing and prints the same;
 # - without sbatch on PATH, with a cancelled job, with the controller down and with a truncated
 #   output, the run stops with an error naming the stage (and the job's log), and a rerun
@@ -60,6 +62,17 @@ last_train="$(grep -- "--job-name=tessera-train " sbatch.log | tail -n 1 | cut -
 awk -v a="$last_train" -v b="$made" 'BEGIN { exit !(a < b) }' ||
   { echo "FAIL: the trainings were submitted after the demos were made"; exit 1; }
 grep -c ",made," slurm/stages.csv | grep -qx 4 || { echo "FAIL: stages.csv lacks the made stages"; cat slurm/stages.csv; exit 1; }
+
+"$tessera" run "$here/toy_pose.tess" --out pose_inline --executor inline > pose_inline.txt
+: > sbatch.log
+"$tessera" run "$here/toy_pose.tess" --out pose --executor slurm > pose.txt 2> pose.err ||
+  { echo "FAIL: the camera run failed"; cat pose.err; exit 1; }
+cmp pose_inline.txt pose.txt || { echo "FAIL: the camera run printed other results"; exit 1; }
+for f in pose_inline/cache/encoder-*.tenc pose_inline/cache/*.tpol pose_inline/cache/result-*.json; do
+  cmp "$f" "pose/cache/$(basename "$f")" || { echo "FAIL: the camera run made another $(basename "$f")"; exit 1; }
+done
+grep -q -- "--job-name=tessera-pretrain .*--dependency=afterok:[0-9]* " sbatch.log ||
+  { echo "FAIL: the pretraining was not a job queued behind the merge"; cat sbatch.log; exit 1; }
 
 "$tessera" run "$here/toy.tess" --out slurm --executor slurm > again.txt
 cmp inline.txt again.txt || { echo "FAIL: the rerun printed other results"; exit 1; }

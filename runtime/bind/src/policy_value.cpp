@@ -244,16 +244,21 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
               a.get_bool(CallArgs::keyword_only, "relative", obs == "state" || pose);
           apply_model(a, cfg);
           describe["model"] = cfg.describe();
-          const experiment::StageContext context = stage_context(in);
+          experiment::StageContext context = stage_context(in);
           experiment::Training t;
           t.data = d.path();
           t.loaded_data = d.data;
           t.obs = obs;
           if (pose) {
             const nn::EncoderConfig camera = experiment::encoder_for(facts);
-            const experiment::PretrainedEncoder e =
-                experiment::pretrained_pose_encoder(context, *d.data, facts, camera.height,
-                                                    camera.width, encoder_steps, encoder_layouts);
+            const experiment::PretrainedEncoder e = experiment::pretrained_pose_encoder(
+                context,
+                {d.path(), d.info().key, camera.height, camera.width, entities, encoder_steps,
+                 encoder_layouts},
+                d.data.get());
+            // The dataset is made now: a cluster job need not wait for it (nor could it, once
+            // the controller has forgotten a job that ended minutes ago).
+            context.slurm_after.clear();
             t.pose_encoder = e.path;
             t.loaded_encoder = e.encoder;
             describe["encoder"]["weights"] = experiment::weights_key(*e.encoder);
@@ -273,16 +278,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
              return promised_policy(stage, t.config, t.obs,
                                     experiment::demos_facts(d.info(), d.path()).vocab);
            },
-       // The pose encoder is pretrained on the dataset's frames: those must be made first.
-       .takes_promises =
-           [](const CallArgs& a) {
-             const Value* obs = a.keyword("obs");
-             const Value* encoder = a.keyword("encoder");
-             auto is = [](const Value* v, const char* text) {
-               return v && v->type() == Type::String && v->as<lang::StringObj>()->text == text;
-             };
-             return !is(obs, "rgb") || is(encoder, "random");
-           }});
+       .takes_promises = true});
   define_stage_builtin(
       in, calls, "experiments",
       "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: "
@@ -327,7 +323,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
              const PolicyValue& base = policy_arg(a, 0, "policy");
              return promised_policy(stage, base.policy->config, base.obs, base.vocab);
            },
-       .takes_promises = [](const CallArgs&) { return true; }});
+       .takes_promises = true});
 }
 
 }  // namespace tess::runtime

@@ -239,7 +239,7 @@ void define_result_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           return experiment::evaluation_result(stage_context(in), std::move(r));
         }));
       },
-      {.takes_promises = [](const CallArgs&) { return true; }});
+      {.takes_promises = true});
 }
 
 }  // namespace tess::runtime

@@ -261,8 +261,7 @@ class Scheduler {
       Job& j = *jobs_[i];
       if (j.state != Job::State::Queued) continue;
       bool ready = true;
-      const bool on_promises =
-          slurm_ && j.traits.takes_promises && j.traits.takes_promises(*j.args);
+      const bool on_promises = slurm_ && j.traits.takes_promises;
       for (const auto& input : j.inputs) {
         if (input->state == Job::State::Failed) {  // the input's failure is this one's too
           j.state = Job::State::Failed;

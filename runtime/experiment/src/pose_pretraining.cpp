@@ -14,6 +14,8 @@
 #include "tess/design/output.hpp"
 #include "tess/experiment/cache_lock.hpp"
 #include "tess/experiment/progress.hpp"
+#include "tess/experiment/slurm.hpp"
+#include "tess/experiment/stage.hpp"
 #include "tess/experiment/tokens.hpp"
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/observation.hpp"
@@ -188,68 +190,101 @@ json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::C
   return out;
 }
 
-}  // namespace
-
-PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const data::Dataset& d,
-                                          const DemosFacts& facts, int height, int width, int steps,
-                                          int layouts) {
-  const int entities = facts.entities();
+nn::PoseEncoderConfig encoder_config(const PosePretraining& p) {
   nn::PoseEncoderConfig cfg;
-  cfg.height = height;
-  cfg.width = width;
-  cfg.targets = entities * nn::kPoseDim;
-  cfg.steps = steps;
-  // "version": bumped when the network, its loss or the choice of pretraining frames change.
-  const json describe{{"pose_encoder", d.info().key},
-                      {"version", 4},
-                      {"steps", steps},
-                      {"layouts", layouts},
-                      {"channels", cfg.channels},
-                      {"features", cfg.features},
-                      {"hidden", cfg.hidden},
-                      {"batch", cfg.batch},
-                      {"lr", cfg.lr},
-                      {"seed", cfg.seed}};
-  const fs::path path = context.cache_dir() / ("encoder-" + cache_key(describe.dump()) + ".tenc");
-  const StageTimer timer(context, "pretrain", path);
-  if (context.dry_run && !(fs::exists(path) && fs::exists(path.string() + ".json")))
-    throw StageNotMade{"pretrain", steps, "steps", context.jobs};
-  const auto lock = lock_unless_made(
-      path, "pretrain", [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); },
-      context.interrupt);
-  if (!lock) {
-    auto cached = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(path.string()));
-    if (!(cached->config() == cfg))
-      throw nn::CheckpointError("checkpoint '" + path.string() + "': a different pose encoder");
-    timer.cached();
-    return {cached, path.string()};
-  }
-  for (const std::string& file : {path.string(), path.string() + ".json"})
-    lock->remove_temporaries(file);
-  const sim::SceneSpec& scene = facts.scene;
-  const Frames f = sample_frames(d, scene, entities, cfg, layouts);
+  cfg.height = p.height;
+  cfg.width = p.width;
+  cfg.targets = p.entities * nn::kPoseDim;
+  cfg.steps = p.steps;
+  return cfg;
+}
+
+// Pretrains on `d` and writes the encoder to `output`, its held-out errors to `output`.json.
+std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::Dataset& d,
+                                          const fs::path& output) {
+  const nn::PoseEncoderConfig cfg = encoder_config(p);
+  const sim::SceneSpec scene = demos_facts(d).scene;
+  const Frames f = sample_frames(d, scene, p.entities, cfg, p.layouts);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   std::vector<nn::CameraFrame> frames;
   for (std::size_t j = 0; j < f.heldout.size(); ++j)
     frames.push_back({f.pixels.data() + 2 * j * frame, f.pixels.data() + (2 * j + 1) * frame});
   auto enc = std::make_shared<nn::PoseEncoder>(cfg);
-  Progress progress("pretrain encoder", steps, "steps");
+  Progress progress("pretrain encoder", p.steps, "steps");
   const nn::PoseFit fit = nn::train_pose_encoder(
       *enc, frames, f.targets, f.heldout,
       [&](int s) {
-        if (s % 20 == 0 || s == steps) progress.update(s);
+        if (s % 20 == 0 || s == p.steps) progress.update(s);
       },
       &f.keypoints);
   progress.finish();
-  json info = position_errors(fit.heldout_rms, entities);
+  json info = position_errors(fit.heldout_rms, p.entities);
   info["frames"] = frames.size();
   info["final_loss"] = fit.losses.back();
   info["final_keypoint_loss"] = fit.keypoint_losses.back();
   info["object_errors_by_hand_distance"] =
       errors_by_hand_distance(*enc, frames, f, static_cast<int>(scene.objects.size()));
-  design::write_text_file(path.string() + ".json", info.dump(1) + "\n");
-  nn::save_pose_encoder(*enc, path.string());  // last: its presence says the entry is finished
-  timer.made(steps, "steps");
+  design::write_text_file(output.string() + ".json", info.dump(1) + "\n");
+  nn::save_pose_encoder(*enc, output.string());  // last: its presence says the entry is finished
+  return enc;
+}
+
+}  // namespace
+
+std::string describe(const PosePretraining& p) {
+  const nn::PoseEncoderConfig cfg = encoder_config(p);
+  // "version": bumped when the network, its loss or the choice of pretraining frames change.
+  return json{{"pose_encoder", p.data_key},
+              {"version", 4},
+              {"steps", p.steps},
+              {"layouts", p.layouts},
+              {"channels", cfg.channels},
+              {"features", cfg.features},
+              {"hidden", cfg.hidden},
+              {"batch", cfg.batch},
+              {"lr", cfg.lr},
+              {"seed", cfg.seed}}
+      .dump();
+}
+
+void run_pose_pretraining(const PosePretraining& p, const fs::path& output) {
+  pretrain(p, data::Dataset::open(p.data), output);
+}
+
+PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const PosePretraining& p,
+                                          const data::Dataset* loaded) {
+  const Stage stage = make_stage(p, context);
+  const fs::path& path = stage.output;
+  const StageTimer timer(context, "pretrain", path);
+  if (context.dry_run && !made(stage))
+    throw StageNotMade{"pretrain", p.steps, "steps", context.jobs};
+  auto load = [&] {
+    auto cached = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(path.string()));
+    if (!(cached->config() == encoder_config(p)))
+      throw nn::CheckpointError("checkpoint '" + path.string() + "': a different pose encoder");
+    return PretrainedEncoder{cached, path.string()};
+  };
+  if (context.slurm) {  // the job's worker takes the entry's lock
+    StageContext job = context;
+    job.slurm_submitted = nullptr;  // what the call promises is its training, not this
+    const bool cached = made(stage);
+    if (!cached) run_on_slurm(*context.slurm, {{&stage}}, job);
+    const PretrainedEncoder e = load();
+    cached ? timer.cached() : timer.made(p.steps, "steps");
+    return e;
+  }
+  const auto lock = lock_unless_made(
+      path, "pretrain", [&] { return made(stage); }, context.interrupt);
+  if (!lock) {
+    const PretrainedEncoder e = load();
+    timer.cached();
+    return e;
+  }
+  for (const std::string& file : {path.string(), path.string() + ".json"})
+    lock->remove_temporaries(file);
+  std::shared_ptr<nn::PoseEncoder> enc =
+      loaded ? pretrain(p, *loaded, path) : pretrain(p, data::Dataset::open(p.data), path);
+  timer.made(p.steps, "steps");
   return {enc, path.string()};
 }
 

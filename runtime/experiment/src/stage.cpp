@@ -11,6 +11,7 @@
 #include "tess/data/dataset.hpp"
 #include "tess/experiment/cache_lock.hpp"
 #include "tess/experiment/policy_file.hpp"
+#include "tess/nn/checkpoint.hpp"
 
 namespace tess::experiment {
 
@@ -67,6 +68,17 @@ json inputs_json(const DemoMerge& m) {
 
 DemoMerge merge_from(const json& j) {
   return {j.at("shards").get<std::vector<std::string>>(), spec::info(j.at("info"))};
+}
+
+json inputs_json(const PosePretraining& p) {
+  return {{"data", p.data},      {"data_key", p.data_key}, {"height", p.height},
+          {"width", p.width},    {"entities", p.entities}, {"steps", p.steps},
+          {"layouts", p.layouts}};
+}
+
+PosePretraining pretraining_from(const json& j) {
+  return {j.at("data"),     j.at("data_key"), j.at("height"), j.at("width"),
+          j.at("entities"), j.at("steps"),    j.at("layouts")};
 }
 
 json inputs_json(const Training& t) {
@@ -138,6 +150,7 @@ Evaluation evaluation_from(const json& j, const std::string& path) {
 const char* Stage::kind() const {
   if (std::holds_alternative<DemoShard>(inputs)) return "demos";
   if (std::holds_alternative<DemoMerge>(inputs)) return "merge";
+  if (std::holds_alternative<PosePretraining>(inputs)) return "pretrain";
   if (const auto* t = std::get_if<Training>(&inputs)) return t->finetune ? "finetune" : "train";
   return "evaluate";
 }
@@ -155,6 +168,14 @@ Stage make_stage(DemoMerge merge, fs::path output) {
   s.key = merge.info.key;
   s.inputs = std::move(merge);
   s.output = std::move(output);
+  return s;
+}
+
+Stage make_stage(PosePretraining p, const StageContext& context) {
+  Stage s;
+  s.key = cache_key(describe(p));
+  s.output = context.cache_dir() / ("encoder-" + s.key + ".tenc");
+  s.inputs = std::move(p);
   return s;
 }
 
@@ -181,6 +202,8 @@ void run(const Stage& stage, const StageContext& context) {
     run_demo_shard(*shard, stage.output);
   else if (const auto* m = std::get_if<DemoMerge>(&stage.inputs))
     run_demo_merge(*m, stage.output);
+  else if (const auto* p = std::get_if<PosePretraining>(&stage.inputs))
+    run_pose_pretraining(*p, stage.output);
   else if (const auto* t = std::get_if<Training>(&stage.inputs))
     run_training(*t, stage.key, stage.output, nullptr);
   else
@@ -201,8 +224,9 @@ bool run_locked(const Stage& stage, const StageContext& context) {
 
 bool made(const Stage& stage) {
   if (!fs::exists(stage.output)) return false;
-  return !std::holds_alternative<Training>(stage.inputs) ||
-         fs::exists(stage.output.string() + ".json");
+  const bool sidecar = std::holds_alternative<Training>(stage.inputs) ||
+                       std::holds_alternative<PosePretraining>(stage.inputs);
+  return !sidecar || fs::exists(stage.output.string() + ".json");
 }
 
 void verify_output(const Stage& stage) {
@@ -214,6 +238,8 @@ void verify_output(const Stage& stage) {
                                " demos, not " + std::to_string(shard->jobs.size()));
   } else if (std::holds_alternative<DemoMerge>(stage.inputs)) {
     data::Dataset::open(path);
+  } else if (std::holds_alternative<PosePretraining>(stage.inputs)) {
+    nn::load_pose_encoder(path);
   } else if (std::holds_alternative<Training>(stage.inputs)) {
     load_trained_policy(path);
   } else {
@@ -245,6 +271,8 @@ Stage stage_from_spec(const std::string& text, const std::string& path) {
       s.inputs = shard_from(j.at("inputs"));
     else if (kind == "merge")
       s.inputs = merge_from(j.at("inputs"));
+    else if (kind == "pretrain")
+      s.inputs = pretraining_from(j.at("inputs"));
     else if (kind == "train" || kind == "finetune")
       s.inputs = training_from(j.at("inputs"));
     else if (kind == "evaluate")

@@ -48,8 +48,8 @@ struct StageTraits {
   // --executor slurm: the value a call promises once the job making it is submitted, from that
   // job's stage and the call's arguments. Empty: its calls promise nothing.
   std::function<lang::Value(const experiment::Stage&, const lang::CallArgs&)> promise;
-  // Whether a call with these arguments may be submitted on its inputs' promises (empty: no).
-  std::function<bool(const lang::CallArgs&)> takes_promises;
+  // Whether its calls may be submitted on their inputs' promises.
+  bool takes_promises = false;
 };
 
 // Defines a builtin whose calls become handles as above (unless --executor inline); in a worker,

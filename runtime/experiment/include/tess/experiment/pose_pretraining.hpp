@@ -1,6 +1,7 @@
 // Pretraining the pose encoder of obs: "rgb" on a dataset's rendered frames, supervised by the
 // state tokens the simulator recorded beside them, and caching it (nn/pose_encoder.hpp says why).
 #pragma once
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -16,13 +17,26 @@ struct PretrainedEncoder {
   std::string path;  // its cache file
 };
 
-// The encoder pretrained for `steps` on `d`'s height x width frames (its facts' entities state
-// tokens each) and on frames of `layouts` new layouts of its scene, from the cache when it is
-// there. Its seed is fixed, as a downloaded encoder's weights would be: every policy trained
-// on `d` shares one encoder, whatever its own seed. Beside the cache file, `.json` records how
+// A pretraining as a stage: the dataset it learns from, the frames' size, the entities of its
+// state tokens, its steps and how many new layouts of the scene it renders besides the demos.
+struct PosePretraining {
+  std::string data;      // the dataset file
+  std::string data_key;  // its cache key
+  int height = 0, width = 0, entities = 0, steps = 0, layouts = 0;
+};
+
+// The description its cache key is made of.
+std::string describe(const PosePretraining& p);
+
+// Pretrains the encoder and writes it to `output`, with `output`.json beside it recording how
 // well it locates each entity in held-out demos.
-PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const data::Dataset& d,
-                                          const DemosFacts& facts, int height, int width, int steps,
-                                          int layouts);
+void run_pose_pretraining(const PosePretraining& p, const std::filesystem::path& output);
+
+// The encoder pretrained as `p` says, from the cache when it is there (else made here, on the
+// dataset `loaded` when it is open already, or as a cluster job). Its seed is fixed, as a
+// downloaded encoder's weights would be: every policy trained on one dataset shares one encoder,
+// whatever its own seed.
+PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const PosePretraining& p,
+                                          const data::Dataset* loaded = nullptr);
 
 }  // namespace tess::experiment
