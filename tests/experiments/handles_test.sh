@@ -3,7 +3,8 @@
 # results and the same policy and result files, bit for bit, as --executor inline (one stage at
 # a time, in this process); its two training runs run at the same time with --jobs 2; a worker
 # killed with kill -9 runs again, and a driver killed with kill -9 leaves a cache that a rerun
-# finishes with the same bytes.
+# finishes with the same bytes. On a terminal the driver shows the stages done, running and
+# queued.
 # usage: handles_test.sh TESSERA
 set -euo pipefail
 tessera="$1"
@@ -79,4 +80,15 @@ same_as_inline "$work/driver" "$work/driver.txt"
 if ls "$work"/driver/cache/*.lock "$work"/driver/cache/*.tmp* > /dev/null 2>&1; then
   echo "FAIL: a lock or temporary remains"; ls "$work/driver/cache"; exit 1
 fi
+
+# On a terminal (script(1) gives it one): the status line of the stages, with the time left once
+# one is done. The demos come from the cache.
+mkdir -p "$work/tty/cache"
+cp "$work"/inline/cache/demos-*.hdf5 "$work/tty/cache/"
+script -qefc "'$tessera' run '$script' --out '$work/tty' --jobs 2" /dev/null > "$work/tty.txt" ||
+  { echo "FAIL: the run on a terminal failed"; cat "$work/tty.txt"; exit 1; }
+grep -aEq "stages: 1 done, 2 running \(train_policy, train_policy\), 1 queued, [0-9]+ s" "$work/tty.txt" ||
+  { echo "FAIL: no status line of the two training runs"; cat -v "$work/tty.txt" | tail -5; exit 1; }
+grep -aEq "stages: 3 done, 1 running \(evaluate\), 0 queued, [0-9]+ s, about [0-9]+ s left" "$work/tty.txt" ||
+  { echo "FAIL: no status line with the time left"; cat -v "$work/tty.txt" | tail -5; exit 1; }
 echo "PASS"
