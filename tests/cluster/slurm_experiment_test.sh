@@ -143,6 +143,7 @@ grep -Eq "error: evaluate\(\): slurm: evaluate stage [0-9a-f]+ \(job [0-9_]+, CO
   { echo "FAIL: the truncated result was not named"; cat truncated.err; exit 1; }
 "$tessera" run "$here/toy.tess" --out truncated --executor slurm > truncated.txt
 cmp inline.txt truncated.txt || { echo "FAIL: the rerun after the truncated result printed other results"; exit 1; }
+
 # A demo shard that fails: the jobs queued behind it are cancelled, not left pending, and the
 # error is the shard's, at the demos() call. A rerun resumes.
 cat > failing.sh << EOF

@@ -1,5 +1,6 @@
 // The coverage model: features, the fit (recovers known weights within their standard errors,
-// standard errors shrink as data grow), the seen-pair prior and the model's checks.
+// standard errors shrink as data grow, the spread between runs), the seen-pair prior and the
+// model's checks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,9 +20,10 @@ namespace {
 double sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 
 // Synthetic results: random training sets of PPP of several sizes, every tuple evaluated
-// `episodes` times with success drawn from the logistic model with weights `w`.
+// `episodes` times with success drawn from the logistic model with weights `w`, each set's
+// logits shifted by a draw of N(0, spread^2) (a run that learned better or worse).
 std::vector<MeasuredSet> synthetic(const Space& s, const std::vector<double>& w, int sets,
-                                   int episodes, uint64_t seed) {
+                                   int episodes, uint64_t seed, double spread = 0) {
   Rng rng(seed);
   std::vector<MeasuredSet> out;
   Design all = full(s);
@@ -30,9 +32,10 @@ std::vector<MeasuredSet> synthetic(const Space& s, const std::vector<double>& w,
     MeasuredSet m;
     m.train = sample(s, n, SampleCover::None, rng.bits() >> 1).rows;
     CoverageCounts counts(s, m.train);
+    const double shift = spread * rng.normal();
     for (const Tuple& t : all.rows) {
       TupleFeatures f = counts.features(t);
-      double z = 0;
+      double z = shift;
       for (size_t j = 0; j < w.size(); ++j) z += w[j] * f.x[j];
       int wins = 0;
       for (int e = 0; e < episodes; ++e) wins += rng.uniform() < sigmoid(z);
@@ -94,6 +97,43 @@ TEST(CoverageFit, StandardErrorsShrinkLikeOneOverRootN) {
     EXPECT_GT(ratio, 0.35) << small.names[i];
     EXPECT_LT(ratio, 0.65) << small.names[i];
   }
+}
+
+TEST(CoverageFit, EstimatesTheSpreadBetweenRuns) {
+  Space s = ppp();
+  FitOptions o;
+  o.ridge = 0;
+  const CoverageModel none = fit(s, synthetic(s, kTrue, 60, 20, 5), o);
+  EXPECT_LT(none.run_spread, 0.15);
+  const CoverageModel some = fit(s, synthetic(s, kTrue, 60, 20, 5, 0.8), o);
+  EXPECT_GT(some.run_spread, 0.55);
+  EXPECT_LT(some.run_spread, 1.05);
+  // One set: nothing to tell a run's shift from the intercept.
+  EXPECT_EQ(fit(s, synthetic(s, kTrue, 1, 20, 5, 0.8), o).run_spread, 0);
+  // The intervals widen with it: a new run's OOD mean lands in its interval about 95% of the
+  // time, where the weights' uncertainty alone would miss most.
+  Prediction with = predict(&some, s, orthogonal(s).rows);
+  CoverageModel weights_only = some;
+  weights_only.run_spread = 0;
+  Prediction without = predict(&weights_only, s, orthogonal(s).rows);
+  EXPECT_GT(with.ood_hi - with.ood_lo, 2 * (without.ood_hi - without.ood_lo));
+  int inside = 0, runs = 200;
+  Rng rng(9);
+  CoverageCounts counts(s, orthogonal(s).rows);
+  for (int r = 0; r < runs; ++r) {
+    const double shift = 0.8 * rng.normal();
+    double sum = 0;
+    int n = 0;
+    for (const Tuple& t : full(s).rows) {
+      TupleFeatures f = counts.features(t);
+      if (f.in_train) continue;
+      double z = shift;
+      for (size_t j = 0; j < kTrue.size(); ++j) z += kTrue[j] * f.x[j];
+      sum += sigmoid(z), ++n;
+    }
+    inside += sum / n >= with.ood_lo && sum / n <= with.ood_hi;
+  }
+  EXPECT_GT(inside, 0.85 * runs);
 }
 
 TEST(CoverageFit, RidgeKeepsSeparatedDataFinite) {

@@ -85,7 +85,8 @@ std::string ModelValue::repr() const {
 }
 
 std::vector<std::string> ModelValue::field_names() const {
-  return {"factors", "features", "sets", "tuples", "episodes", "log_likelihood", "ridge"};
+  return {"factors",  "features",       "sets",  "tuples",
+          "episodes", "log_likelihood", "ridge", "run_spread"};
 }
 
 bool ModelValue::get_field(const std::string& name, Value& out) const {
@@ -103,6 +104,8 @@ bool ModelValue::get_field(const std::string& name, Value& out) const {
     out = Value::number(model.log_likelihood);
   else if (name == "ridge")
     out = Value::number(model.ridge);
+  else if (name == "run_spread")
+    out = Value::number(model.run_spread);
   else
     return false;
   return true;

@@ -45,17 +45,12 @@ std::string model_to_json(const design::CoverageModel& m) {
   for (size_t i = 0; i < F; ++i)
     cov.push_back(std::vector<double>(m.covariance.begin() + static_cast<long>(i * F),
                                       m.covariance.begin() + static_cast<long>((i + 1) * F)));
-  nlohmann::ordered_json j{{"format", kFormat},
-                           {"factors", m.factors},
-                           {"features", m.names},
-                           {"weights", m.weights},
-                           {"covariance", cov},
-                           {"ridge", m.ridge},
-                           {"sets", m.sets},
-                           {"tuples", m.tuples},
-                           {"episodes", m.episodes},
-                           {"successes", m.successes},
-                           {"log_likelihood", m.log_likelihood},
+  nlohmann::ordered_json j{{"format", kFormat},          {"factors", m.factors},
+                           {"features", m.names},        {"weights", m.weights},
+                           {"covariance", cov},          {"ridge", m.ridge},
+                           {"run_spread", m.run_spread}, {"sets", m.sets},
+                           {"tuples", m.tuples},         {"episodes", m.episodes},
+                           {"successes", m.successes},   {"log_likelihood", m.log_likelihood},
                            {"iterations", m.iterations}};
   return j.dump(1);
 }
@@ -90,6 +85,9 @@ design::CoverageModel model_from_json(const std::string& text, const std::string
       if (m.covariance[i * F + i] < 0)
         throw std::runtime_error("its covariance has a negative variance");
     m.ridge = finite(j.at("ridge"), "ridge");
+    // Models saved before it was estimated have none: their intervals hold the weights' only.
+    if (j.contains("run_spread")) m.run_spread = finite(j.at("run_spread"), "run_spread");
+    if (m.run_spread < 0) throw std::runtime_error("its run_spread is negative");
     m.sets = j.at("sets");
     m.tuples = j.at("tuples");
     m.episodes = j.at("episodes");

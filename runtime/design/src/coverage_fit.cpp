@@ -37,6 +37,7 @@ CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets, const Fi
   // X: N x F features; n: episodes, y: successes per row.
   std::vector<std::vector<double>> rows;
   std::vector<double> n, y;
+  std::vector<size_t> set_of;  // each row's set
   CoverageModel m;
   for (const MeasuredSet& set : sets) {
     CoverageCounts counts(s, set.train);
@@ -45,6 +46,7 @@ CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets, const Fi
       rows.push_back(counts.features(t.tuple).x);
       n.push_back(t.episodes);
       y.push_back(t.successes);
+      set_of.push_back(static_cast<size_t>(&set - sets.data()));
       m.episodes += t.episodes;
       m.successes += t.successes;
     }
@@ -108,15 +110,33 @@ CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets, const Fi
     throw DesignError("fit: Newton's method did not converge in " +
                       std::to_string(options.max_iterations) +
                       " iterations; raise ridge (the data may separate successes from failures)");
-  // The covariance at the optimum.
+  // The covariance at the optimum, and each set's summed residual R and binomial variance V.
+  std::vector<double> residual(sets.size(), 0.0), variance(sets.size(), 0.0);
   {
     Eigen::VectorXd z = X * w, weight(N);
     for (long r = 0; r < N; ++r) {
       double p = sigmoid(z(r));
       weight(r) = nv(r) * p * (1 - p);
+      residual[set_of[r]] += yv(r) - nv(r) * p;
+      variance[set_of[r]] += weight(r);
     }
     H = X.transpose() * weight.asDiagonal() * X;
     H.diagonal() += penalty + floor_penalty;
+  }
+  // With a shift u of the set's logits, R has variance V + tau^2 V^2 to first order. The fitted
+  // intercept takes one degree of freedom of the S residuals (they sum to about 0).
+  double excess = 0, scale = 0;
+  size_t used = 0;
+  for (size_t i = 0; i < sets.size(); ++i)
+    if (variance[i] > 0) {
+      excess += residual[i] * residual[i];
+      scale += variance[i] * variance[i];
+      ++used;
+    }
+  if (used >= 2 && scale > 0) {
+    excess = excess * static_cast<double>(used) / static_cast<double>(used - 1);
+    for (double v : variance) excess -= v;
+    m.run_spread = std::sqrt(std::max(0.0, excess / scale));
   }
   Eigen::MatrixXd cov = H.ldlt().solve(Eigen::MatrixXd::Identity(F, F));
   m.factors = factor_names;
@@ -143,6 +163,10 @@ std::string summary(const CoverageModel& m) {
   out << line;
   std::snprintf(line, sizeof line, "  log-likelihood %.2f after %d Newton steps\n",
                 m.log_likelihood, m.iterations);
+  out << line;
+  std::snprintf(line, sizeof line,
+                "  spread between runs: %.3f (sd of a set's shift on the logit scale)\n",
+                m.run_spread);
   out << line;
   size_t width = 7;
   for (const std::string& n : m.names) width = std::max(width, n.size());

@@ -107,6 +107,7 @@ TuplePrediction predict_tuple(const CoverageModel* model, size_t pair_count,
   for (size_t i = 0; i < F; ++i) z += model->weights[i] * f.x[i];
   for (size_t i = 0; i < F; ++i)
     for (size_t j = 0; j < F; ++j) var += f.x[i] * model->covariance[i * F + j] * f.x[j];
+  var += model->run_spread * model->run_spread;
   double half = kZ95 * std::sqrt(std::max(0.0, var));
   out.p = sigmoid(z), out.lo = sigmoid(z - half), out.hi = sigmoid(z + half);
   return out;
@@ -151,6 +152,9 @@ Prediction predict(const CoverageModel* model, const Space& s, const std::vector
     for (size_t i = 0; i < F; ++i)
       for (size_t j = 0; j < F; ++j)
         var += gradient[i] * model->covariance[i * F + j] * gradient[j];
+    // A run's shift moves every tuple's logit at once: gradient[0] (the intercept's) is its
+    // derivative.
+    var += model->run_spread * model->run_spread * gradient[0] * gradient[0];
     double half = kZ95 * std::sqrt(std::max(0.0, var)) / ood_n;
     out.ood_lo = std::max(0.0, out.ood - half), out.ood_hi = std::min(1.0, out.ood + half);
   } else {

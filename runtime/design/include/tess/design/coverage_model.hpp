@@ -67,6 +67,9 @@ struct CoverageModel {
   std::vector<double>
       covariance;    // row-major, features x features: inverse penalised Fisher information
   double ridge = 0;  // Gaussian prior precision on every weight but the intercept
+  // The spread between training runs: the standard deviation of a whole set's shift on the
+  // logit scale (its policy succeeds more or less often everywhere than the weights say).
+  double run_spread = 0;
   int sets = 0, tuples = 0;
   long episodes = 0, successes = 0;
   double log_likelihood = 0;  // at the fitted weights, without the penalty
@@ -81,14 +84,18 @@ struct FitOptions {
 };
 
 // Newton's method (IRLS) on the binomial log-likelihood minus ridge/2 |w|^2 (intercept free).
-// Throws DesignError when there is nothing to fit or the iteration does not converge.
+// Then run_spread, as a random intercept per set u ~ N(0, tau^2) estimated by the method of
+// moments from the sets' summed residuals (0 with fewer than 2 sets). Throws DesignError when
+// there is nothing to fit or the iteration does not converge.
 CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets,
                   const FitOptions& options = {});
 
 // The short printed summary: data, then a row per feature with weight, standard error and z.
 std::string summary(const CoverageModel& m);
 
-// A prediction for one tuple: probability and a 95% interval (fractions in [0, 1]).
+// A prediction for one tuple: probability and a 95% interval (fractions in [0, 1]). A fitted
+// model's intervals hold the uncertainty of its weights and the spread between training runs,
+// so they are where a new run of the set is expected to land.
 struct TuplePrediction {
   Tuple tuple;
   bool in_train = false;
