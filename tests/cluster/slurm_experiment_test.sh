@@ -14,10 +14,10 @@
 # - under a MaxArraySize of 1 the shards of one call go as several arrays, and on two nodes with
 #   --slurm "--exclusive" the jobs run on both, with the same results;
 # - a failed demo shard cancels the jobs queued behind it, and the error names the shard's stage.
-# The cluster is stopped however the test ends; the test ends by itself within 280 s.
+# The cluster is stopped however the test ends; the test ends by itself within 400 s.
 # usage: slurm_experiment_test.sh TESSERA
 set -euo pipefail
-[ -n "${SLURM_EXPERIMENT_TEST_TIMED:-}" ] || SLURM_EXPERIMENT_TEST_TIMED=1 exec timeout 280 bash "$0" "$@"
+[ -n "${SLURM_EXPERIMENT_TEST_TIMED:-}" ] || SLURM_EXPERIMENT_TEST_TIMED=1 exec timeout 400 bash "$0" "$@"
 tessera="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 here="$(cd "$(dirname "$0")" && pwd)"
 work="$(mktemp -d)"
@@ -110,6 +110,24 @@ if "$tessera" run "$here/toy.tess" --out slurm --executor slurm --set steps=300 
 fi
 grep -Eq "error: train_policy\(\): slurm: sbatch did not take the 1 train stage\(s\), first train stage [0-9a-f]+: .*(contact|connect)" down.err ||
   { echo "FAIL: no error naming the stage sbatch could not submit"; cat down.err; exit 1; }
+
+# The controller stops answering (SIGSTOP) while a training job runs: after
+# TESSERA_SLURM_PATIENCE seconds the run stops with an error naming the stage, and that the jobs
+# may still run. The controller then goes on, and the job is cancelled.
+"$here/slurm_cluster.sh" stop "$work/cluster"
+eval "$("$here/slurm_cluster.sh" start "$work/cluster")"
+TESSERA_SLURM_PATIENCE=3 "$tessera" run "$here/toy.tess" --out silent --executor slurm --set steps=100000 > /dev/null 2> silent.err &
+driver=$!
+for _ in $(seq 1 300); do
+  [ -n "$(squeue -h -n tessera-train -t R -o %i)" ] && break
+  sleep 0.2
+done
+kill -STOP "$(cat cluster/slurmctld.pid)"
+if wait "$driver"; then echo "FAIL: the run with a silent controller succeeded"; exit 1; fi
+kill -CONT "$(cat cluster/slurmctld.pid)"
+scancel -n tessera-train
+grep -Eq "error: train_policy\(\): slurm: the controller has not answered for 3 s while job [0-9]+ \(train stage [0-9a-f]+, \.\.\.\) was queued: .*the jobs may still run: run the script again to resume" silent.err ||
+  { echo "FAIL: no error naming the silent controller and the stage"; cat silent.err; exit 1; }
 
 # Resumes: a rerun of the cancelled run with the controller back reuses the demos. The new
 # cluster has two nodes and a MaxArraySize of 1: the two demo shards of a new run go as two

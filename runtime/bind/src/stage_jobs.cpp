@@ -201,8 +201,9 @@ class Scheduler {
   // Stops the running workers (their cache entries stay unfinished; a rerun resumes them).
   void stop_running() {
     for (auto& j : jobs_)
+      if (j->state == Job::State::Running) kill(-j->pid, SIGTERM);
+    for (auto& j : jobs_)  // all at once: a Slurm worker first cancels its jobs
       if (j->state == Job::State::Running) {
-        kill(-j->pid, SIGTERM);
         waitpid(j->pid, nullptr, 0);
         j->state = Job::State::Failed;
         j->error = j->name + "(): stopped: the script stopped before it was made";

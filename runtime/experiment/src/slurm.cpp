@@ -231,6 +231,15 @@ SlurmSettings slurm_settings(const std::string& sbatch_options) {
   // example a wrapper that loads the cluster's modules first).
   const char* worker = std::getenv("TESSERA_WORKER");
   s.worker = worker && *worker ? fs::path(worker) : fs::read_symlink("/proc/self/exe");
+  if (const char* patience = std::getenv("TESSERA_SLURM_PATIENCE"); patience && *patience) {
+    char* end = nullptr;
+    const long seconds = std::strtol(patience, &end, 10);
+    if (*end != '\0' || seconds < 1)
+      throw std::runtime_error(std::string("TESSERA_SLURM_PATIENCE must be a number of seconds, 1 "
+                                           "or more, not '") +
+                               patience + "'");
+    s.unreachable = std::chrono::seconds(seconds);
+  }
   return s;
 }
 

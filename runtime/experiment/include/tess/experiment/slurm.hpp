@@ -30,7 +30,8 @@ struct SlurmSettings {
 };
 
 // Settings from --slurm's text (split on blanks), with this executable as the worker (or the
-// command TESSERA_WORKER names, given the same arguments). Throws
+// command TESSERA_WORKER names, given the same arguments), waiting TESSERA_SLURM_PATIENCE seconds
+// (default 60) for a controller that does not answer. Throws
 // std::runtime_error when sbatch or squeue is not on PATH.
 SlurmSettings slurm_settings(const std::string& sbatch_options);
 
