@@ -81,14 +81,14 @@ if ls "$work"/driver/cache/*.lock "$work"/driver/cache/*.tmp* > /dev/null 2>&1; 
   echo "FAIL: a lock or temporary remains"; ls "$work/driver/cache"; exit 1
 fi
 
-# On a terminal (script(1) gives it one): the status line of the stages, with the time left once
-# one is done. The demos come from the cache.
+# On a terminal (script(1) gives it one): the status line of the stages, with the rate and the
+# time left once one is made. The demos come from the cache.
 mkdir -p "$work/tty/cache"
 cp "$work"/inline/cache/demos-*.hdf5 "$work/tty/cache/"
 script -qefc "'$tessera' run '$script' --out '$work/tty' --jobs 2" /dev/null > "$work/tty.txt" ||
   { echo "FAIL: the run on a terminal failed"; cat "$work/tty.txt"; exit 1; }
 grep -aEq "stages: 1 done, 2 running \(train_policy, train_policy\), 1 queued, [0-9]+ s" "$work/tty.txt" ||
   { echo "FAIL: no status line of the two training runs"; cat -v "$work/tty.txt" | tail -5; exit 1; }
-grep -aEq "stages: 3 done, 1 running \(evaluate\), 0 queued, [0-9]+ s, about [0-9]+ s left" "$work/tty.txt" ||
-  { echo "FAIL: no status line with the time left"; cat -v "$work/tty.txt" | tail -5; exit 1; }
+grep -aEq "stages: 3 done, 1 running \(evaluate\), 0 queued, [0-9]+ s, [0-9.]+ made/min, about [0-9]+ s left" "$work/tty.txt" ||
+  { echo "FAIL: no status line with the rate and the time left"; cat -v "$work/tty.txt" | tail -5; exit 1; }
 echo "PASS"

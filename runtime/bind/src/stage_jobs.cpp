@@ -443,8 +443,8 @@ class Scheduler {
     drawn_ = false;
   }
 
-  // On a terminal: the calls done, running and queued, the time so far and an estimate of the
-  // time left from the mean time of the calls done.
+  // On a terminal: the calls done, running and queued, the time so far, the calls made per
+  // minute, and an estimate of the time left from the mean time of the calls made.
   void draw() {
     if (!progress_) return;
     int done = 0, running = 0, queued = 0;
@@ -459,13 +459,19 @@ class Scheduler {
     }
     const double elapsed = std::chrono::duration<double>(Clock::now() - begun_).count();
     std::string left;
+    if (!times_.empty()) {  // the rate at which workers have made stages so far
+      char rate[48];
+      std::snprintf(rate, sizeof rate, ", %.1f made/min",
+                    60.0 * static_cast<double>(times_.size()) / std::max(1.0, elapsed));
+      left = rate;
+    }
     if (!times_.empty() && running + queued > 0) {
       double mean = 0;
       for (double t : times_) mean += t;
       mean /= static_cast<double>(times_.size());
       const double parallel = std::max(1, running);
-      left = ", about " + std::to_string(static_cast<int>(mean * (running + queued) / parallel)) +
-             " s left";
+      left += ", about " + std::to_string(static_cast<int>(mean * (running + queued) / parallel)) +
+              " s left";
     }
     std::fprintf(stderr, "\r\033[Kstages: %d done, %d running (%s), %d queued, %.0f s%s", done,
                  running, names.c_str(), queued, elapsed, left.c_str());
