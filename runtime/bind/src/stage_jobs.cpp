@@ -412,7 +412,7 @@ class Scheduler {
         const experiment::Stage stage =
             experiment::stage_from_spec(text.substr(newline + 1), file.string());
         j->promise = j->traits.promise(stage, *j->args);
-        j->promised = {text.substr(0, newline), stage.output.string()};
+        j->promised = {text.substr(0, newline), stage};
         any = true;
       } catch (const std::exception& e) {  // the calls reading it wait until it is made
         j->traits.promise = nullptr;

@@ -238,13 +238,8 @@ experiment::StageContext stage_context(const Interpreter& in) {
     c.slurm = std::make_shared<const experiment::SlurmSettings>(
         experiment::slurm_settings(in.options().slurm));
     const StageWorkerState& worker = stage_worker_state();
-    // An input made meanwhile (a policy with its sidecar) has nothing left to wait for.
-    auto made = [](const std::filesystem::path& f) {
-      return std::filesystem::exists(f) &&
-             (f.extension() != ".tpol" || std::filesystem::exists(f.string() + ".json"));
-    };
-    for (const PromisedInput& p : worker.after)
-      if (!made(p.path)) c.slurm_after.push_back(p.job);
+    for (const PromisedInput& p : worker.after)  // one made meanwhile has nothing to wait for
+      if (!experiment::made(p.stage)) c.slurm_after.push_back(p.job);
     if (!worker.promise_file.empty())
       c.slurm_submitted = [file = worker.promise_file](const experiment::Stage& stage,
                                                        const std::string& job) {

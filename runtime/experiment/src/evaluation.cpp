@@ -78,14 +78,13 @@ ResultData evaluation_result(const StageContext& context, Evaluation e) {
     return static_cast<long>(out.runs.size() * ev.spec.tuples.size()) * ev.spec.trials;
   };
   if (context.slurm) {  // the job's worker takes the entry's lock
-    const bool cached = made(stage);
-    if (!cached) run_on_slurm(*context.slurm, {{&stage}}, context);
+    const bool cached = run_on_slurm_unless_made(stage, context);
     ResultData out = read();
     cached ? timer.cached() : timer.made(episodes(out), "episodes");
     return out;
   }
   const auto lock = lock_unless_made(
-      path, "evaluate", [&] { return fs::exists(path); }, context.interrupt);
+      path, "evaluate", [&] { return made(stage); }, context.interrupt);
   if (!lock) {
     ResultData cached = read();
     timer.cached();

@@ -267,8 +267,7 @@ PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const Pos
   if (context.slurm) {  // the job's worker takes the entry's lock
     StageContext job = context;
     job.slurm_submitted = nullptr;  // what the call promises is its training, not this
-    const bool cached = made(stage);
-    if (!cached) run_on_slurm(*context.slurm, {{&stage}}, job);
+    const bool cached = run_on_slurm_unless_made(stage, job);
     const PretrainedEncoder e = load();
     cached ? timer.cached() : timer.made(p.steps, "steps");
     return e;

@@ -243,6 +243,12 @@ SlurmSettings slurm_settings(const std::string& sbatch_options) {
   return s;
 }
 
+bool run_on_slurm_unless_made(const Stage& stage, const StageContext& context) {
+  if (made(stage)) return true;
+  run_on_slurm(*context.slurm, {{&stage}}, context);
+  return false;
+}
+
 void run_on_slurm(const SlurmSettings& settings,
                   const std::vector<std::vector<const Stage*>>& levels, const StageContext& context,
                   const std::function<void(int done)>& on_done) {

@@ -196,15 +196,13 @@ TrainedPolicy trained_policy(const StageContext& context, Training t,
   if (context.dry_run && !made(stage))
     throw StageNotMade{name, tr.options.steps, "steps", tr.options.threads};
   if (context.slurm) {  // the job's worker takes the entry's lock
-    const bool cached = made(stage);
-    if (!cached) run_on_slurm(*context.slurm, {{&stage}}, context);
+    const bool cached = run_on_slurm_unless_made(stage, context);
     TrainedPolicy p = load_trained_policy(path.string());
     cached ? timer.cached() : timer.made(tr.options.steps, "steps");
     return p;
   }
   const auto lock = lock_unless_made(
-      path, name, [&] { return fs::exists(path) && fs::exists(path.string() + ".json"); },
-      context.interrupt);
+      path, name, [&] { return made(stage); }, context.interrupt);
   if (!lock) {
     TrainedPolicy cached = load_trained_policy(path.string());
     timer.cached();

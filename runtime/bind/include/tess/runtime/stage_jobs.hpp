@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "tess/experiment/stage.hpp"
 #include "tess/lang/interpreter.hpp"
 
 namespace tess::experiment {
@@ -58,10 +59,10 @@ void define_stage_builtin(lang::Interpreter& in, const std::shared_ptr<StageCall
                           const std::string& group, const std::string& signature, std::string doc,
                           lang::NativeFn fn, StageTraits traits = {});
 
-// A promised input of a call running in a worker: the job making it, and its file.
+// A promised input of a call running in a worker: the job making it, and its stage.
 struct PromisedInput {
   std::string job;
-  std::string path;
+  experiment::Stage stage;
 };
 
 // In a worker: the worker processes its stage may use (0: the run's --jobs). In the driver,

@@ -47,4 +47,8 @@ void run_on_slurm(const SlurmSettings& settings,
                   const std::vector<std::vector<const Stage*>>& levels, const StageContext& context,
                   const std::function<void(int done)>& on_done = {});
 
+// A call's one stage under --executor slurm: runs it as a cluster job as above unless its output
+// is made already, and returns whether it was (the caller then reads the output back).
+bool run_on_slurm_unless_made(const Stage& stage, const StageContext& context);
+
 }  // namespace tess::experiment
