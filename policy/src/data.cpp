@@ -90,4 +90,18 @@ std::vector<Window> stage_start_windows(const Dataset& data, int start_steps) {
   return w;
 }
 
+std::vector<Window> extra_start_windows(const Dataset& data, int start_steps, int start_repeat) {
+  std::vector<int> draws(data.demos.size());
+  for (size_t d = 0; d < data.demos.size(); ++d) {
+    const double stages = static_cast<double>(stage_starts(data.demos[d]).size());
+    draws[d] = std::max(1, static_cast<int>(std::lround(start_repeat / stages)));
+  }
+  const std::vector<Window> once = stage_start_windows(data, start_steps);
+  std::vector<Window> extra;
+  for (int r = 1; r < start_repeat; ++r)
+    for (const Window& w : once)
+      if (r < draws[static_cast<size_t>(w.demo)]) extra.push_back(w);
+  return extra;
+}
+
 }  // namespace tess::nn

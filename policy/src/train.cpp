@@ -88,8 +88,8 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
   set_threads(o.threads);
   Model<float>& model = *policy.model;
   std::vector<Window> all = windows(data);
-  const std::vector<Window> decisive = stage_start_windows(data, o.start_steps);
-  for (int r = 1; r < o.start_repeat; ++r) all.insert(all.end(), decisive.begin(), decisive.end());
+  const std::vector<Window> extra = extra_start_windows(data, o.start_steps, o.start_repeat);
+  all.insert(all.end(), extra.begin(), extra.end());
   std::vector<size_t> order(all.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   size_t cursor = order.size();  // forces a shuffle before the first batch

@@ -1,6 +1,8 @@
 // Windows, end padding, normalisation statistics and batch assembly.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "synthetic.hpp"
 #include "tess/nn/batch.hpp"
 #include "tess/nn/train.hpp"
@@ -56,6 +58,21 @@ TEST(Data, StageStartWindowsTakeEachStepOnce) {
   const std::vector<std::pair<int, int>> want = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {0, 4},
                                                  {1, 0}, {1, 1}, {1, 2}, {1, 3}, {1, 4}};
   EXPECT_EQ(got, want);
+}
+
+TEST(Data, ADemosStagesShareTheStartWindowsDraws) {
+  const PolicyConfig c = test::small_config(2, 4, {2});
+  Dataset data = test::smooth_demos(c, 2, 10, 1);
+  const float two_stages[10] = {-1, 1, -1, -1, 1, 1, 1, 1, 1, -1};  // stages start at 0 and 2
+  for (int t = 0; t < 10; ++t) data.demos[0].actions(6, t) = two_stages[t];
+  data.demos[1].actions.row(6).setConstant(1.0f);  // one stage, starting at 0
+  std::map<std::pair<int, int>, int> draws;
+  for (const Window& w : extra_start_windows(data, 2, 6)) ++draws[{w.demo, w.start}];
+  // 6 draws in all: demo 0's two stages 3 each (2 extra), demo 1's one stage 6 (5 extra).
+  const std::map<std::pair<int, int>, int> want = {{{0, 0}, 2}, {{0, 1}, 2}, {{0, 2}, 2},
+                                                   {{0, 3}, 2}, {{1, 0}, 5}, {{1, 1}, 5}};
+  EXPECT_EQ(draws, want);
+  EXPECT_TRUE(extra_start_windows(data, 2, 1).empty());
 }
 
 TEST(Data, NormalisationStatistics) {

@@ -104,7 +104,7 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   describe["threads"] = o.threads;
   describe["seed"] = o.seed;
   describe["time"] = time;
-  describe["start"] = {o.start_steps, o.start_repeat};
+  describe["start"] = {o.start_steps, o.start_repeat, "shared by a demo's stages"};
   describe["identity_init"] = o.identity_init;
   return o;
 }

@@ -43,4 +43,10 @@ std::vector<int> stage_starts(const Demo& demo);
 // The windows starting in the first start_steps steps of every stage, each once, demo by demo.
 std::vector<Window> stage_start_windows(const Dataset& data, int start_steps);
 
+// The stage-start windows' extra draws per epoch, for start_repeat draws in all. A demo's k stage
+// starts share them: each of its start windows is drawn round(start_repeat / k) times (at least
+// once), so a demo's decisive windows weigh the same whatever its number of stages. In repeat
+// order, then demo order: for one-stage demos, stage_start_windows() start_repeat - 1 times.
+std::vector<Window> extra_start_windows(const Dataset& data, int start_steps, int start_repeat);
+
 }  // namespace tess::nn

@@ -32,9 +32,9 @@ struct TrainOptions {
   uint64_t seed = 0;  // data order, flow noise, flow time and (for training) the initial weights
   int threads = 1;
   // Windows starting in the first start_steps steps of each stage (see stage_starts) are drawn
-  // start_repeat times per epoch: every demo begins from the same pose, and each later stage from
-  // a similar one, so the instruction alone decides where those chunks go, and they are a small
-  // share of all windows.
+  // start_repeat times per epoch, shared by a demo's stages (see extra_start_windows): every demo
+  // begins from the same pose, and each later stage from a similar one, so the instruction alone
+  // decides where those chunks go, and they are a small share of all windows.
   int start_steps = 0;
   int start_repeat = 1;
   // Initial std of the entity-token and instruction embeddings (train_policy only). At 0.02 the
