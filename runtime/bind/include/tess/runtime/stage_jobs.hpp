@@ -45,10 +45,10 @@ std::shared_ptr<StageCalls> stage_calls();
 
 // What the scheduler knows of a stage builtin's calls besides their function.
 struct StageTraits {
-  CoresOf cores;  // empty: 0
+  CoresOf cores = {};  // empty: 0
   // --executor slurm: the value a call promises once the job making it is submitted, from that
   // job's stage and the call's arguments. Empty: its calls promise nothing.
-  std::function<lang::Value(const experiment::Stage&, const lang::CallArgs&)> promise;
+  std::function<lang::Value(const experiment::Stage&, const lang::CallArgs&)> promise = {};
   // Whether its calls may be submitted on their inputs' promises.
   bool takes_promises = false;
 };
