@@ -118,10 +118,13 @@ grep -Eq "error: train_policy\(\): slurm: sbatch did not take the 1 train stage\
 eval "$("$here/slurm_cluster.sh" start "$work/cluster")"
 TESSERA_SLURM_PATIENCE=3 "$tessera" run "$here/toy.tess" --out silent --executor slurm --set steps=100000 > /dev/null 2> silent.err &
 driver=$!
-for _ in $(seq 1 300); do
+# Waits for the training job (the demos come first, slower on a loaded machine).
+for _ in $(seq 1 900); do
   [ -n "$(squeue -h -n tessera-train -t R -o %i)" ] && break
   sleep 0.2
 done
+[ -n "$(squeue -h -n tessera-train -t R -o %i)" ] ||
+  { echo "FAIL: no training job ran within 180 s"; cat silent.err; exit 1; }
 kill -STOP "$(cat cluster/slurmctld.pid)"
 if wait "$driver"; then echo "FAIL: the run with a silent controller succeeded"; exit 1; fi
 kill -CONT "$(cat cluster/slurmctld.pid)"
