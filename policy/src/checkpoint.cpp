@@ -7,6 +7,7 @@
 
 #include "tess/base/atomic_file.hpp"
 #include "tess/base/fnv1a.hpp"
+#include "tess/nn/observation.hpp"
 #include "tess/nn/rng.hpp"
 
 namespace tess::nn {
@@ -240,9 +241,12 @@ Policy read_policy(Reader& r, uint32_t version) {
   if (version >= 3 && r.pod<uint8_t>()) {
     if (policy.encoder) r.fail("both a random and a pretrained encoder");
     policy.pose_encoder = read_pose_encoder(r);
-    if (policy.pose_encoder->config().targets != cfg.obs_tokens * cfg.obs_dim)
+    // The policy reads the encoder's estimates, with its keypoints after each token's when
+    // obs_dim says so.
+    const int reads = cfg.obs_tokens * (reads_keypoints(cfg) ? kPoseDim : cfg.obs_dim);
+    if (policy.pose_encoder->config().targets != reads)
       r.fail("the pose encoder estimates " + std::to_string(policy.pose_encoder->config().targets) +
-             " numbers, the policy reads " + std::to_string(cfg.obs_tokens * cfg.obs_dim));
+             " numbers, the policy reads " + std::to_string(reads));
   }
   if (version >= 4) policy.description = r.str();
   if (!p.value.allFinite()) r.fail("non-finite parameter values");

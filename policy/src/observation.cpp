@@ -27,4 +27,10 @@ PolicyConfig state_config(int entities, const std::vector<int>& levels) {
   return c;
 }
 
+PolicyConfig pose_config(int entities, const std::vector<int>& levels, bool keypoints) {
+  PolicyConfig c = state_config(entities, levels);
+  if (keypoints) c.obs_dim = kPoseDim + kKeypointDim;
+  return c;
+}
+
 }  // namespace tess::nn

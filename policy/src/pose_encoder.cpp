@@ -234,7 +234,8 @@ PoseEncoder::PoseEncoder(const PoseEncoder& other) : PoseEncoder(other.cfg_) {
   targets = other.targets;
 }
 
-Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, int n) const {
+Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, int n,
+                                    Eigen::MatrixXf* keypoints) const {
   if (static_cast<int>(frames.size()) != cfg_.cameras)
     throw std::invalid_argument("pose encoder: got " + std::to_string(frames.size()) +
                                 " cameras, configured for " + std::to_string(cfg_.cameras));
@@ -245,6 +246,8 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
                                   " has no image data");
   const size_t frame_bytes = static_cast<size_t>(cfg_.height) * cfg_.width * 3;
   Eigen::MatrixXf out(cfg_.targets, n), part;
+  const Eigen::Index K = 2 * cfg_.features;
+  if (keypoints) keypoints->resize(cfg_.cameras * K, n);
   constexpr int kChunk = 64;  // frames per forward pass, to bound the activations' memory
   for (int f0 = 0; f0 < n; f0 += kChunk) {
     const int m = std::min(kChunk, n - f0);
@@ -259,6 +262,8 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
     net_.forward(gather(cfg_, chunk, which), part);
     targets.invert(part);
     out.middleCols(f0, m) = part;
+    for (int c = 0; keypoints && c < cfg_.cameras; ++c)
+      keypoints->block(c * K, f0, K, m) = net_.keypoints(c);
   }
   return out;
 }

@@ -8,6 +8,7 @@
 
 #include "synthetic.hpp"
 #include "tess/nn/checkpoint.hpp"
+#include "tess/nn/observation.hpp"
 #include "tess/nn/sampler.hpp"
 #include "tess/nn/train.hpp"
 #include "test_util.hpp"
@@ -130,6 +131,19 @@ TEST_F(Checkpoint, PoseEncoderRoundTripsInThePolicyAndAlone) {
   save_policy(p, path("mismatch.ckpt"));
   expect_rejected(path("mismatch.ckpt"),
                   "the pose encoder estimates 6 numbers, the policy reads 8");
+
+  // A policy of 11-number tokens reads 7 estimates a token, and the keypoints after them.
+  const PolicyConfig k = test::small_config(2, kPoseDim + kKeypointDim, {2});
+  Policy pk = trained(k, test::smooth_demos(k, 2, 6, 3));
+  ec.targets = 2 * kPoseDim;
+  pk.pose_encoder = std::make_shared<PoseEncoder>(ec);
+  save_policy(pk, path("keypoints.ckpt"));
+  EXPECT_EQ(load_policy(path("keypoints.ckpt"), k).pose_encoder->config(), ec);
+  ec.targets = 2 * (kPoseDim + kKeypointDim);
+  pk.pose_encoder = std::make_shared<PoseEncoder>(ec);
+  save_policy(pk, path("keypoints_mismatch.ckpt"));
+  expect_rejected(path("keypoints_mismatch.ckpt"),
+                  "the pose encoder estimates 22 numbers, the policy reads 14");
 }
 
 TEST_F(Checkpoint, FinetuneAfterReloadMatchesUninterrupted) {

@@ -206,15 +206,17 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
         if (obs != "state" && obs != "rgb")
           throw lang::Error("train_policy(): obs must be \"state\" or \"rgb\"");
         json describe{{"data", d.info().key}, {"obs", obs}};
-        // rgb: the pose encoder pretrained on the dataset's frames, or the frozen random one.
+        // rgb: the pose encoder pretrained on the dataset's frames (its keypoints read beside its
+        // estimates with "pose_keypoints"), or the frozen random one.
         const std::string encoder = a.get_string(CallArgs::keyword_only, "encoder", "pose");
         const int encoder_steps =
             static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 8000));
         const int encoder_layouts =
             static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 8000));
-        if (encoder != "pose" && encoder != "random")
-          throw lang::Error("train_policy(): encoder must be \"pose\" or \"random\"" +
-                            lang::suggest(encoder, {"pose", "random"}));
+        if (encoder != "pose" && encoder != "pose_keypoints" && encoder != "random")
+          throw lang::Error(
+              "train_policy(): encoder must be \"pose\", \"pose_keypoints\" or \"random\"" +
+              lang::suggest(encoder, {"pose", "pose_keypoints", "random"}));
         auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
         if (obs != "rgb" &&
             (given("encoder") || given("encoder_steps") || given("encoder_layouts")))
@@ -224,10 +226,10 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
         if (encoder_steps < 1 || encoder_layouts < 0)
           throw lang::Error(
               "train_policy(): encoder_steps must be 1 or more, encoder_layouts 0 or more");
-        const bool pose = obs == "rgb" && encoder == "pose";
+        const bool pose = obs == "rgb" && encoder != "random";
         if (pose)
           describe["encoder"] = {
-              {"kind", "pose"}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
+              {"kind", encoder}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
         nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
         return guarded("train_policy", [&] {
           const experiment::DemosFacts facts = experiment::demos_facts(d.info(), d.path());
@@ -238,7 +240,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           nn::PolicyConfig cfg =
               obs == "rgb" && !pose
                   ? nn::rgb_config(nn::FrozenEncoder(experiment::encoder_for(facts)), levels)
-                  : nn::state_config(entities, levels);
+                  : nn::pose_config(entities, levels, encoder == "pose_keypoints" && pose);
           // Object positions seen from the hand: the same function in every layout.
           cfg.relative_positions =
               a.get_bool(CallArgs::keyword_only, "relative", obs == "state" || pose);

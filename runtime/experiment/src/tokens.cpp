@@ -78,6 +78,31 @@ Eigen::MatrixXf rgb_tokens(const nn::FrozenEncoder& encoder, const std::uint8_t*
   return encoder.encode({agentview, eye_in_hand}, steps);
 }
 
+Eigen::MatrixXf pose_tokens(const nn::PoseEncoder& encoder, const std::uint8_t* agentview,
+                            const std::uint8_t* eye_in_hand, int steps, bool keypoints) {
+  check_steps(steps, "pose tokens");
+  const nn::PoseEncoderConfig& cfg = encoder.config();
+  if (!keypoints) return encoder.encode({agentview, eye_in_hand}, steps);
+  if (cfg.cameras != 2 || cfg.targets % kPose != 0)
+    throw std::invalid_argument("pose tokens: the encoder takes " + std::to_string(cfg.cameras) +
+                                " cameras and estimates " + std::to_string(cfg.targets) +
+                                " numbers; keypoint tokens need 2 cameras and 7 numbers an entity");
+  Eigen::MatrixXf points;
+  const Eigen::MatrixXf poses = encoder.encode({agentview, eye_in_hand}, steps, &points);
+  const int entities = cfg.targets / kPose, F = cfg.features, D = kPose + nn::kKeypointDim;
+  // Entity e's keypoint is channel e's, which pretraining supervised to peak on it; an entity
+  // beyond the channels has none and reads zeros.
+  Eigen::MatrixXf out = Eigen::MatrixXf::Zero(static_cast<Eigen::Index>(entities) * D, steps);
+  for (int e = 0; e < entities; ++e) {
+    out.middleRows(static_cast<Eigen::Index>(e) * D, kPose) = poses.middleRows(e * kPose, kPose);
+    for (int c = 0; c < 2 && e < F; ++c)
+      for (int axis = 0; axis < 2; ++axis)
+        out.row(static_cast<Eigen::Index>(e) * D + kPose + 2 * c + axis) =
+            points.row(c * 2 * F + axis * F + e);
+  }
+  return out;
+}
+
 Eigen::MatrixXf proprio_tokens(const double* eef_pos, const double* eef_quat,
                                const double* gripper_qpos, int steps) {
   check_steps(steps, "proprio tokens");
@@ -104,8 +129,8 @@ Eigen::VectorXf observation_tokens(const nn::Policy& policy, const nn::FrozenEnc
   if (policy.pose_encoder) {
     const nn::PoseEncoderConfig& e = policy.pose_encoder->config();
     check_images(obs, e.height, e.width);
-    return policy.pose_encoder
-        ->encode({obs.agentview_image.data.data(), obs.robot0_eye_in_hand_image.data.data()}, 1)
+    return pose_tokens(*policy.pose_encoder, obs.agentview_image.data.data(),
+                       obs.robot0_eye_in_hand_image.data.data(), 1, nn::reads_keypoints(cfg))
         .col(0);
   }
   if (!encoder) {

@@ -34,13 +34,16 @@ std::vector<int> levels_of(const DemosFacts& facts, const data::DemoRecord& demo
 }
 
 // One demo in the network's layout (column per step), observations in the policy's mode: rgb
-// through the pretrained pose encoder when there is one, else through the random one.
+// through the pretrained pose encoder when there is one (with its keypoints when `keypoints`),
+// else through the random one.
 nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs,
-                    const nn::FrozenEncoder* encoder, const nn::PoseEncoder* pose, int entities) {
+                    const nn::FrozenEncoder* encoder, const nn::PoseEncoder* pose, bool keypoints,
+                    int entities) {
   nn::Demo out;
   const int T = d.steps;
   if (pose) {
-    out.obs = pose->encode({d.agentview_image.data(), d.robot0_eye_in_hand_image.data()}, T);
+    out.obs = pose_tokens(*pose, d.agentview_image.data(), d.robot0_eye_in_hand_image.data(), T,
+                          keypoints);
   } else if (obs == "rgb") {
     out.obs = rgb_tokens(*encoder, d.agentview_image.data(), d.robot0_eye_in_hand_image.data(), T);
   } else {
@@ -53,7 +56,7 @@ nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs,
 }
 
 std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::string& obs,
-                                            const nn::PoseEncoder* pose) {
+                                            const nn::PoseEncoder* pose, bool keypoints) {
   auto td = std::make_shared<TrainingData>();
   td->facts = demos_facts(d);
   std::unique_ptr<nn::FrozenEncoder> encoder;
@@ -65,7 +68,7 @@ std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::s
     if (obs == "rgb" && demo.image_height == 0)
       throw data::DataError(d.path() +
                             ": made with images: false, so obs: \"rgb\" cannot train on it");
-    nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), pose, entities);
+    nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), pose, keypoints, entities);
     nd.instruction = levels_of(td->facts, demo, d.path(), i);
     td->data.demos.push_back(std::move(nd));
     progress.update(i + 1);
@@ -95,7 +98,8 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
   if (t.finetune) {
     std::shared_ptr<const TrainedPolicy> base = t.loaded_base;
     if (!base) base = std::make_shared<const TrainedPolicy>(load_trained_policy(t.base));
-    auto td = cache.get(*data, base->obs, base->policy->pose_encoder.get());
+    auto td = cache.get(*data, base->obs, base->policy->pose_encoder.get(),
+                        nn::reads_keypoints(base->policy->config));
     if (td->facts.vocab != base->vocab)
       throw std::runtime_error("the dataset's instruction levels differ from the policy's");
     const nn::Policy& src = *base->policy;
@@ -116,7 +120,7 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
   std::shared_ptr<const nn::PoseEncoder> pose = t.loaded_encoder;
   if (!pose && !t.pose_encoder.empty())
     pose = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(t.pose_encoder));
-  auto td = cache.get(*data, t.obs, pose.get());
+  auto td = cache.get(*data, t.obs, pose.get(), nn::reads_keypoints(t.config));
   auto trained = std::make_shared<nn::Policy>(nn::train_policy(td->data, t.config, opts));
   if (t.obs == "rgb" && !pose) trained->encoder = encoder_for(td->facts);
   trained->pose_encoder = pose;
@@ -130,12 +134,16 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
 
 std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& d,
                                                            const std::string& obs,
-                                                           const nn::PoseEncoder* pose) {
+                                                           const nn::PoseEncoder* pose,
+                                                           bool keypoints) {
   std::string key = d.info().key + "/" + obs;
-  if (pose)
+  if (pose) {
     key += "/pose-" + weights_key(*pose);  // one loaded again from the cache converts nothing twice
+    if (keypoints) key += "/keypoints";
+  }
+  keypoints = keypoints && pose;
   if (auto it = converted_.find(key); it != converted_.end()) return it->second;
-  auto td = convert(d, obs, pose);
+  auto td = convert(d, obs, pose, keypoints);
   converted_[key] = td;
   return td;
 }

@@ -85,6 +85,51 @@ TEST(Tokens, RgbTokensPerStepEqualTheArrayVersion) {
   }
 }
 
+// A pose-encoder policy reads the encoder's estimates, and with "pose_keypoints" each entity's
+// keypoint in both cameras after its estimate; evaluation's per-step tokens equal training's.
+TEST(Tokens, PoseTokensCarryEachEntitysKeypointsAfterItsEstimate) {
+  const sim::SceneSpec spec = sim::default_scene();
+  sim::Renderer renderer(84, 84);
+  const std::vector<sim::Observation> obs = rollout(spec, 2, &renderer);
+  std::vector<std::uint8_t> agentview, eye;
+  for (const sim::Observation& o : obs) {
+    agentview.insert(agentview.end(), o.agentview_image.data.begin(), o.agentview_image.data.end());
+    eye.insert(eye.end(), o.robot0_eye_in_hand_image.data.begin(),
+               o.robot0_eye_in_hand_image.data.end());
+  }
+  const int entities = 12, F = 16;
+  nn::PoseEncoderConfig ec;
+  ec.channels = 4, ec.features = F, ec.hidden = 8, ec.targets = entities * 7, ec.seed = 4;
+  auto enc = std::make_shared<nn::PoseEncoder>(ec);
+  Eigen::MatrixXf points;
+  const Eigen::MatrixXf poses = enc->encode({agentview.data(), eye.data()}, 2, &points);
+  ASSERT_EQ(points.rows(), 2 * 2 * F);
+  EXPECT_EQ(pose_tokens(*enc, agentview.data(), eye.data(), 2, false), poses);
+  const Eigen::MatrixXf tokens = pose_tokens(*enc, agentview.data(), eye.data(), 2, true);
+  ASSERT_EQ(tokens.rows(), entities * 11);
+  for (int t = 0; t < 2; ++t) {
+    const int e = 5;  // entity 5: its estimate, then channel 5's x, y in agentview, eye-in-hand
+    for (int k = 0; k < 7; ++k) EXPECT_EQ(tokens(e * 11 + k, t), poses(e * 7 + k, t));
+    EXPECT_EQ(tokens(e * 11 + 7, t), points(e, t));
+    EXPECT_EQ(tokens(e * 11 + 8, t), points(F + e, t));
+    EXPECT_EQ(tokens(e * 11 + 9, t), points(2 * F + e, t));
+    EXPECT_EQ(tokens(e * 11 + 10, t), points(3 * F + e, t));
+  }
+  EXPECT_NE(tokens.col(0), tokens.col(1));  // the gripper moved
+  // Per step (one frame a forward pass: a batch of two may round its GEMMs differently).
+  const std::size_t frame = 84 * 84 * 3;
+  for (bool keypoints : {false, true}) {
+    nn::Policy policy = test::random_policy(nn::pose_config(entities, {4, 4}, keypoints), true, 2);
+    policy.pose_encoder = enc;
+    for (int t = 0; t < 2; ++t)
+      EXPECT_EQ(
+          observation_tokens(policy, obs[static_cast<std::size_t>(t)]),
+          pose_tokens(*enc, agentview.data() + t * frame, eye.data() + t * frame, 1, keypoints)
+              .col(0))
+          << "step " << t << (keypoints ? " with keypoints" : "");
+  }
+}
+
 TEST(Tokens, BadShapesAndNumbersAreNamed) {
   EXPECT_EQ(state_buttons(7 * 8 + 5 * 4, 12), 4);
   EXPECT_EQ(state_buttons(7 * 4, 4), 0);

@@ -89,6 +89,9 @@ class PoseNet {
   // Accumulates the parameter gradients of sum(out .* dout) from the last forward, plus the
   // keypoint loss's when it was computed after that forward.
   void backward(const Mat<S>& dout);
+  // After forward: camera c's keypoints of every channel of its middle map, (2 * features, B),
+  // the x of the channels then their y, in [-1, 1].
+  const Mat<S>& keypoints(int camera) const { return cams_[static_cast<size_t>(camera)].points; }
 
  private:
   struct Camera {
@@ -122,9 +125,11 @@ class PoseEncoder {
   Normalizer targets;  // statistics of the training targets; encode() returns raw units
 
   // frames[c] points at n consecutive images of camera c. Returns (targets, n), one column per
-  // frame, in the units of the training targets. Not thread-safe (it reuses the activations):
-  // each thread encodes with its own copy.
-  Eigen::MatrixXf encode(const std::vector<const uint8_t*>& frames, int n) const;
+  // frame, in the units of the training targets. `keypoints`, when given, receives every camera's
+  // keypoints, (cameras * 2 * features, n) in PoseNet::keypoints' layout, camera after camera.
+  // Not thread-safe (it reuses the activations): each thread encodes with its own copy.
+  Eigen::MatrixXf encode(const std::vector<const uint8_t*>& frames, int n,
+                         Eigen::MatrixXf* keypoints = nullptr) const;
 
  private:
   PoseEncoderConfig cfg_;

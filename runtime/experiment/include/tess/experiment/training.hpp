@@ -44,8 +44,10 @@ struct TrainingData {
 // the frozen encoder's features of a dataset are computed once.
 class TrainingDataCache {
  public:
+  // `keypoints`: a pose-encoder policy's tokens carry the encoder's keypoints (ignored without
+  // `pose`).
   std::shared_ptr<const TrainingData> get(const data::Dataset& d, const std::string& obs,
-                                          const nn::PoseEncoder* pose);
+                                          const nn::PoseEncoder* pose, bool keypoints);
 
  private:
   std::map<std::string, std::shared_ptr<const TrainingData>> converted_;
