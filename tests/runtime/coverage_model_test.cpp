@@ -46,8 +46,9 @@ std::vector<MeasuredSet> synthetic(const Space& s, const std::vector<double>& w,
   return out;
 }
 
-// intercept, in_train, seen (obj, cont), seen (obj, button), seen (cont, button), repeats, levels
-const std::vector<double> kTrue = {-3.0, 2.5, 1.5, 0.5, 1.0, 0.4, 0.3};
+// intercept, in_train, seen (obj, cont), seen (obj, button), seen (cont, button), repeats,
+// level frequency, unseen levels
+const std::vector<double> kTrue = {-3.0, 2.5, 1.5, 0.5, 1.0, 0.4, 0.3, -2.0};
 
 }  // namespace
 
@@ -64,6 +65,9 @@ TEST(CoverageFeatures, CountsPairsAndLevels) {
   EXPECT_EQ(f.x[4], 0);
   EXPECT_NEAR(f.x[5], std::log(2.0) / 3, 1e-12);
   EXPECT_NEAR(f.x[6], (std::log1p(2.0) + std::log1p(2.0) + std::log1p(0.0)) / 3, 1e-12);
+  EXPECT_EQ(f.unseen_levels, 1);  // button 2: no training tuple holds it
+  EXPECT_NEAR(f.x[7], 1.0 / 3, 1e-12);
+  EXPECT_EQ(counts.features({1, 0, 1}).x[7], 0);
   EXPECT_TRUE(counts.features({1, 1, 1}).in_train);
   EXPECT_EQ(counts.features({1, 1, 1}).seen, 3);
   EXPECT_EQ(feature_names({"a", "b", "c"})[3], "seen (a, c)");

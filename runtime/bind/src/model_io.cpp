@@ -1,5 +1,6 @@
 // The coverage model's file (JSON, "tessera-coverage-model-1", written atomically), and save /
 // load extended to it: they hand every other value to the save and load defined before them.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +37,11 @@ double finite(const json& j, const char* what) {
   return x;
 }
 
+// A model whose features are an older tessera's: not damaged, but it must be fitted again.
+struct OlderModel : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace
 
 std::string model_to_json(const design::CoverageModel& m) {
@@ -64,8 +70,14 @@ design::CoverageModel model_from_json(const std::string& text, const std::string
     m.factors = j.at("factors").get<std::vector<std::string>>();
     if (m.factors.size() < 2) throw std::runtime_error("it names fewer than two factors");
     m.names = j.at("features").get<std::vector<std::string>>();
-    if (m.names != design::feature_names(m.factors))
-      throw std::runtime_error("its features are not those of its factors");
+    if (const auto expected = design::feature_names(m.factors); m.names != expected) {
+      std::string missing;
+      for (const std::string& n : expected)
+        if (std::find(m.names.begin(), m.names.end(), n) == m.names.end())
+          missing += (missing.empty() ? "" : ", ") + n;
+      if (missing.empty()) throw std::runtime_error("its features are not those of its factors");
+      throw OlderModel("lacks the feature(s) " + missing);
+    }
     const size_t F = m.names.size();
     for (const json& w : j.at("weights")) m.weights.push_back(finite(w, "a weight"));
     if (m.weights.size() != F)
@@ -95,6 +107,9 @@ design::CoverageModel model_from_json(const std::string& text, const std::string
     m.log_likelihood = finite(j.at("log_likelihood"), "log_likelihood");
     m.iterations = j.at("iterations");
     return m;
+  } catch (const OlderModel& e) {
+    throw std::runtime_error("coverage model '" + path + "' was saved by an older tessera: it " +
+                             e.what() + "; fit the model again and save it");
   } catch (const std::exception& e) {
     throw std::runtime_error("coverage model '" + path + "' is damaged (" + e.what() +
                              "); fit the model again and save it");

@@ -32,7 +32,7 @@ double log1p_count(int n) {
 
 }  // namespace
 
-size_t feature_count(size_t factors) { return 4 + factors * (factors - 1) / 2; }
+size_t feature_count(size_t factors) { return 5 + factors * (factors - 1) / 2; }
 
 std::vector<std::string> feature_names(const std::vector<std::string>& factors) {
   std::vector<std::string> out = {"intercept", "in_train"};
@@ -41,6 +41,7 @@ std::vector<std::string> feature_names(const std::vector<std::string>& factors) 
       out.push_back("seen (" + factors[f] + ", " + factors[g] + ")");
   out.push_back("pair repeats");
   out.push_back("level frequency");
+  out.push_back("unseen levels");
   return out;
 }
 
@@ -91,6 +92,7 @@ void make_features(const std::vector<int>& pair_counts, const std::vector<int>& 
     out.unseen_levels += level_counts[f] == 0;
   }
   out.x[3 + P] = levels / k;
+  out.x[4 + P] = static_cast<double>(out.unseen_levels) / k;
 }
 
 TupleFeatures CoverageCounts::features(const Tuple& t) const {

@@ -1,6 +1,7 @@
 // The coverage model: a tuple's success probability as a logistic function of what the
-// training set shows of it (whole tuple, each factor pair, pair repeats, level counts), fitted
-// by maximum likelihood to measured results; and the default prior used before any fit.
+// training set shows of it (whole tuple, each factor pair, pair repeats, level counts, unseen
+// levels), fitted by maximum likelihood to measured results; and the default prior used before any
+// fit.
 #pragma once
 
 #include <string>
@@ -16,6 +17,8 @@ namespace tess::design {
 //   2.. seen (f, g)       one per factor pair, lexicographic: the pair of levels is in training
 //   P+2 pair repeats      mean over pairs of log(count) for seen pairs (0 when each is seen once)
 //   P+3 level frequency   mean over factors of log(1 + training tuples holding that level)
+//   P+4 unseen levels     fraction of factors whose level no training tuple holds (a level the
+//                         policy never saw: its log count alone cannot say how much that costs)
 struct TupleFeatures {
   bool in_train = false;
   int seen = 0;           // seen pairs: the paper's seen-pair count
@@ -24,7 +27,8 @@ struct TupleFeatures {
 };
 
 size_t feature_count(size_t factors);
-// "intercept", "in_train", "seen (obj, cont)", ..., "pair repeats", "level frequency".
+// "intercept", "in_train", "seen (obj, cont)", ..., "pair repeats", "level frequency",
+// "unseen levels".
 std::vector<std::string> feature_names(const std::vector<std::string>& factors);
 
 // The features from a tuple's counts: how many training tuples hold each of its pairs
