@@ -232,3 +232,30 @@ TEST(CoveragePredict, FittedModelIntervalsAndFactorCheck) {
         << e.what();
   }
 }
+
+TEST(CoveragePredict, NamesFeaturesTheDataNeverHeld) {
+  Space s = ppp();
+  // Training sets that each hold every level (a Latin square of PPP's 4 x 4 x 4), so no
+  // fitted tuple has an unseen level.
+  std::vector<MeasuredSet> sets = synthetic(s, kTrue, 20, 10, 13);
+  for (MeasuredSet& m : sets) {
+    m.train = orthogonal(s).rows;
+    m.train.resize(4 + m.tested.size() % 5);
+    m.train[0] = {0, 0, 0}, m.train[1] = {1, 1, 1}, m.train[2] = {2, 2, 2}, m.train[3] = {3, 3, 3};
+  }
+  const CoverageModel m = fit(s, sets);
+  const size_t unseen = feature_count(3) - 1;
+  ASSERT_EQ(m.names[unseen], "unseen levels");
+  ASSERT_EQ(m.observed.size(), m.names.size());
+  for (size_t i = 0; i < m.names.size(); ++i) EXPECT_EQ(m.observed[i], i != unseen) << m.names[i];
+  EXPECT_NE(summary(m).find("unseen levels          0.000"), std::string::npos) << summary(m);
+  EXPECT_NE(summary(m).find("no data"), std::string::npos);
+  // A training set holding every level predicts inside the data; one leaving a button out
+  // does not, for exactly the held-out tuples with that button.
+  const Prediction inside = predict(&m, s, {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}});
+  EXPECT_EQ(inside.extrapolated, 0);
+  EXPECT_TRUE(inside.unobserved.empty());
+  const Prediction outside = predict(&m, s, {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 2}});
+  EXPECT_EQ(outside.extrapolated, 16);  // every tuple with button 3
+  EXPECT_EQ(outside.unobserved, std::vector<std::string>{"unseen levels"});
+}

@@ -31,6 +31,14 @@ std::string percent(double fraction) {
   return buf;
 }
 
+// Says how many held-out tuples a fitted model predicts from features its data never held.
+std::string extrapolation_note(const design::Prediction& p) {
+  std::string names;
+  for (const std::string& n : p.unobserved) names += (names.empty() ? "'" : ", '") + n + "'";
+  return std::to_string(p.extrapolated) + " held-out tuples have " + names +
+         ", which the model's data never held: their predictions take its weight of 0 on trust";
+}
+
 Value percent_value(double fraction) {
   return std::isfinite(fraction) ? Value::number(100 * fraction) : Value();
 }
@@ -121,6 +129,7 @@ std::string PredictionValue::repr() const {
       << " in training\n";
   out << "  ID " << percent(p.id) << "  OOD " << percent(p.ood) << " (95% " << percent(p.ood_lo)
       << " to " << percent(p.ood_hi) << ")";
+  if (p.extrapolated) out << "\n  " << extrapolation_note(p);
   // An aligned table: factor columns, then train, seen, predicted success and its interval.
   std::vector<std::vector<std::string>> cells;
   std::vector<std::string> head;
@@ -238,6 +247,12 @@ void define_advisor_builtins(Interpreter& in) {
         if (!o.given.empty())
           note += ", beside " + std::to_string(o.given.size()) + " given tuples (" +
                   percent(r.given_ood) + " with those alone)";
+        if (o.model) {
+          std::vector<design::Tuple> train = o.given;
+          train.insert(train.end(), r.design.rows.begin(), r.design.rows.end());
+          design::Prediction p = design::predict(o.model, *s, train);
+          if (p.extrapolated) note += "; " + extrapolation_note(p);
+        }
         r.design.notes.push_back(note);
         return lang::make_native<DesignValue>(std::move(r.design));
       });

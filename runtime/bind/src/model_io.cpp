@@ -51,12 +51,19 @@ std::string model_to_json(const design::CoverageModel& m) {
   for (size_t i = 0; i < F; ++i)
     cov.push_back(std::vector<double>(m.covariance.begin() + static_cast<long>(i * F),
                                       m.covariance.begin() + static_cast<long>((i + 1) * F)));
-  nlohmann::ordered_json j{{"format", kFormat},          {"factors", m.factors},
-                           {"features", m.names},        {"weights", m.weights},
-                           {"covariance", cov},          {"ridge", m.ridge},
-                           {"run_spread", m.run_spread}, {"sets", m.sets},
-                           {"tuples", m.tuples},         {"episodes", m.episodes},
-                           {"successes", m.successes},   {"log_likelihood", m.log_likelihood},
+  nlohmann::ordered_json j{{"format", kFormat},
+                           {"factors", m.factors},
+                           {"features", m.names},
+                           {"weights", m.weights},
+                           {"observed", m.observed},
+                           {"covariance", cov},
+                           {"ridge", m.ridge},
+                           {"run_spread", m.run_spread},
+                           {"sets", m.sets},
+                           {"tuples", m.tuples},
+                           {"episodes", m.episodes},
+                           {"successes", m.successes},
+                           {"log_likelihood", m.log_likelihood},
                            {"iterations", m.iterations}};
   return j.dump(1);
 }
@@ -83,6 +90,12 @@ design::CoverageModel model_from_json(const std::string& text, const std::string
     if (m.weights.size() != F)
       throw std::runtime_error("it has " + std::to_string(m.weights.size()) + " weights for " +
                                std::to_string(F) + " features");
+    // Models saved before it was recorded: every feature counts as held by the data.
+    m.observed = j.contains("observed") ? j.at("observed").get<std::vector<bool>>()
+                                        : std::vector<bool>(F, true);
+    if (m.observed.size() != F)
+      throw std::runtime_error("it marks " + std::to_string(m.observed.size()) +
+                               " features observed or not, for " + std::to_string(F) + " features");
     const json& cov = j.at("covariance");
     if (!cov.is_array() || cov.size() != F)
       throw std::runtime_error("its covariance is not " + std::to_string(F) + " x " +

@@ -26,6 +26,13 @@ double CoverageModel::se(size_t i) const {
   return std::sqrt(std::max(0.0, covariance[i * F + i]));
 }
 
+std::vector<std::string> CoverageModel::unobserved_in(const TupleFeatures& f) const {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < observed.size() && i < f.x.size(); ++i)
+    if (!observed[i] && f.x[i] != 0) out.push_back(names[i]);
+  return out;
+}
+
 CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets, const FitOptions& options) {
   if (sets.empty()) throw DesignError("fit: give at least one result");
   if (!(options.ridge >= 0) || !std::isfinite(options.ridge))
@@ -142,6 +149,9 @@ CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets, const Fi
   m.factors = factor_names;
   m.names = feature_names(factor_names);
   m.weights.assign(w.data(), w.data() + F);
+  m.observed.assign(F, false);
+  for (long r = 0; r < N; ++r)
+    for (size_t c = 0; c < F; ++c) m.observed[c] = m.observed[c] || X(r, c) != 0;
   m.covariance.resize(F * F);
   for (size_t i = 0; i < F; ++i)
     for (size_t j = 0; j < F; ++j) m.covariance[i * F + j] = cov(i, j);
@@ -175,9 +185,9 @@ std::string summary(const CoverageModel& m) {
   out << line;
   for (size_t i = 0; i < m.weights.size(); ++i) {
     double se = m.se(i);
-    std::snprintf(line, sizeof line, "  %-*s %8.3f %8.3f %7.2f\n", static_cast<int>(width),
+    std::snprintf(line, sizeof line, "  %-*s %8.3f %8.3f %7.2f", static_cast<int>(width),
                   m.names[i].c_str(), m.weights[i], se, se > 0 ? m.weights[i] / se : 0.0);
-    out << line;
+    out << line << (i < m.observed.size() && !m.observed[i] ? "  no data" : "") << "\n";
   }
   return out.str();
 }

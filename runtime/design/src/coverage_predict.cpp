@@ -1,5 +1,6 @@
 // predict(): every valid tuple's success from its coverage features, by the fitted model (with
 // a delta-method interval) or by the seen-pair prior (with the prior's binomial intervals).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -138,6 +139,13 @@ Prediction predict(const CoverageModel* model, const Space& s, const std::vector
       id_sum += p.p, ++id_n;
     } else {
       ood_sum += p.p, lo_sum += p.lo, hi_sum += p.hi, ++ood_n;
+      if (model) {
+        std::vector<std::string> outside = model->unobserved_in(f);
+        out.extrapolated += !outside.empty();
+        for (const std::string& name : outside)
+          if (std::find(out.unobserved.begin(), out.unobserved.end(), name) == out.unobserved.end())
+            out.unobserved.push_back(name);
+      }
       for (size_t i = 0; i < gradient.size(); ++i) gradient[i] += p.p * (1 - p.p) * f.x[i];
     }
     out.tuples.push_back(p);

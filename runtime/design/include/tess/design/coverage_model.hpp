@@ -68,6 +68,9 @@ struct CoverageModel {
   std::vector<std::string> factors;  // the factor names it was fitted on, in order
   std::vector<std::string> names;    // feature names
   std::vector<double> weights;       // one per feature (logit scale)
+  // Whether some fitted tuple held the feature (non-zero). A weight of a feature the data never
+  // held is the ridge's 0, not a measurement: predictions that lean on it are extrapolations.
+  std::vector<bool> observed;
   std::vector<double>
       covariance;    // row-major, features x features: inverse penalised Fisher information
   double ridge = 0;  // Gaussian prior precision on every weight but the intercept
@@ -80,6 +83,8 @@ struct CoverageModel {
   int iterations = 0;
 
   double se(size_t i) const;
+  // The names of the features the data never held but `f` does (empty: f is inside the data).
+  std::vector<std::string> unobserved_in(const TupleFeatures& f) const;
 };
 
 struct FitOptions {
@@ -94,7 +99,8 @@ struct FitOptions {
 CoverageModel fit(const Space& s, const std::vector<MeasuredSet>& sets,
                   const FitOptions& options = {});
 
-// The short printed summary: data, then a row per feature with weight, standard error and z.
+// The short printed summary: data, then a row per feature with weight, standard error and z
+// (and "no data" for a feature the data never held).
 std::string summary(const CoverageModel& m);
 
 // A prediction for one tuple: probability and a 95% interval (fractions in [0, 1]). A fitted
@@ -111,7 +117,10 @@ struct Prediction {
   std::vector<TuplePrediction> tuples;  // every valid tuple of the space, first factor slowest
   double id = 0, ood = 0;               // mean predicted success over ID / OOD tuples (NaN: none)
   double ood_lo = 0, ood_hi = 0;        // a 95% interval of the OOD mean
-  std::string source;                   // "fitted model" or "seen-pair prior"
+  // OOD tuples whose features the fitted model's data never held, and those features' names.
+  int extrapolated = 0;
+  std::vector<std::string> unobserved;
+  std::string source;  // "fitted model" or "seen-pair prior"
 };
 
 // The default prior: the seen-pair curve of the committed Q1 small-scale results (pooled
