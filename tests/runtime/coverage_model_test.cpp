@@ -235,13 +235,12 @@ TEST(CoveragePredict, FittedModelIntervalsAndFactorCheck) {
 
 TEST(CoveragePredict, NamesFeaturesTheDataNeverHeld) {
   Space s = ppp();
-  // Training sets that each hold every level (a Latin square of PPP's 4 x 4 x 4), so no
-  // fitted tuple has an unseen level.
+  // Every fitted training set holds every level (the diagonal and one more tuple), so no fitted
+  // tuple has an unseen level. The outcomes are synthetic's; only the features matter here.
   std::vector<MeasuredSet> sets = synthetic(s, kTrue, 20, 10, 13);
-  for (MeasuredSet& m : sets) {
-    m.train = orthogonal(s).rows;
-    m.train.resize(4 + m.tested.size() % 5);
-    m.train[0] = {0, 0, 0}, m.train[1] = {1, 1, 1}, m.train[2] = {2, 2, 2}, m.train[3] = {3, 3, 3};
+  for (size_t i = 0; i < sets.size(); ++i) {
+    sets[i].train = diagonal(s).rows;
+    sets[i].train.push_back(orthogonal(s).rows[i % 16]);
   }
   const CoverageModel m = fit(s, sets);
   const size_t unseen = feature_count(3) - 1;

@@ -1,7 +1,6 @@
 // The coverage model: a tuple's success probability as a logistic function of what the
-// training set shows of it (whole tuple, each factor pair, pair repeats, level counts, unseen
-// levels), fitted by maximum likelihood to measured results; and the default prior used before any
-// fit.
+// training set shows of it (whole tuple, pairs, pair repeats, level counts, unseen levels),
+// fitted by maximum likelihood to measured results; and the default prior used before any fit.
 #pragma once
 
 #include <string>
