@@ -115,6 +115,13 @@ experiment::Evaluation eval_request(Interpreter& in, const CallArgs& a) {
 
 Value number_value(double x) { return std::isfinite(x) ? Value::number(x) : Value(); }
 
+// Episodes by failure class as a record.
+Value failure_record(const std::map<std::string, int>& failures) {
+  Value out = lang::make_record();
+  for (const auto& [cls, n] : failures) out.as<lang::RecordObj>()->set(cls, Value::integer(n));
+  return out;
+}
+
 std::string percent(double x) {
   if (!std::isfinite(x)) return "-";
   char buf[32];
@@ -186,6 +193,8 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
       rec.as<lang::RecordObj>()->set("total", number_value(s.total));
       rec.as<lang::RecordObj>()->set("id", number_value(s.id));
       rec.as<lang::RecordObj>()->set("ood", number_value(s.ood));
+      rec.as<lang::RecordObj>()->set("failures",  // nil: not recorded
+                                     s.failures.empty() ? Value() : failure_record(s.failures));
       items.push_back(rec);
     }
     out = lang::make_list(std::move(items));
@@ -213,8 +222,7 @@ bool ResultValue::get_field(const std::string& name, Value& out) const {
     }
     out = lang::make_list(std::move(items));
   } else if (name == "failures") {
-    out = lang::make_record();
-    for (const auto& [cls, n] : r.failures) out.as<lang::RecordObj>()->set(cls, Value::integer(n));
+    out = failure_record(r.failures);
   } else {
     return false;
   }
@@ -229,7 +237,8 @@ void define_result_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "execute: 8, sample_steps: 10, ensemble: nil)",
       "Rolls out every tuple of D trials times (in worker processes); the result has total, id, "
       "ood, "
-      "per_tuple, per_stage, failures, same_receptacle, seen_correlation (cached). A policy runs "
+      "per_tuple, per_stage, failures, runs (per policy), same_receptacle, seen_correlation "
+      "(cached). A policy runs "
       "`execute` "
       "actions of each chunk; ensemble: k samples a chunk every step and averages them (ACT).",
       [](Interpreter& in, CallArgs& a) {

@@ -55,6 +55,9 @@ RunSummary add_run(ResultData& r, const EvalResult& e) {
     r.tuples[i].successes += e.tuples[i].successes;
   }
   r.stage_reached.resize(r.stage_names.size());
+  RunSummary run{
+      e.total, e.id, e.ood, e.same_receptacle_rate, e.same_receptacle_id, e.same_receptacle_ood,
+      {}};
   for (const Episode& ep : e.episodes) {
     int reached = 0;
     for (size_t k = 0; k < ep.outcome.reached.size(); ++k)
@@ -65,12 +68,12 @@ RunSummary add_run(ResultData& r, const EvalResult& e) {
     const std::string cls =
         sim::failure_name(ep.outcome.success ? sim::Failure::none : ep.outcome.failure);
     ++r.failures[cls];
+    ++run.failures[cls];
     ++r.flow[std::to_string(reached) + ":" + cls];
     ++r.episodes;
     if (!ep.video.empty()) r.videos.push_back(ep.video);
   }
-  return {
-      e.total, e.id, e.ood, e.same_receptacle_rate, e.same_receptacle_id, e.same_receptacle_ood};
+  return run;
 }
 
 void finish(ResultData& r) {
@@ -109,6 +112,7 @@ std::string to_json(const ResultData& r) {
   for (const RunSummary& s : r.runs) {
     json run = json::object();
     for (const RunNumber& f : kRunNumbers) run[f.name] = number(s.*f.member);
+    run["failures"] = s.failures;
     runs.push_back(run);
   }
   json j{{"format", "tessera-result-1"},
@@ -143,6 +147,8 @@ ResultData result_from_json(const std::string& text, const std::string& path) {
     for (const json& s : j.at("runs")) {
       RunSummary run;
       for (const RunNumber& f : kRunNumbers) run.*f.member = number(s.at(f.name));
+      if (s.contains("failures"))  // absent from results cached before it was recorded
+        run.failures = s.at("failures").get<std::map<std::string, int>>();
       r.runs.push_back(run);
     }
     for (const json& t : j.at("tuples"))

@@ -20,6 +20,9 @@ struct TupleSummary {
 struct RunSummary {  // one policy (one training seed)
   double total = 0, id = 0, ood = 0;
   double same_receptacle = 0, same_receptacle_id = 0, same_receptacle_ood = 0;
+  // This policy's episodes by failure class ("none": succeeded); empty when not recorded (a
+  // result cached by an older tessera, or read from a CSV).
+  std::map<std::string, int> failures;
 };
 
 // Plain data, so a result is stored as JSON and read back identical.
