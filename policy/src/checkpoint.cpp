@@ -17,7 +17,7 @@ namespace {
 constexpr char kMagic[8] = {'T', 'E', 'S', 'S', 'P', 'O', 'L', '\0'};
 constexpr char kTrainingMagic[8] = {'T', 'E', 'S', 'S', 'T', 'R', 'N', '\0'};
 constexpr char kEncoderMagic[8] = {'T', 'E', 'S', 'S', 'E', 'N', 'C', '\0'};
-constexpr uint32_t kEncoderVersion = 2;  // 2: the hand-position input
+constexpr uint32_t kEncoderVersion = 1;
 
 class Writer {
  public:
@@ -134,13 +134,10 @@ void write_pose_encoder(Writer& w, const PoseEncoder& e) {
   w.pod<double>(c.lr);
   w.pod<uint64_t>(c.seed);
   write_normalizer(w, e.targets);
-  w.pod<uint8_t>(c.hand ? 1 : 0);
-  if (c.hand) write_normalizer(w, e.hands);
   w.floats(e.params().value);
 }
 
-// `hand_field`: the file is new enough to say whether the encoder reads the hand's position.
-std::shared_ptr<PoseEncoder> read_pose_encoder(Reader& r, bool hand_field) {
+std::shared_ptr<PoseEncoder> read_pose_encoder(Reader& r) {
   PoseEncoderConfig c;
   for (int* f : {&c.height, &c.width, &c.cameras, &c.channels, &c.features, &c.hidden, &c.targets,
                  &c.steps, &c.batch})
@@ -148,14 +145,6 @@ std::shared_ptr<PoseEncoder> read_pose_encoder(Reader& r, bool hand_field) {
   c.lr = r.pod<double>();
   c.seed = r.pod<uint64_t>();
   std::shared_ptr<PoseEncoder> e;
-  Normalizer targets = read_normalizer(r, c.targets, "pose encoder targets"), hands;
-  if (hand_field) {
-    const uint8_t hand = r.pod<uint8_t>();
-    if (hand > 1)
-      r.fail("pose encoder: hand flag is " + std::to_string(hand) + ", expected 0 or 1");
-    c.hand = hand == 1;
-    if (c.hand) hands = read_normalizer(r, c.hand_inputs(), "pose encoder hands");
-  }
   try {
     c.validate();
     if (c.height > 4096 || c.width > 4096 || c.cameras > 16 || c.channels > 4096 ||
@@ -165,8 +154,7 @@ std::shared_ptr<PoseEncoder> read_pose_encoder(Reader& r, bool hand_field) {
   } catch (const std::invalid_argument& err) {
     r.fail(std::string("pose encoder: ") + err.what());
   }
-  e->targets = targets;
-  if (c.hand) e->hands = hands;
+  e->targets = read_normalizer(r, c.targets, "pose encoder targets");
   const Eigen::VectorXf v = r.floats();
   if (static_cast<size_t>(v.size()) != e->params().size())
     r.fail("pose encoder: " + std::to_string(v.size()) + " weights, its network has " +
@@ -252,7 +240,7 @@ Policy read_policy(Reader& r, uint32_t version) {
   }
   if (version >= 3 && r.pod<uint8_t>()) {
     if (policy.encoder) r.fail("both a random and a pretrained encoder");
-    policy.pose_encoder = read_pose_encoder(r, version >= 5);
+    policy.pose_encoder = read_pose_encoder(r);
     // The policy reads the encoder's estimates, with its keypoints after each token's when
     // obs_dim says so.
     const int reads = cfg.obs_tokens * (reads_keypoints(cfg) ? kPoseDim : cfg.obs_dim);
@@ -344,7 +332,7 @@ PoseEncoder load_pose_encoder(const std::string& path) {
   const std::string payload =
       read_framed(path, kEncoderMagic, "pose encoder", kEncoderVersion, version);
   Reader r(path, payload.data(), payload.size());
-  std::shared_ptr<PoseEncoder> e = read_pose_encoder(r, version >= 2);
+  std::shared_ptr<PoseEncoder> e = read_pose_encoder(r);
   if (!r.done()) r.fail("unexpected bytes after the pose encoder");
   return *e;
 }

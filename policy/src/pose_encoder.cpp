@@ -66,7 +66,7 @@ KeypointTarget keypoint_target(const PoseEncoderConfig& cfg, double x, double y)
 template <class S>
 PoseNet<S>::PoseNet(Params<S>& p, const PoseEncoderConfig& cfg)
     : cfg_(cfg),
-      fc1_(p, "pose.fc1", cfg.cameras * cfg.per_camera() + cfg.hand_inputs(), cfg.hidden),
+      fc1_(p, "pose.fc1", cfg.cameras * cfg.per_camera(), cfg.hidden),
       fc2_(p, "pose.fc2", cfg.hidden, cfg.targets) {
   cfg.validate();
   const int h1 = cfg.out_height(), w1 = cfg.out_width(), h2 = cfg.middle_height(),
@@ -96,7 +96,7 @@ void PoseNet<S>::init(Rng& rng) {
 }
 
 template <class S>
-void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out, const Mat<S>* hand) {
+void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out) {
   if (static_cast<int>(cols.size()) != cfg_.cameras)
     throw std::invalid_argument("pose encoder: got " + std::to_string(cols.size()) +
                                 " cameras, configured for " + std::to_string(cfg_.cameras));
@@ -104,15 +104,8 @@ void PoseNet<S>::forward(const std::vector<Mat<S>>& cols, Mat<S>& out, const Mat
   key_targets_ = nullptr;
   const Eigen::Index B = cols[0].cols() /
                          (static_cast<Eigen::Index>(cfg_.out_height()) * cfg_.out_width()),
-                     F = cfg_.flat(), Z = cfg_.per_camera(), H = cfg_.hand_inputs();
-  if (H > 0 && (!hand || hand->rows() != H || hand->cols() != B))
-    throw std::invalid_argument(
-        "pose encoder: it reads the hand's position, got " +
-        (hand ? std::to_string(hand->rows()) + " x " + std::to_string(hand->cols())
-              : std::string("none")) +
-        " for " + std::to_string(B) + " frames");
-  z_.resize(static_cast<Eigen::Index>(cfg_.cameras) * Z + H, B);
-  if (H > 0) z_.bottomRows(H) = *hand;
+                     F = cfg_.flat(), Z = cfg_.per_camera();
+  z_.resize(static_cast<Eigen::Index>(cfg_.cameras) * Z, B);
   for (int c = 0; c < cfg_.cameras; ++c) {
     Camera& cam = cams_[static_cast<size_t>(c)];
     cam.conv1.forward(cols[static_cast<size_t>(c)], cam.a1);
@@ -234,18 +227,15 @@ PoseEncoder::PoseEncoder(const PoseEncoderConfig& cfg) : cfg_(cfg), net_(params_
   net_.init(rng);
   targets.mean = Eigen::VectorXf::Zero(cfg.targets);
   targets.scale = Eigen::VectorXf::Ones(cfg.targets);
-  hands.mean = Eigen::VectorXf::Zero(cfg.hand_inputs());
-  hands.scale = Eigen::VectorXf::Ones(cfg.hand_inputs());
 }
 
 PoseEncoder::PoseEncoder(const PoseEncoder& other) : PoseEncoder(other.cfg_) {
   params_.value = other.params_.value;
   targets = other.targets;
-  hands = other.hands;
 }
 
 Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, int n,
-                                    Eigen::MatrixXf* keypoints, const double* hand) const {
+                                    Eigen::MatrixXf* keypoints) const {
   if (static_cast<int>(frames.size()) != cfg_.cameras)
     throw std::invalid_argument("pose encoder: got " + std::to_string(frames.size()) +
                                 " cameras, configured for " + std::to_string(cfg_.cameras));
@@ -258,9 +248,6 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
   Eigen::MatrixXf out(cfg_.targets, n), part;
   const Eigen::Index K = 2 * cfg_.features;
   if (keypoints) keypoints->resize(cfg_.cameras * K, n);
-  if (cfg_.hand && n > 0 && !hand)
-    throw std::invalid_argument("pose encoder: it reads the hand's position, none given");
-  Mat<float> positions;       // of the chunk's hands, normalised
   constexpr int kChunk = 64;  // frames per forward pass, to bound the activations' memory
   for (int f0 = 0; f0 < n; f0 += kChunk) {
     const int m = std::min(kChunk, n - f0);
@@ -272,13 +259,7 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
         chunk[static_cast<size_t>(j)].push_back(frames[c] +
                                                 static_cast<size_t>(f0 + j) * frame_bytes);
     }
-    if (cfg_.hand) {
-      positions =
-          Eigen::Map<const Eigen::MatrixXd>(hand + 3 * static_cast<std::ptrdiff_t>(f0), 3, m)
-              .cast<float>();
-      hands.apply(positions);
-    }
-    net_.forward(gather(cfg_, chunk, which), part, cfg_.hand ? &positions : nullptr);
+    net_.forward(gather(cfg_, chunk, which), part);
     targets.invert(part);
     out.middleCols(f0, m) = part;
     for (int c = 0; keypoints && c < cfg_.cameras; ++c)
@@ -290,7 +271,7 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
 PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames,
                            const Eigen::MatrixXf& targets, const std::vector<char>& heldout,
                            const std::function<void(int)>& progress,
-                           const KeypointSupervision* keypoints, const Eigen::MatrixXd* hands) {
+                           const KeypointSupervision* keypoints) {
   const PoseEncoderConfig& cfg = enc.config();
   const size_t per_frame = keypoints ? static_cast<size_t>(cfg.cameras * keypoints->channels) : 0;
   if (keypoints && keypoints->targets.size() != frames.size() * per_frame)
@@ -307,29 +288,19 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
                                 " (configured for " + std::to_string(cfg.targets) + "), " +
                                 std::to_string(heldout.size()) + " held-out flags");
   if (!targets.allFinite()) throw std::invalid_argument("pose encoder training: non-finite target");
-  if (cfg.hand &&
-      (!hands || hands->rows() != 3 || hands->cols() != static_cast<Eigen::Index>(frames.size()) ||
-       !hands->allFinite()))
-    throw std::invalid_argument(
-        "pose encoder training: the encoder reads the hand's position; give 3 finite numbers for "
-        "each of the " +
-        std::to_string(frames.size()) + " frames");
   std::vector<size_t> train, test;
   for (size_t i = 0; i < frames.size(); ++i) (heldout[i] ? test : train).push_back(i);
   if (train.empty()) throw std::invalid_argument("pose encoder training: no training frames");
 
-  // Statistics of the training frames' columns; constant rows keep a unit scale.
-  auto statistics = [&](const auto& all) {
-    Eigen::MatrixXd t(all.rows(), static_cast<Eigen::Index>(train.size()));
-    for (size_t j = 0; j < train.size(); ++j)
-      t.col(static_cast<Eigen::Index>(j)) =
-          all.col(static_cast<Eigen::Index>(train[j])).template cast<double>();
-    const Eigen::VectorXd mean = t.rowwise().mean();
-    const Eigen::VectorXd sd = ((t.colwise() - mean).array().square().rowwise().mean()).sqrt();
-    return Normalizer{mean.cast<float>(), (sd.array() > 1e-6).select(sd, 1.0).cast<float>()};
-  };
-  enc.targets = statistics(targets);
-  if (cfg.hand) enc.hands = statistics(*hands);
+  // Target statistics from the training frames; constant targets keep a unit scale.
+  Eigen::MatrixXd t(cfg.targets, static_cast<Eigen::Index>(train.size()));
+  for (size_t j = 0; j < train.size(); ++j)
+    t.col(static_cast<Eigen::Index>(j)) =
+        targets.col(static_cast<Eigen::Index>(train[j])).cast<double>();
+  const Eigen::VectorXd mean = t.rowwise().mean();
+  const Eigen::VectorXd sd = ((t.colwise() - mean).array().square().rowwise().mean()).sqrt();
+  enc.targets.mean = mean.cast<float>();
+  enc.targets.scale = (sd.array() > 1e-6).select(sd, 1.0).cast<float>();
 
   Params<float>& p = enc.params();
   PoseNet<float>& net = enc.net();
@@ -338,7 +309,7 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
   AdamWOptions o;
   Rng rng(cfg.seed ^ 0x706f7365ull);  // "pose": the data order, apart from the initial weights
   PoseFit fit;
-  Mat<float> pred, want(cfg.targets, cfg.batch), hand(cfg.hand_inputs(), cfg.batch);
+  Mat<float> pred, want(cfg.targets, cfg.batch);
   std::vector<size_t> batch(static_cast<size_t>(cfg.batch));
   std::vector<KeypointTarget> batch_keypoints(static_cast<size_t>(cfg.batch) * per_frame);
   for (int step = 0; step < cfg.steps; ++step) {
@@ -346,7 +317,6 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
       const size_t i = train[rng.below_modulo(train.size())];
       batch[static_cast<size_t>(j)] = i;
       want.col(j) = targets.col(static_cast<Eigen::Index>(i));
-      if (cfg.hand) hand.col(j) = hands->col(static_cast<Eigen::Index>(i)).cast<float>();
       if (keypoints)
         std::copy_n(keypoints->targets.begin() + static_cast<std::ptrdiff_t>(i * per_frame),
                     per_frame,
@@ -354,9 +324,8 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
                         static_cast<std::ptrdiff_t>(static_cast<size_t>(j) * per_frame));
     }
     enc.targets.apply(want);
-    if (cfg.hand) enc.hands.apply(hand);
     const std::vector<Mat<float>> cols = gather(cfg, frames, batch);
-    net.forward(cols, pred, cfg.hand ? &hand : nullptr);
+    net.forward(cols, pred);
     const Mat<float> diff = pred - want;
     const double loss = diff.squaredNorm() / static_cast<double>(diff.size());
     if (!std::isfinite(loss))
@@ -383,10 +352,7 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
   if (!test.empty()) {
     Eigen::VectorXd sq = Eigen::VectorXd::Zero(cfg.targets);
     for (size_t i : test)
-      sq += (enc.encode(frames[i], 1, nullptr,
-                        cfg.hand ? hands->col(static_cast<Eigen::Index>(i)).data() : nullptr)
-                 .col(0) -
-             targets.col(static_cast<Eigen::Index>(i)))
+      sq += (enc.encode(frames[i], 1).col(0) - targets.col(static_cast<Eigen::Index>(i)))
                 .cast<double>()
                 .array()
                 .square()

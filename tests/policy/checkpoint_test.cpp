@@ -117,26 +117,6 @@ TEST_F(Checkpoint, PoseEncoderRoundTripsInThePolicyAndAlone) {
 
   save_pose_encoder(*enc, path("e.tenc"));
   EXPECT_EQ(load_pose_encoder(path("e.tenc")).params().value, enc->params().value);
-
-  // One that reads the hand's position keeps that, and its statistics, in both files.
-  PoseEncoderConfig hc = ec;
-  hc.hand = true;
-  auto with_hand = std::make_shared<PoseEncoder>(hc);
-  with_hand->hands.mean << 0.1f, -0.2f, 0.3f;
-  with_hand->hands.scale << 0.5f, 0.25f, 0.125f;
-  p.pose_encoder = with_hand;
-  save_policy(p, path("hand.ckpt"));
-  save_pose_encoder(*with_hand, path("hand.tenc"));
-  const double hand[3] = {0.05, 0.1, 0.2};
-  for (const PoseEncoder& back :
-       {*load_policy(path("hand.ckpt"), c).pose_encoder, load_pose_encoder(path("hand.tenc"))}) {
-    EXPECT_EQ(back.config(), hc);
-    EXPECT_EQ(back.hands.mean, with_hand->hands.mean);
-    EXPECT_EQ(back.hands.scale, with_hand->hands.scale);
-    EXPECT_EQ(back.encode({frame.data(), frame.data()}, 1, nullptr, hand),
-              with_hand->encode({frame.data(), frame.data()}, 1, nullptr, hand));
-  }
-  p.pose_encoder = enc;
   std::string bad = read_all(path("e.tenc"));
   bad[bad.size() / 2] ^= 0x10;
   write_all(path("bad.tenc"), bad);
@@ -203,7 +183,7 @@ TEST_F(Checkpoint, DamagedFilesAreRejected) {
   bad = good;
   bad[8] = 7;  // version field
   write_all(path("version.ckpt"), bad);
-  expect_rejected(path("version.ckpt"), "version 7, this build reads versions 1 to 5");
+  expect_rejected(path("version.ckpt"), "version 7, this build reads versions 1 to 4");
 
   expect_rejected(path("missing.ckpt"), "cannot open");
 }

@@ -132,45 +132,6 @@ TEST(PoseEncoder, NetworkGradient) {
                std::invalid_argument);  // more than the 2 channels
 }
 
-// Reading the hand's position: its gradients, and the estimates move with it.
-TEST(PoseEncoder, NetworkGradientWithTheHand) {
-  PoseEncoderConfig cfg;
-  cfg.height = 9, cfg.width = 8, cfg.cameras = 1, cfg.channels = 3, cfg.features = 2,
-  cfg.hidden = 5, cfg.targets = 3, cfg.hand = true;
-  Params<double> p;
-  PoseNet<double> net(p, cfg);
-  p.allocate();
-  Rng rng(23);
-  net.init(rng);
-  for (Eigen::Index i = 0; i < p.value.size(); ++i) p.value[i] += 0.3 * rng.normal();
-  const int B = 2, pixels = cfg.out_height() * cfg.out_width();
-  std::vector<uint8_t> images(static_cast<size_t>(B * cfg.height * cfg.width * 3));
-  for (uint8_t& v : images) v = static_cast<uint8_t>(rng.below_modulo(256));
-  std::vector<MatD> cols(1, MatD(27, B * pixels));
-  for (int b = 0; b < B; ++b)
-    im2col_3x3_stride2(images.data() + static_cast<size_t>(b * cfg.height * cfg.width * 3),
-                       cfg.height, cfg.width, cols[0], b * pixels);
-  const MatD hand = random_mat(rng, 3, B), R = random_mat(rng, cfg.targets, B);
-  MatD out;
-  net.forward(cols, out, &hand);
-  p.grad.setZero();
-  net.backward(R);
-  auto loss = [&] {
-    MatD o;
-    net.forward(cols, o, &hand);
-    return o.cwiseProduct(R).sum();
-  };
-  EXPECT_LT(fd_rel_error(p.value.data(), p.value.size(), loss, p.grad.data()), 1e-6);
-  MatD moved_hand = hand, moved;
-  moved_hand(0, 0) += 1.0;
-  net.forward(cols, moved, &moved_hand);
-  EXPECT_GT((moved.col(0) - out.col(0)).norm(), 1e-6);
-  EXPECT_EQ(moved.col(1), out.col(1));
-  EXPECT_THROW(net.forward(cols, out), std::invalid_argument);  // no hand given
-  const MatD short_hand = random_mat(rng, 2, B);
-  EXPECT_THROW(net.forward(cols, out, &short_hand), std::invalid_argument);
-}
-
 // The four cells' weights put the keypoint on the point itself: cell (r, c) of the middle map is
 // centred on input pixel (4r, 4c), whose centre is at (4c + 0.5, 4r + 0.5) in sim::project's
 // pixels.
@@ -265,24 +226,6 @@ TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
     flat += std::log(36.0) - entropy;
   }
   EXPECT_LT(excess / n, 0.1 * flat / n) << "a flat map's: " << flat / n;
-  // A target that moves with the hand, which the images do not show (the square's position
-  // plus the hand's x): learnt only by the encoder that reads the hand.
-  Eigen::MatrixXd hands(3, frames);
-  Eigen::MatrixXf shifted = targets;
-  for (int i = 0; i < frames; ++i) {
-    hands.col(i) << rng.uniform() * 6 - 3, rng.uniform(), 0.5;
-    shifted(0, i) += static_cast<float>(hands(0, i));
-  }
-  PoseEncoder blind(cfg);
-  const float blind_rms = train_pose_encoder(blind, fr, shifted, heldout).heldout_rms(0);
-  PoseEncoderConfig hcfg = cfg;
-  hcfg.hand = true;
-  PoseEncoder seeing(hcfg);
-  const float seeing_rms =
-      train_pose_encoder(seeing, fr, shifted, heldout, {}, nullptr, &hands).heldout_rms(0);
-  EXPECT_LT(seeing_rms, 1.0f);
-  EXPECT_GT(blind_rms, 3 * seeing_rms) << seeing_rms;  // the hand's x spreads by 1.7 pixels
-  EXPECT_THROW(train_pose_encoder(seeing, fr, shifted, heldout), std::invalid_argument);
   ks.targets.pop_back();  // one target short
   EXPECT_THROW(train_pose_encoder(supervised, fr, targets, heldout, {}, &ks),
                std::invalid_argument);

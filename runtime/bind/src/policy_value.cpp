@@ -196,7 +196,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
       "start_repeat: 16, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
-      "encoder_layouts: 8000, encoder_hand: false)",
+      "encoder_layouts: 8000)",
       "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss "
       "curve.",
       [converted](Interpreter& in, CallArgs& a) {
@@ -213,30 +213,23 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 8000));
         const int encoder_layouts =
             static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 8000));
-        const bool encoder_hand = a.get_bool(CallArgs::keyword_only, "encoder_hand", false);
         if (encoder != "pose" && encoder != "pose_keypoints" && encoder != "random")
           throw lang::Error(
               "train_policy(): encoder must be \"pose\", \"pose_keypoints\" or \"random\"" +
               lang::suggest(encoder, {"pose", "pose_keypoints", "random"}));
         auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
-        if (obs != "rgb" && (given("encoder") || given("encoder_steps") ||
-                             given("encoder_layouts") || given("encoder_hand")))
+        if (obs != "rgb" &&
+            (given("encoder") || given("encoder_steps") || given("encoder_layouts")))
           throw lang::Error(
-              "train_policy(): encoder, encoder_steps, encoder_layouts and encoder_hand apply to "
-              "obs: \"rgb\" only");
+              "train_policy(): encoder, encoder_steps and encoder_layouts apply to obs: \"rgb\" "
+              "only");
         if (encoder_steps < 1 || encoder_layouts < 0)
           throw lang::Error(
               "train_policy(): encoder_steps must be 1 or more, encoder_layouts 0 or more");
         const bool pose = obs == "rgb" && encoder != "random";
-        if (encoder_hand && encoder == "random")
-          throw lang::Error(
-              "train_policy(): encoder_hand applies to the pose encoders, not to "
-              "encoder: \"random\"");
-        if (pose) {
+        if (pose)
           describe["encoder"] = {
               {"kind", encoder}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
-          if (encoder_hand) describe["encoder"]["hand"] = true;  // only when set: older keys hold
-        }
         nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
         return guarded("train_policy", [&] {
           const experiment::DemosFacts facts = experiment::demos_facts(d.info(), d.path());
@@ -263,7 +256,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             const experiment::PretrainedEncoder e = experiment::pretrained_pose_encoder(
                 context,
                 {d.path(), d.info().key, camera.height, camera.width, entities, encoder_steps,
-                 encoder_layouts, encoder_hand},
+                 encoder_layouts},
                 d.data.get());
             // The dataset is made now: a cluster job need not wait for it (nor could it, once
             // the controller has forgotten a job that ended minutes ago).

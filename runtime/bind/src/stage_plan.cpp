@@ -288,11 +288,9 @@ class StagePlan {
     if (name == "train_policy" && pretrains(a) && !s.needs.empty()) {
       // Camera policies read a pose encoder pretrained on their dataset's frames first; the
       // training runs of one dataset share it.
-      const std::string key =
-          std::to_string(s.needs.front()) + " " +
-          std::to_string(keyword_int(a, "encoder_steps", 8000)) + " " +
-          std::to_string(keyword_int(a, "encoder_layouts", 8000)) +
-          (a.get_bool(CallArgs::keyword_only, "encoder_hand", false) ? " hand" : "");
+      const std::string key = std::to_string(s.needs.front()) + " " +
+                              std::to_string(keyword_int(a, "encoder_steps", 8000)) + " " +
+                              std::to_string(keyword_int(a, "encoder_layouts", 8000));
       auto [it, fresh] = encoders_.emplace(key, stages_.size());
       if (fresh)
         stages_.push_back({call, what, "pretrain", keyword_int(a, "encoder_steps", 8000), "steps",

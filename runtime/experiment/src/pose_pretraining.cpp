@@ -170,8 +170,8 @@ json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::C
   long n[4] = {};
   for (std::size_t j = 0; j < frames.size(); ++j) {
     if (!f.heldout[j]) continue;
+    const Eigen::VectorXf est = enc.encode(frames[j], 1).col(0);
     const Eigen::Vector3d hand(f.hands[3 * j], f.hands[3 * j + 1], f.hands[3 * j + 2]);
-    const Eigen::VectorXf est = enc.encode(frames[j], 1, nullptr, hand.data()).col(0);
     for (int o = 0; o < objects; ++o) {
       const Eigen::Vector3d truth =
           f.targets.col(static_cast<Eigen::Index>(j)).segment(o * nn::kPoseDim, 3).cast<double>();
@@ -196,7 +196,6 @@ nn::PoseEncoderConfig encoder_config(const PosePretraining& p) {
   cfg.width = p.width;
   cfg.targets = p.entities * nn::kPoseDim;
   cfg.steps = p.steps;
-  cfg.hand = p.hand;
   return cfg;
 }
 
@@ -210,8 +209,6 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
   std::vector<nn::CameraFrame> frames;
   for (std::size_t j = 0; j < f.heldout.size(); ++j)
     frames.push_back({f.pixels.data() + 2 * j * frame, f.pixels.data() + (2 * j + 1) * frame});
-  const Eigen::MatrixXd hands = Eigen::Map<const Eigen::MatrixXd>(
-      f.hands.data(), 3, static_cast<Eigen::Index>(frames.size()));
   auto enc = std::make_shared<nn::PoseEncoder>(cfg);
   Progress progress("pretrain encoder", p.steps, "steps");
   const nn::PoseFit fit = nn::train_pose_encoder(
@@ -219,7 +216,7 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
       [&](int s) {
         if (s % 20 == 0 || s == p.steps) progress.update(s);
       },
-      &f.keypoints, &hands);
+      &f.keypoints);
   progress.finish();
   json info = position_errors(fit.heldout_rms, p.entities);
   info["frames"] = frames.size();
@@ -237,18 +234,17 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
 std::string describe(const PosePretraining& p) {
   const nn::PoseEncoderConfig cfg = encoder_config(p);
   // "version": bumped when the network, its loss or the choice of pretraining frames change.
-  json out{{"pose_encoder", p.data_key},
-           {"version", 4},
-           {"steps", p.steps},
-           {"layouts", p.layouts},
-           {"channels", cfg.channels},
-           {"features", cfg.features},
-           {"hidden", cfg.hidden},
-           {"batch", cfg.batch},
-           {"lr", cfg.lr},
-           {"seed", cfg.seed}};
-  if (p.hand) out["hand"] = true;  // only when set, so the encoders without it keep their keys
-  return out.dump();
+  return json{{"pose_encoder", p.data_key},
+              {"version", 4},
+              {"steps", p.steps},
+              {"layouts", p.layouts},
+              {"channels", cfg.channels},
+              {"features", cfg.features},
+              {"hidden", cfg.hidden},
+              {"batch", cfg.batch},
+              {"lr", cfg.lr},
+              {"seed", cfg.seed}}
+      .dump();
 }
 
 void run_pose_pretraining(const PosePretraining& p, const fs::path& output) {

@@ -71,14 +71,14 @@ DemoMerge merge_from(const json& j) {
 }
 
 json inputs_json(const PosePretraining& p) {
-  return {{"data", p.data},       {"data_key", p.data_key}, {"height", p.height},
-          {"width", p.width},     {"entities", p.entities}, {"steps", p.steps},
-          {"layouts", p.layouts}, {"hand", p.hand}};
+  return {{"data", p.data},      {"data_key", p.data_key}, {"height", p.height},
+          {"width", p.width},    {"entities", p.entities}, {"steps", p.steps},
+          {"layouts", p.layouts}};
 }
 
 PosePretraining pretraining_from(const json& j) {
-  return {j.at("data"),     j.at("data_key"), j.at("height"),  j.at("width"),
-          j.at("entities"), j.at("steps"),    j.at("layouts"), j.value("hand", false)};
+  return {j.at("data"),     j.at("data_key"), j.at("height"), j.at("width"),
+          j.at("entities"), j.at("steps"),    j.at("layouts")};
 }
 
 json inputs_json(const Training& t) {

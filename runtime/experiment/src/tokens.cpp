@@ -79,17 +79,16 @@ Eigen::MatrixXf rgb_tokens(const nn::FrozenEncoder& encoder, const std::uint8_t*
 }
 
 Eigen::MatrixXf pose_tokens(const nn::PoseEncoder& encoder, const std::uint8_t* agentview,
-                            const std::uint8_t* eye_in_hand, int steps, bool keypoints,
-                            const double* eef_pos) {
+                            const std::uint8_t* eye_in_hand, int steps, bool keypoints) {
   check_steps(steps, "pose tokens");
   const nn::PoseEncoderConfig& cfg = encoder.config();
-  if (!keypoints) return encoder.encode({agentview, eye_in_hand}, steps, nullptr, eef_pos);
+  if (!keypoints) return encoder.encode({agentview, eye_in_hand}, steps);
   if (cfg.cameras != 2 || cfg.targets % kPose != 0)
     throw std::invalid_argument("pose tokens: the encoder takes " + std::to_string(cfg.cameras) +
                                 " cameras and estimates " + std::to_string(cfg.targets) +
                                 " numbers; keypoint tokens need 2 cameras and 7 numbers an entity");
   Eigen::MatrixXf points;
-  const Eigen::MatrixXf poses = encoder.encode({agentview, eye_in_hand}, steps, &points, eef_pos);
+  const Eigen::MatrixXf poses = encoder.encode({agentview, eye_in_hand}, steps, &points);
   const int entities = cfg.targets / kPose, F = cfg.features, D = kPose + nn::kKeypointDim;
   // Entity e's keypoint is channel e's, which pretraining supervised to peak on it; an entity
   // beyond the channels has none and reads zeros.
@@ -131,8 +130,7 @@ Eigen::VectorXf observation_tokens(const nn::Policy& policy, const nn::FrozenEnc
     const nn::PoseEncoderConfig& e = policy.pose_encoder->config();
     check_images(obs, e.height, e.width);
     return pose_tokens(*policy.pose_encoder, obs.agentview_image.data.data(),
-                       obs.robot0_eye_in_hand_image.data.data(), 1, nn::reads_keypoints(cfg),
-                       obs.robot0_eef_pos.data())
+                       obs.robot0_eye_in_hand_image.data.data(), 1, nn::reads_keypoints(cfg))
         .col(0);
   }
   if (!encoder) {

@@ -43,7 +43,7 @@ nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs,
   const int T = d.steps;
   if (pose) {
     out.obs = pose_tokens(*pose, d.agentview_image.data(), d.robot0_eye_in_hand_image.data(), T,
-                          keypoints, d.robot0_eef_pos.data());
+                          keypoints);
   } else if (obs == "rgb") {
     out.obs = rgb_tokens(*encoder, d.agentview_image.data(), d.robot0_eye_in_hand_image.data(), T);
   } else {

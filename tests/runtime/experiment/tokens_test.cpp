@@ -104,8 +104,8 @@ TEST(Tokens, PoseTokensCarryEachEntitysKeypointsAfterItsEstimate) {
   Eigen::MatrixXf points;
   const Eigen::MatrixXf poses = enc->encode({agentview.data(), eye.data()}, 2, &points);
   ASSERT_EQ(points.rows(), 2 * 2 * F);
-  EXPECT_EQ(pose_tokens(*enc, agentview.data(), eye.data(), 2, false, nullptr), poses);
-  const Eigen::MatrixXf tokens = pose_tokens(*enc, agentview.data(), eye.data(), 2, true, nullptr);
+  EXPECT_EQ(pose_tokens(*enc, agentview.data(), eye.data(), 2, false), poses);
+  const Eigen::MatrixXf tokens = pose_tokens(*enc, agentview.data(), eye.data(), 2, true);
   ASSERT_EQ(tokens.rows(), entities * 11);
   for (int t = 0; t < 2; ++t) {
     const int e = 5;  // entity 5: its estimate, then channel 5's x, y in agentview, eye-in-hand
@@ -122,10 +122,10 @@ TEST(Tokens, PoseTokensCarryEachEntitysKeypointsAfterItsEstimate) {
     nn::Policy policy = test::random_policy(nn::pose_config(entities, {4, 4}, keypoints), true, 2);
     policy.pose_encoder = enc;
     for (int t = 0; t < 2; ++t)
-      EXPECT_EQ(observation_tokens(policy, obs[static_cast<std::size_t>(t)]),
-                pose_tokens(*enc, agentview.data() + t * frame, eye.data() + t * frame, 1,
-                            keypoints, nullptr)
-                    .col(0))
+      EXPECT_EQ(
+          observation_tokens(policy, obs[static_cast<std::size_t>(t)]),
+          pose_tokens(*enc, agentview.data() + t * frame, eye.data() + t * frame, 1, keypoints)
+              .col(0))
           << "step " << t << (keypoints ? " with keypoints" : "");
   }
 }

@@ -18,8 +18,7 @@ namespace tess::nn {
 
 // Version 2 added PolicyConfig::relative_positions; version 1 files still load (flag off).
 // Version 3 added the pretrained pose encoder, version 4 the description; older files have neither.
-// Version 5 records whether the pose encoder reads the hand's position (older ones do not).
-inline constexpr uint32_t kCheckpointVersion = 5;
+inline constexpr uint32_t kCheckpointVersion = 4;
 
 // Every rejected checkpoint: what() starts with "checkpoint '<path>': ".
 class CheckpointError : public std::runtime_error {

@@ -37,10 +37,6 @@ struct PoseEncoderConfig {
   int batch = 32;               // frames per step
   double lr = 1e-3;
   uint64_t seed = 0;
-  // The MLP head also reads the hand's position (proprioception, as robomimic's image policies
-  // do): what the eye-in-hand camera shows is relative to the hand, and the agentview's view of
-  // an object is hidden by the hand where it grasps.
-  bool hand = false;
   void validate() const;  // throws std::invalid_argument naming the bad field
   int out_height() const { return (height + 1) / 2; }  // of the first convolution
   int out_width() const { return (width + 1) / 2; }
@@ -49,7 +45,6 @@ struct PoseEncoderConfig {
   // Per camera: the flattened last map, then the middle map's keypoints (x then y).
   int flat() const { return features * ((out_height() + 3) / 4) * ((out_width() + 3) / 4); }
   int per_camera() const { return flat() + 2 * features; }
-  int hand_inputs() const { return hand ? 3 : 0; }
   bool operator==(const PoseEncoderConfig&) const = default;
 };
 
@@ -85,9 +80,8 @@ class PoseNet {
  public:
   PoseNet(Params<S>& p, const PoseEncoderConfig& cfg);
   void init(Rng& rng);
-  // cols[c]: camera c's im2col (27, B*out_height*out_width); hand: (3, B) normalised hand
-  // positions, when the config reads them. Returns (targets, B), normalised.
-  void forward(const std::vector<Mat<S>>& cols, Mat<S>& out, const Mat<S>* hand = nullptr);
+  // cols[c]: camera c's im2col (27, B*out_height*out_width). Returns (targets, B), normalised.
+  void forward(const std::vector<Mat<S>>& cols, Mat<S>& out);
   // After forward: the supervised channels' mean cross-entropy against `t` (B * cameras *
   // channels entries, per item, camera, entity) over the visible ones, times `weight`; the next
   // backward adds its gradient.
@@ -115,7 +109,7 @@ class PoseNet {
   const KeypointTarget* key_targets_ = nullptr;  // of keypoint_loss, until the next forward
   int key_channels_ = 0;
   S key_scale_ = 0;  // weight / visible targets
-  Mat<S> z_, h_;     // (cams*per_camera + hand_inputs, B) (hidden, B), post-ReLU
+  Mat<S> z_, h_;     // (cams*per_camera, B) (hidden, B), post-ReLU
 };
 
 class PoseEncoder {
@@ -129,16 +123,13 @@ class PoseEncoder {
   const Params<float>& params() const { return params_; }
   PoseNet<float>& net() { return net_; }
   Normalizer targets;  // statistics of the training targets; encode() returns raw units
-  Normalizer hands;    // of the training frames' hand positions, when the config reads them
 
-  // frames[c] points at n consecutive images of camera c; `hand` at the n hand positions (3 a
-  // frame, metres), which an encoder configured to read them needs. Returns (targets, n), one
-  // column per frame, in the units of the training targets. `keypoints`, when given, receives
-  // every camera's keypoints, (cameras * 2 * features, n) in PoseNet::keypoints' layout, camera
-  // after camera. Not thread-safe (it reuses the activations): each thread encodes with its own
-  // copy.
+  // frames[c] points at n consecutive images of camera c. Returns (targets, n), one column per
+  // frame, in the units of the training targets. `keypoints`, when given, receives every camera's
+  // keypoints, (cameras * 2 * features, n) in PoseNet::keypoints' layout, camera after camera.
+  // Not thread-safe (it reuses the activations): each thread encodes with its own copy.
   Eigen::MatrixXf encode(const std::vector<const uint8_t*>& frames, int n,
-                         Eigen::MatrixXf* keypoints = nullptr, const double* hand = nullptr) const;
+                         Eigen::MatrixXf* keypoints = nullptr) const;
 
  private:
   PoseEncoderConfig cfg_;
@@ -156,13 +147,11 @@ struct PoseFit {
 };
 
 // Pretrains `enc` on frames[i] -> targets.col(i); frames with heldout[i] set are only measured.
-// Sets enc.targets (and enc.hands) from the training frames. `keypoints`, when given, adds its
-// cross-entropy to the loss. `hands` (3, frames): the hand's position in each frame, needed when
-// the config reads it. `progress(step)` is called after every step.
+// Sets enc.targets from the training frames. `keypoints`, when given, adds its cross-entropy to
+// the loss. `progress(step)` is called after every step.
 PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames,
                            const Eigen::MatrixXf& targets, const std::vector<char>& heldout,
                            const std::function<void(int)>& progress = {},
-                           const KeypointSupervision* keypoints = nullptr,
-                           const Eigen::MatrixXd* hands = nullptr);
+                           const KeypointSupervision* keypoints = nullptr);
 
 }  // namespace tess::nn

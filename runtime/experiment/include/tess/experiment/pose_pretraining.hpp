@@ -18,13 +18,11 @@ struct PretrainedEncoder {
 };
 
 // A pretraining as a stage: the dataset it learns from, the frames' size, the entities of its
-// state tokens, its steps, how many new layouts of the scene it renders besides the demos, and
-// whether it reads the hand's position beside the images.
+// state tokens, its steps and how many new layouts of the scene it renders besides the demos.
 struct PosePretraining {
   std::string data;      // the dataset file
   std::string data_key;  // its cache key
   int height = 0, width = 0, entities = 0, steps = 0, layouts = 0;
-  bool hand = false;
 };
 
 // The description its cache key is made of.

@@ -31,11 +31,9 @@ Eigen::MatrixXf rgb_tokens(const nn::FrozenEncoder& encoder, const std::uint8_t*
 
 // The same through the pretrained pose encoder: its estimate of the state tokens, (entities * 7,
 // steps); with `keypoints`, each token followed by the encoder's keypoint of that entity in both
-// cameras (nn::observation.hpp), (entities * 11, steps). eef_pos: steps x 3, row-major, the
-// hand's positions, which an encoder that reads them needs (else unused; may be null).
+// cameras (nn::observation.hpp), (entities * 11, steps).
 Eigen::MatrixXf pose_tokens(const nn::PoseEncoder& encoder, const std::uint8_t* agentview,
-                            const std::uint8_t* eye_in_hand, int steps, bool keypoints,
-                            const double* eef_pos);
+                            const std::uint8_t* eye_in_hand, int steps, bool keypoints);
 
 // eef_pos steps x 3, eef_quat steps x 4 (x, y, z, w), gripper_qpos steps x 2, row-major.
 // Returns (9, steps): pos, quat, gripper.
