@@ -4,6 +4,7 @@
 // parent stops the workers before it takes effect.
 #include "tess/experiment/workers.hpp"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -104,7 +105,16 @@ std::string wait_status_text(int status) {
 }
 
 volatile sig_atomic_t g_interrupted = 0;
-void on_sigint(int) { g_interrupted = 1; }
+// The write end of the guard's self-pipe: the handler also wakes a poll() that started just after
+// the flag was checked, whichever thread of the process the signal was delivered to.
+volatile sig_atomic_t g_wake_fd = -1;
+void on_sigint(int) {
+  const int saved = errno;
+  g_interrupted = 1;
+  if (g_wake_fd >= 0 && write(g_wake_fd, "!", 1) < 0) {
+  }
+  errno = saved;
+}
 
 struct Worker {
   pid_t pid = -1;
@@ -167,24 +177,37 @@ class Pool {
   std::vector<Worker> workers_;
 };
 
-// Installs the SIGINT flag for the duration of parallel_map and restores the caller's handler.
+// Installs the SIGINT flag and its self-pipe for the duration of parallel_map, and restores the
+// caller's handler.
 class SigintGuard {
  public:
   SigintGuard() {
     g_interrupted = 0;
+    if (pipe2(wake_, O_CLOEXEC | O_NONBLOCK) != 0)
+      throw std::runtime_error(std::string("parallel_map: pipe: ") + std::strerror(errno));
     sigaction(SIGINT, nullptr, &old_);
     if (old_.sa_handler == SIG_IGN) return;  // the caller ignores interrupts: so do we
+    g_wake_fd = wake_[1];
     struct sigaction sa {};
     sa.sa_handler = on_sigint;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, nullptr);
   }
-  ~SigintGuard() { sigaction(SIGINT, &old_, nullptr); }
+  ~SigintGuard() {
+    sigaction(SIGINT, &old_, nullptr);
+    g_wake_fd = -1;
+    close(wake_[0]);
+    close(wake_[1]);
+  }
   SigintGuard(const SigintGuard&) = delete;
   SigintGuard& operator=(const SigintGuard&) = delete;
 
+  // Readable once a SIGINT arrived.
+  int wake_fd() const { return wake_[0]; }
+
  private:
   struct sigaction old_ {};
+  int wake_[2] = {-1, -1};
 };
 
 struct Interrupted {};
@@ -239,6 +262,7 @@ std::vector<std::string> run_forked(int jobs, int items,
     while (done < items) {
       if (g_interrupted) throw Interrupted{};
       fds.clear();
+      fds.push_back({sigint.wake_fd(), POLLIN, 0});
       for (const Worker& w : pool.workers())
         if (w.item >= 0) fds.push_back({w.fd, POLLIN, 0});
       if (poll(fds.data(), fds.size(), -1) < 0) {
