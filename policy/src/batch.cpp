@@ -47,16 +47,20 @@ float sample_time(Rng& rng, TimeSampling time) {
 }
 
 FlowBatch<float>& BatchBuilder::build(const Dataset& data, const std::vector<Window>& picked,
-                                      Rng& rng, TimeSampling time) {
+                                      Rng& rng, TimeSampling time, const Eigen::MatrixXf* obs) {
   const int B = static_cast<int>(picked.size()), Hc = cfg_.chunk, A = cfg_.action_dim;
   obs_.resize(static_cast<Eigen::Index>(cfg_.obs_tokens) * cfg_.obs_dim, B);
+  if (obs && (obs->rows() != obs_.rows() || obs->cols() != B))
+    throw std::invalid_argument("batch: the observations given are " + std::to_string(obs->rows()) +
+                                "x" + std::to_string(obs->cols()) + ", the batch needs " +
+                                std::to_string(obs_.rows()) + "x" + std::to_string(B));
   proprio_.resize(cfg_.proprio_dim, B);
   instruction_.clear();
   fb_.actions.resize(A, static_cast<Eigen::Index>(B) * Hc);
   for (int b = 0; b < B; ++b) {
     const Demo& d = data.demos[static_cast<size_t>(picked[static_cast<size_t>(b)].demo)];
     const int s = picked[static_cast<size_t>(b)].start, T = d.steps();
-    obs_.col(b) = d.obs.col(s);
+    obs_.col(b) = obs ? obs->col(b) : d.obs.col(s);
     proprio_.col(b) = d.proprio.col(s);
     instruction_.insert(instruction_.end(), d.instruction.begin(), d.instruction.end());
     for (int k = 0; k < Hc; ++k)

@@ -191,7 +191,12 @@ void write_policy(Writer& w, const Policy& policy, const std::string* descriptio
     w.pod<uint64_t>(e.seed);
   }
   w.pod<uint8_t>(policy.pose_encoder ? 1 : 0);
-  if (policy.pose_encoder) write_pose_encoder(w, *policy.pose_encoder);
+  if (policy.pose_encoder) {
+    write_pose_encoder(w, *policy.pose_encoder);
+    w.pod<int64_t>(policy.encoder_optimizer.step);
+    w.floats(policy.encoder_optimizer.m);
+    w.floats(policy.encoder_optimizer.v);
+  }
   w.str(description ? *description : policy.description);
 }
 
@@ -247,6 +252,16 @@ Policy read_policy(Reader& r, uint32_t version) {
     if (policy.pose_encoder->config().targets != reads)
       r.fail("the pose encoder estimates " + std::to_string(policy.pose_encoder->config().targets) +
              " numbers, the policy reads " + std::to_string(reads));
+    if (version >= 5) {
+      AdamWState& o = policy.encoder_optimizer;
+      o.step = r.pod<int64_t>();
+      o.m = r.floats();
+      o.v = r.floats();
+      for (const Eigen::VectorXf* v : {&o.m, &o.v})
+        if (v->size() != 0 &&
+            static_cast<size_t>(v->size()) != policy.pose_encoder->params().size())
+          r.fail("the pose encoder's optimizer state has the wrong size");
+    }
   }
   if (version >= 4) policy.description = r.str();
   if (!p.value.allFinite()) r.fail("non-finite parameter values");

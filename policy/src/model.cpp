@@ -180,7 +180,7 @@ S Model<S>::loss(const FlowBatch<S>& batch) {
 }
 
 template <class S>
-void Model<S>::backward(const FlowBatch<S>& batch, S scale) {
+void Model<S>::backward(const FlowBatch<S>& batch, S scale, Mat<S>* dobs_in) {
   const int B = B_, Hc = cfg_.chunk, Sl = cfg_.slots(), C = cfg_.width;
   // Gradient buffers are members, reused from step to step.
   Mat<S>&dpred = g_pred_, &dhn = g_hn_, &dh = g_h_, &dcond = g_cond_, &dtemb = g_temb_,
@@ -220,7 +220,7 @@ void Model<S>::backward(const FlowBatch<S>& batch, S scale) {
   dobs.setZero(C, ctx_.cols());
   obs_ln_.backward(dctx, dobs);
   obs_pos_.backward(obs_pos_idx_, dobs);
-  obs_in_.backward(batch.cond.obs, dobs, nullptr);
+  obs_in_.backward(batch.cond.obs, dobs, dobs_in, true);
 }
 
 template class Model<float>;

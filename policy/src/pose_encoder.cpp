@@ -204,11 +204,9 @@ template class PoseNet<double>;
 template void im2col_3x3_stride2<float>(const uint8_t*, int, int, Mat<float>&, Eigen::Index);
 template void im2col_3x3_stride2<double>(const uint8_t*, int, int, Mat<double>&, Eigen::Index);
 
-namespace {
-
-// Camera c's im2col of frames[i][c] for the listed frames, side by side.
-std::vector<Mat<float>> gather(const PoseEncoderConfig& cfg, const std::vector<CameraFrame>& frames,
-                               const std::vector<size_t>& which) {
+std::vector<Mat<float>> camera_inputs(const PoseEncoderConfig& cfg,
+                                      const std::vector<CameraFrame>& frames,
+                                      const std::vector<size_t>& which) {
   const Eigen::Index pixels = static_cast<Eigen::Index>(cfg.out_height()) * cfg.out_width();
   std::vector<Mat<float>> cols(static_cast<size_t>(cfg.cameras),
                                Mat<float>(27, pixels * static_cast<Eigen::Index>(which.size())));
@@ -218,8 +216,6 @@ std::vector<Mat<float>> gather(const PoseEncoderConfig& cfg, const std::vector<C
                          static_cast<Eigen::Index>(j) * pixels);
   return cols;
 }
-
-}  // namespace
 
 PoseEncoder::PoseEncoder(const PoseEncoderConfig& cfg) : cfg_(cfg), net_(params_, cfg) {
   params_.allocate();
@@ -259,7 +255,7 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
         chunk[static_cast<size_t>(j)].push_back(frames[c] +
                                                 static_cast<size_t>(f0 + j) * frame_bytes);
     }
-    net_.forward(gather(cfg_, chunk, which), part);
+    net_.forward(camera_inputs(cfg_, chunk, which), part);
     targets.invert(part);
     out.middleCols(f0, m) = part;
     for (int c = 0; keypoints && c < cfg_.cameras; ++c)
@@ -324,7 +320,7 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
                         static_cast<std::ptrdiff_t>(static_cast<size_t>(j) * per_frame));
     }
     enc.targets.apply(want);
-    const std::vector<Mat<float>> cols = gather(cfg, frames, batch);
+    const std::vector<Mat<float>> cols = camera_inputs(cfg, frames, batch);
     net.forward(cols, pred);
     const Mat<float> diff = pred - want;
     const double loss = diff.squaredNorm() / static_cast<double>(diff.size());

@@ -35,8 +35,10 @@ ShardedGradient::ShardedGradient(Model<float>& main, int threads) : main_(main) 
 }
 
 float ShardedGradient::accumulate(Model<float>& m, const FlowBatch<float>& batch, int b0, int b1,
-                                  FlowBatch<float>& scratch) const {
+                                  FlowBatch<float>& scratch, Mat<float>* dobs) const {
   const int B = batch.cond.B;
+  const Eigen::Index To = main_.config().obs_tokens;
+  Mat<float> part_dobs;
   float loss = 0;
   for (int m0 = b0; m0 < b1; m0 += kMicroBatch) {
     const int n = std::min(kMicroBatch, b1 - m0);
@@ -46,16 +48,20 @@ float ShardedGradient::accumulate(Model<float>& m, const FlowBatch<float>& batch
     const FlowBatch<float>& part = whole ? batch : scratch;
     const float l = m.loss(part);
     loss += share * l;
-    if (std::isfinite(l)) m.backward(part, share);
+    if (!std::isfinite(l)) continue;
+    m.backward(part, share, dobs ? &part_dobs : nullptr);
+    if (dobs) dobs->middleCols(m0 * To, n * To) = part_dobs;
   }
   return loss;
 }
 
-float ShardedGradient::compute(const FlowBatch<float>& batch) {
+float ShardedGradient::compute(const FlowBatch<float>& batch, Mat<float>* dobs) {
   const int T = static_cast<int>(shards_.size()), B = batch.cond.B;
+  if (dobs)
+    dobs->setZero(batch.cond.obs.rows(), batch.cond.obs.cols());  // shards fill their columns
   if (T == 1 || B < T) {
     main_.params().grad.setZero();
-    return accumulate(main_, batch, 0, B, shards_[0]);
+    return accumulate(main_, batch, 0, B, shards_[0], dobs);
   }
   // Shard s holds items [s*B/T, (s+1)*B/T).
   std::vector<float> loss(static_cast<size_t>(T));
@@ -67,7 +73,7 @@ float ShardedGradient::compute(const FlowBatch<float>& batch) {
       Model<float>& m = s == 0 ? main_ : *replicas_[static_cast<size_t>(s - 1)];
       m.params().grad.setZero();
       loss[static_cast<size_t>(s)] =
-          accumulate(m, batch, s * B / T, (s + 1) * B / T, shards_[static_cast<size_t>(s)]);
+          accumulate(m, batch, s * B / T, (s + 1) * B / T, shards_[static_cast<size_t>(s)], dobs);
     } catch (...) {
       error[static_cast<size_t>(s)] = std::current_exception();
     }

@@ -9,6 +9,7 @@
 
 #include "tess/nn/batch.hpp"
 #include "tess/nn/checkpoint.hpp"
+#include "tess/nn/encoder_training.hpp"
 #include "tess/nn/sharded.hpp"
 
 #ifdef _OPENMP
@@ -42,6 +43,8 @@ void check_options(const TrainOptions& o) {
   if (o.clip < 0) throw std::invalid_argument("train: clip must be >= 0");
   if (!(o.identity_init > 0) || !std::isfinite(o.identity_init))
     throw std::invalid_argument("train: identity_init must be positive and finite");
+  if (o.encoder_lr < 0 || !std::isfinite(o.encoder_lr))
+    throw std::invalid_argument("train: encoder_lr must be >= 0 and finite");
   if (o.checkpoint_every < 1)
     throw std::invalid_argument("train: checkpoint_every must be >= 1, got " +
                                 std::to_string(o.checkpoint_every));
@@ -61,8 +64,9 @@ std::string first_bad_gradient(const Params<float>& p) {
 }
 
 // The weights, optimizer, EMA and losses of a training checkpoint, with its schedule position;
-// the checkpoint must be of this network, schedule, seed and window count.
-TrainingState resume(Policy& policy, const TrainOptions& o, size_t windows) {
+// the checkpoint must be of this network, schedule, seed and window count. With `encoder`
+// training too, its weights and optimizer state as well.
+TrainingState resume(Policy& policy, const TrainOptions& o, size_t windows, PoseEncoder* encoder) {
   TrainingCheckpoint c = load_training(o.checkpoint_path);
   const TrainingState& s = c.state;
   auto mismatch = [&](const std::string& what) {
@@ -81,11 +85,42 @@ TrainingState resume(Policy& policy, const TrainOptions& o, size_t windows) {
   policy.optimizer = c.policy.optimizer;
   policy.ema = c.policy.ema;
   policy.losses = c.policy.losses;
+  if (encoder) {
+    if (!c.policy.pose_encoder || !(c.policy.pose_encoder->config() == encoder->config()))
+      mismatch("not this pose encoder");
+    encoder->params().value = c.policy.pose_encoder->params().value;
+    policy.encoder_optimizer = c.policy.encoder_optimizer;
+  }
   return c.state;
+}
+
+// With o.encoder_lr, a copy of the policy's pose encoder that this training may change.
+std::shared_ptr<PoseEncoder> trainable_encoder(Policy& policy, const TrainOptions& o) {
+  if (o.encoder_lr <= 0) return nullptr;
+  if (!policy.pose_encoder)
+    throw std::invalid_argument("train: encoder_lr needs a policy with a pretrained pose encoder");
+  auto encoder = std::make_shared<PoseEncoder>(*policy.pose_encoder);
+  policy.pose_encoder = encoder;
+  return encoder;
+}
+
+// One AdamW step of the encoder on the gradient EncoderTraining left, clipped like the policy's.
+void encoder_step(PoseEncoder& encoder, AdamWState& state, const TrainOptions& o, int step) {
+  Params<float>& p = encoder.params();
+  const std::vector<char> all(p.entries().size(), 1);
+  const double gn = grad_norm(p, all);
+  if (!std::isfinite(gn))
+    throw NonFiniteError("training step " + std::to_string(step) +
+                         ": non-finite gradient of the pose encoder's " + first_bad_gradient(p));
+  const double scale = (o.clip > 0 && gn > o.clip) ? o.clip / gn : 1.0;
+  const double lr =
+      schedule_lr(step, o.steps, o.warmup, o.encoder_lr, o.min_lr * o.encoder_lr / o.lr);
+  adamw_step(p, state, o.adamw, all, lr, scale);
 }
 
 void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
   set_threads(o.threads);
+  std::shared_ptr<PoseEncoder> encoder = trainable_encoder(policy, o);
   Model<float>& model = *policy.model;
   std::vector<Window> all = windows(data);
   const std::vector<Window> extra = extra_start_windows(data, o.start_steps, o.start_repeat);
@@ -98,7 +133,7 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
   int loss_n = 0;
   int start = 0;
   if (!o.checkpoint_path.empty() && std::filesystem::exists(o.checkpoint_path)) {
-    const TrainingState s = resume(policy, o, all.size());
+    const TrainingState s = resume(policy, o, all.size(), encoder.get());
     data_rng.set_state(s.data_rng);  // load_training checked both states
     noise_rng.set_state(s.noise_rng);
     order.assign(s.order.begin(), s.order.end());
@@ -111,6 +146,11 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
   const std::vector<char> trainable = trainable_mask(model.params(), o.freeze);
   BatchBuilder builder(policy.config, policy.norm);
   ShardedGradient gradient(model, o.threads);
+  std::unique_ptr<EncoderTraining> encoder_training;
+  Mat<float> dobs;
+  if (encoder)
+    encoder_training =
+        std::make_unique<EncoderTraining>(*encoder, policy.config, policy.norm, data, o.threads);
   std::vector<Window> picked(static_cast<size_t>(o.batch));
   for (int step = start; step < o.steps; ++step) {
     // Epochs of a fresh Fisher-Yates shuffle: every window once per epoch.
@@ -122,9 +162,11 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
       }
       picked[static_cast<size_t>(b)] = all[order[cursor++]];
     }
-    FlowBatch<float>& fb = builder.build(data, picked, noise_rng, o.time);
+    FlowBatch<float>& fb =
+        builder.build(data, picked, noise_rng, o.time,
+                      encoder_training ? &encoder_training->estimate(data, picked) : nullptr);
 
-    const float loss = gradient.compute(fb);
+    const float loss = gradient.compute(fb, encoder_training ? &dobs : nullptr);
     if (!std::isfinite(loss)) {
       // Run the whole batch again with every layer's output checked, to name where it began.
       model.set_check_finite(true);
@@ -145,6 +187,10 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
     const double scale = (o.clip > 0 && gn > o.clip) ? o.clip / gn : 1.0;
     const double lr = schedule_lr(step, o.steps, o.warmup, o.lr, o.min_lr);
     adamw_step(model.params(), policy.optimizer, o.adamw, trainable, lr, scale);
+    if (encoder_training) {
+      encoder_training->backward(dobs);
+      encoder_step(*encoder, policy.encoder_optimizer, o, step);
+    }
     if (o.ema > 0) ema_update(policy.ema, model.params().value, o.ema);
 
     policy.losses.push_back(loss);
@@ -165,10 +211,12 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
 
 }  // namespace
 
-Policy train_policy(const Dataset& data, const PolicyConfig& cfg, const TrainOptions& opts) {
+Policy train_policy(const Dataset& data, const PolicyConfig& cfg, const TrainOptions& opts,
+                    std::shared_ptr<const PoseEncoder> pose_encoder) {
   check_options(opts);
   validate(data, cfg);
   Policy policy(cfg);
+  policy.pose_encoder = std::move(pose_encoder);
   policy.norm = compute_normalization(data, cfg);
   Rng rng(opts.seed);
   Rng init_rng = rng.split();

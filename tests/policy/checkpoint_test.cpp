@@ -183,7 +183,7 @@ TEST_F(Checkpoint, DamagedFilesAreRejected) {
   bad = good;
   bad[8] = 7;  // version field
   write_all(path("version.ckpt"), bad);
-  expect_rejected(path("version.ckpt"), "version 7, this build reads versions 1 to 4");
+  expect_rejected(path("version.ckpt"), "version 7, this build reads versions 1 to 5");
 
   expect_rejected(path("missing.ckpt"), "cannot open");
 }

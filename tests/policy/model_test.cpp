@@ -52,6 +52,28 @@ TEST(Model, WholeGradientMatchesFiniteDifferences) {
   }
 }
 
+// The gradient with respect to the observation tokens, which an encoder trained with the policy
+// receives; masked tokens get none.
+TEST(Model, ObservationGradientMatchesFiniteDifferences) {
+  const PolicyConfig c = tiny_config();
+  Model<double> m(c);
+  Rng rng(25);
+  m.init(rng);
+  FlowBatch<double> fb = random_batch(c, 3, rng);
+  fb.cond.obs_mask = {1, 0, 1, 1, 1, 1, 0, 0, 1};
+  m.params().grad.setZero();
+  m.loss(fb);
+  Mat<double> dobs;
+  m.backward(fb, 0.5, &dobs);
+  ASSERT_EQ(dobs.rows(), c.obs_dim);
+  ASSERT_EQ(dobs.cols(), 3 * c.obs_tokens);
+  const Mat<double> half = 0.5 * dobs;  // backward's scale multiplies it
+  auto loss = [&] { return 0.25 * m.loss(fb); };
+  EXPECT_LT(test::fd_rel_error(fb.cond.obs.data(), fb.cond.obs.size(), loss, half.data()), 1e-6);
+  EXPECT_GT(dobs.col(0).norm(), 0.0);
+  EXPECT_EQ(dobs.col(1).norm(), 0.0) << "a masked token";
+}
+
 TEST(Model, FloatAndDoubleAgree) {
   const PolicyConfig c = tiny_config();
   Model<double> md(c);

@@ -2,6 +2,7 @@
 // stages (experiment/training.hpp) and the key description of everything that makes the policy.
 #include "tess/runtime/policy_value.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -196,7 +197,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
       "start_repeat: 16, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
-      "encoder_layouts: 8000)",
+      "encoder_layouts: 8000, encoder_lr: 0)",
       "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss "
       "curve.",
       [converted](Interpreter& in, CallArgs& a) {
@@ -231,6 +232,15 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           describe["encoder"] = {
               {"kind", encoder}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
         nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
+        // The pose encoder trained with the policy, end to end, from its pretrained weights.
+        opts.encoder_lr = a.get_number(CallArgs::keyword_only, "encoder_lr", 0.0);
+        if (!(opts.encoder_lr >= 0) || !std::isfinite(opts.encoder_lr))
+          throw lang::Error("train_policy(): encoder_lr must be 0 (frozen) or more");
+        if (opts.encoder_lr > 0 && !(pose && encoder == "pose"))
+          throw lang::Error(
+              "train_policy(): encoder_lr trains the pose encoder with the policy; it needs obs: "
+              "\"rgb\" and encoder: \"pose\"");
+        if (opts.encoder_lr > 0) describe["encoder"]["lr"] = opts.encoder_lr;
         return guarded("train_policy", [&] {
           const experiment::DemosFacts facts = experiment::demos_facts(d.info(), d.path());
           const int entities = facts.entities();

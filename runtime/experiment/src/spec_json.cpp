@@ -138,6 +138,7 @@ json options(const nn::TrainOptions& o) {
           {"start_repeat", o.start_repeat},
           {"identity_init", o.identity_init},
           {"freeze", o.freeze},
+          {"encoder_lr", o.encoder_lr},
           {"checkpoint_every", o.checkpoint_every}};
 }
 
@@ -163,6 +164,7 @@ nn::TrainOptions options(const json& j) {
   o.start_repeat = j.at("start_repeat");
   o.identity_init = j.at("identity_init");
   o.freeze = j.at("freeze").get<std::vector<std::string>>();
+  o.encoder_lr = j.at("encoder_lr");
   o.checkpoint_every = j.at("checkpoint_every");
   return o;
 }

@@ -55,8 +55,21 @@ nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs,
   return out;
 }
 
+// Each step's frames of both cameras side by side, as nn::Demo::frames holds them.
+std::vector<std::uint8_t> interleaved_frames(const data::DemoRecord& d) {
+  const std::size_t frame = static_cast<std::size_t>(d.image_height) * d.image_width * 3;
+  std::vector<std::uint8_t> out;
+  out.reserve(2 * frame * static_cast<std::size_t>(d.steps));
+  for (int t = 0; t < d.steps; ++t)
+    for (const auto* cam : {&d.agentview_image, &d.robot0_eye_in_hand_image})
+      out.insert(out.end(), cam->begin() + static_cast<std::ptrdiff_t>(t * frame),
+                 cam->begin() + static_cast<std::ptrdiff_t>((t + 1) * frame));
+  return out;
+}
+
 std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::string& obs,
-                                            const nn::PoseEncoder* pose, bool keypoints) {
+                                            const nn::PoseEncoder* pose, bool keypoints,
+                                            bool frames) {
   auto td = std::make_shared<TrainingData>();
   td->facts = demos_facts(d);
   std::unique_ptr<nn::FrozenEncoder> encoder;
@@ -70,6 +83,7 @@ std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::s
                             ": made with images: false, so obs: \"rgb\" cannot train on it");
     nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), pose, keypoints, entities);
     nd.instruction = levels_of(td->facts, demo, d.path(), i);
+    if (frames) nd.frames = interleaved_frames(demo);
     td->data.demos.push_back(std::move(nd));
     progress.update(i + 1);
   }
@@ -99,7 +113,7 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
     std::shared_ptr<const TrainedPolicy> base = t.loaded_base;
     if (!base) base = std::make_shared<const TrainedPolicy>(load_trained_policy(t.base));
     auto td = cache.get(*data, base->obs, base->policy->pose_encoder.get(),
-                        nn::reads_keypoints(base->policy->config));
+                        nn::reads_keypoints(base->policy->config), opts.encoder_lr > 0);
     if (td->facts.vocab != base->vocab)
       throw std::runtime_error("the dataset's instruction levels differ from the policy's");
     const nn::Policy& src = *base->policy;
@@ -120,10 +134,9 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
   std::shared_ptr<const nn::PoseEncoder> pose = t.loaded_encoder;
   if (!pose && !t.pose_encoder.empty())
     pose = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(t.pose_encoder));
-  auto td = cache.get(*data, t.obs, pose.get(), nn::reads_keypoints(t.config));
-  auto trained = std::make_shared<nn::Policy>(nn::train_policy(td->data, t.config, opts));
+  auto td = cache.get(*data, t.obs, pose.get(), nn::reads_keypoints(t.config), opts.encoder_lr > 0);
+  auto trained = std::make_shared<nn::Policy>(nn::train_policy(td->data, t.config, opts, pose));
   if (t.obs == "rgb" && !pose) trained->encoder = encoder_for(td->facts);
-  trained->pose_encoder = pose;
   out.policy = trained;
   out.obs = t.obs;
   out.vocab = td->facts.vocab;
@@ -135,15 +148,17 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
 std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& d,
                                                            const std::string& obs,
                                                            const nn::PoseEncoder* pose,
-                                                           bool keypoints) {
+                                                           bool keypoints, bool frames) {
   std::string key = d.info().key + "/" + obs;
   if (pose) {
     key += "/pose-" + weights_key(*pose);  // one loaded again from the cache converts nothing twice
     if (keypoints) key += "/keypoints";
+    if (frames) key += "/frames";
   }
   keypoints = keypoints && pose;
+  frames = frames && pose;
   if (auto it = converted_.find(key); it != converted_.end()) return it->second;
-  auto td = convert(d, obs, pose, keypoints);
+  auto td = convert(d, obs, pose, keypoints, frames);
   converted_[key] = td;
   return td;
 }

@@ -20,9 +20,10 @@ class BatchBuilder {
  public:
   BatchBuilder(const PolicyConfig& cfg, const Normalization& norm) : cfg_(cfg), norm_(norm) {}
   // The windows' observations, proprio, instructions and padded action chunks, plus flow noise
-  // (standard normal) and flow time, both drawn from rng.
+  // (standard normal) and flow time, both drawn from rng. `obs`, when given, replaces the
+  // windows' observations (one raw column per window, as Demo::obs holds them).
   FlowBatch<float>& build(const Dataset& data, const std::vector<Window>& picked, Rng& rng,
-                          TimeSampling time);
+                          TimeSampling time, const Eigen::MatrixXf* obs = nullptr);
 
  private:
   const PolicyConfig& cfg_;

@@ -17,8 +17,9 @@
 namespace tess::nn {
 
 // Version 2 added PolicyConfig::relative_positions; version 1 files still load (flag off).
-// Version 3 added the pretrained pose encoder, version 4 the description; older files have neither.
-inline constexpr uint32_t kCheckpointVersion = 4;
+// Version 3 added the pretrained pose encoder, version 4 the description, version 5 the pose
+// encoder's optimizer state (trained with the policy); older files have none of them.
+inline constexpr uint32_t kCheckpointVersion = 5;
 
 // Every rejected checkpoint: what() starts with "checkpoint '<path>': ".
 class CheckpointError : public std::runtime_error {
@@ -37,7 +38,7 @@ Policy load_policy(const std::string& path, const PolicyConfig& expected);
 // everything the remaining steps depend on.
 // Only the current version is read: an older one is a killed run's leftover of an older build, and
 // its training starts again.
-inline constexpr uint32_t kTrainingCheckpointVersion = 3;
+inline constexpr uint32_t kTrainingCheckpointVersion = 4;
 struct TrainingState {
   int64_t step = 0;                 // steps done
   int64_t steps = 0;                // the schedule's length

@@ -16,6 +16,10 @@ struct Demo {
   Eigen::MatrixXf proprio;       // (P, T): eef pos 3, eef quat 4, gripper qpos 2
   Eigen::MatrixXf actions;       // (A, T) in [-1, 1]
   std::vector<int> instruction;  // (Sl) level of each instruction factor slot
+  // Only when the pose encoder trains with the policy: each step's camera images, step-major,
+  // then camera (agentview, eye-in-hand), then H x W x 3 RGB. `obs` holds the frozen encoder's
+  // estimates of them, which the normalisation is computed from.
+  std::vector<uint8_t> frames;
   int steps() const { return static_cast<int>(actions.cols()); }
 };
 

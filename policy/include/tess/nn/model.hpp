@@ -60,8 +60,10 @@ class Model {
 
   // Mean squared error of the predicted velocity against actions - noise.
   S loss(const FlowBatch<S>& batch);
-  // Accumulates scale * dloss/dparams into params().grad for the last loss() call.
-  void backward(const FlowBatch<S>& batch, S scale = S(1));
+  // Accumulates scale * dloss/dparams into params().grad for the last loss() call; with
+  // `dobs`, also sets it to scale * dloss/d(batch.cond.obs), (F, B*To), for an encoder trained
+  // with the policy.
+  void backward(const FlowBatch<S>& batch, S scale = S(1), Mat<S>* dobs = nullptr);
 
   // Check every intermediate for NaN/Inf (costly; used to locate a bad value after the fact).
   void set_check_finite(bool on) { check_ = on; }

@@ -26,7 +26,8 @@ struct Policy {
   std::optional<EncoderConfig>
       encoder;  // rgb mode: the frozen random encoder the features came from
   std::shared_ptr<const PoseEncoder>
-      pose_encoder;  // rgb mode: the pretrained one, whose estimates are the tokens
+      pose_encoder;              // rgb mode: the pretrained one, whose estimates are the tokens
+  AdamWState encoder_optimizer;  // the pose encoder's, when it trained with the policy; else empty
   std::string
       description;  // what its user says of it (tessera: the sidecar's JSON), under the checksum
 };

@@ -140,6 +140,11 @@ class PoseEncoder {
 // One training frame: a pointer per camera.
 using CameraFrame = std::vector<const uint8_t*>;
 
+// The network's input for frames[which[j]]: per camera, their im2col side by side.
+std::vector<Mat<float>> camera_inputs(const PoseEncoderConfig& cfg,
+                                      const std::vector<CameraFrame>& frames,
+                                      const std::vector<size_t>& which);
+
 struct PoseFit {
   std::vector<float> losses;           // mean squared error of the normalised targets, per step
   std::vector<float> keypoint_losses;  // the supervised keypoints' cross-entropy, per step

@@ -20,13 +20,15 @@ class ShardedGradient {
 
   ShardedGradient(Model<float>& main, int threads);
 
-  // Sets main.params().grad to the gradient of the batch's mean loss and returns that loss.
-  float compute(const FlowBatch<float>& batch);
+  // Sets main.params().grad to the gradient of the batch's mean loss and returns that loss;
+  // with `dobs`, also the loss's gradient with respect to batch.cond.obs, (F, B*To).
+  float compute(const FlowBatch<float>& batch, Mat<float>* dobs = nullptr);
 
  private:
-  // Loss of items [b0, b1) as a share of the whole batch of B; adds its gradient to m's.
+  // Loss of items [b0, b1) as a share of the whole batch of B; adds its gradient to m's, and
+  // writes the items' columns of dobs when given.
   float accumulate(Model<float>& m, const FlowBatch<float>& batch, int b0, int b1,
-                   FlowBatch<float>& scratch) const;
+                   FlowBatch<float>& scratch, Mat<float>* dobs) const;
 
   Model<float>& main_;
   std::vector<std::unique_ptr<Model<float>>> replicas_;  // threads - 1, for shards 1..

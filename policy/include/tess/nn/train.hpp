@@ -42,6 +42,9 @@ struct TrainOptions {
   // many thousands of steps to single out their entity; 1.0 starts them comparable.
   double identity_init = 0.02;
   std::vector<std::string> freeze;  // parameter-name prefixes kept fixed, e.g. "obs.", "qformer."
+  // Above 0, the policy's pose encoder trains with it, end to end (encoder_training.hpp), at this
+  // peak lr on the same schedule, from Demo::frames; 0 keeps it frozen.
+  double encoder_lr = 0;
   int progress_every = 100;
   std::function<void(const TrainProgress&)>
       progress;  // called every progress_every steps and at the end
@@ -58,7 +61,10 @@ struct TrainOptions {
 };
 
 // A new policy: normalisation from `data`, weights from opts.seed, then opts.steps updates.
-Policy train_policy(const Dataset& data, const PolicyConfig& cfg, const TrainOptions& opts);
+// `pose_encoder` is the pretrained encoder whose estimates data's observations are (rgb mode);
+// the policy keeps it, or with opts.encoder_lr a copy trained with it.
+Policy train_policy(const Dataset& data, const PolicyConfig& cfg, const TrainOptions& opts,
+                    std::shared_ptr<const PoseEncoder> pose_encoder = nullptr);
 
 // Continue training `policy` on `data` with its weights, optimizer moments and normalisation
 // (not recomputed, so the network's inputs keep their meaning); a new schedule of opts.steps.

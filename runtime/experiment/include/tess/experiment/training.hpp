@@ -45,9 +45,11 @@ struct TrainingData {
 class TrainingDataCache {
  public:
   // `keypoints`: a pose-encoder policy's tokens carry the encoder's keypoints (ignored without
-  // `pose`).
+  // `pose`). `frames`: the demos keep their camera images, for an encoder trained with the
+  // policy (ignored without `pose`).
   std::shared_ptr<const TrainingData> get(const data::Dataset& d, const std::string& obs,
-                                          const nn::PoseEncoder* pose, bool keypoints);
+                                          const nn::PoseEncoder* pose, bool keypoints,
+                                          bool frames = false);
 
  private:
   std::map<std::string, std::shared_ptr<const TrainingData>> converted_;
