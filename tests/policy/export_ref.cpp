@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
 
   m.params().grad.setZero();
   const double loss = m.loss(fb);
-  m.backward(fb);
+  tess::nn::Mat<double> dobs;  // what an encoder trained with the policy receives
+  m.backward(fb, 1.0, &dobs);
 
   std::ofstream meta(dir / "meta.txt");
   meta.precision(17);
@@ -106,6 +107,7 @@ int main(int argc, char** argv) {
   write_bin(dir / "params.bin", m.params().value.data(), m.params().size());
   write_bin(dir / "grads.bin", m.params().grad.data(), m.params().size());
   write_bin(dir / "obs.bin", fb.cond.obs.data(), static_cast<size_t>(fb.cond.obs.size()));
+  write_bin(dir / "obs_grad.bin", dobs.data(), static_cast<size_t>(dobs.size()));
   write_bin(dir / "proprio.bin", fb.cond.proprio.data(),
             static_cast<size_t>(fb.cond.proprio.size()));
   write_bin(dir / "actions.bin", fb.actions.data(), static_cast<size_t>(fb.actions.size()));

@@ -48,7 +48,7 @@ def main(d):
     P = tp.unflatten(c, load(d, "params.bin"))
     for p in P.values():
         p.requires_grad_(True)
-    obs = load(d, "obs.bin").reshape(B, c.obs_tokens, c.obs_dim)
+    obs = load(d, "obs.bin").reshape(B, c.obs_tokens, c.obs_dim).requires_grad_(True)
     proprio = load(d, "proprio.bin").reshape(B, c.proprio_dim)
     actions = load(d, "actions.bin").reshape(B, c.chunk, c.action_dim)
     noise = load(d, "noise.bin").reshape(B, c.chunk, c.action_dim)
@@ -69,7 +69,13 @@ def main(d):
         off += r * k
         worst = max(worst, rel)
         failed += bad
-    print("largest relative difference %.2e over %d tensors (tolerance %.0e)" % (worst, len(want_layout), TOL))
+    # The gradient with respect to the observation tokens, which a pose encoder trained with the
+    # policy receives.
+    rel, bad = torch_pose_reference.compare_tensor("obs (input)", load(d, "obs_grad.bin").reshape(B * c.obs_tokens, c.obs_dim),
+                                                   obs.grad.reshape(B * c.obs_tokens, c.obs_dim), TOL)
+    worst = max(worst, rel)
+    failed += bad
+    print("largest relative difference %.2e over %d tensors and the input (tolerance %.0e)" % (worst, len(want_layout), TOL))
     if failed or abs(loss.item() - tess_loss) > TOL * abs(loss.item()):
         print("FAIL: %d tensors differ" % failed)
         return 1
