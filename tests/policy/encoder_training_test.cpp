@@ -55,15 +55,17 @@ Dataset framed_demos(const PolicyConfig& c, const PoseEncoder& e, int demos, int
   return data;
 }
 
-// The policy's flow loss of one batch with the encoder's estimates as its observations, the
-// same flow noise and time every call; with `dobs`, its gradient with respect to them too.
-struct OneBatch {
-  const PolicyConfig& c;
-  Model<float>& model;
-  const Normalization& norm;
-  const Dataset& data;
-  std::vector<Window> picked;
+// A tiny pose policy, its encoder and framed demos, and the flow loss of one batch with the
+// encoder's estimates as its observations (the same flow noise and time every call).
+class OneBatch : public ::testing::Test {
+ protected:
+  OneBatch() : c(pose_policy()), enc(tiny_encoder(c)), data(framed_demos(c, *enc, 2, 6)), model(c) {
+    Rng init(2);
+    model.init(init, 1.0);
+    norm = compute_normalization(data, c);
+  }
 
+  // With `dobs`, also the loss's gradient with respect to the normalised observation tokens.
   float loss(EncoderTraining& et, int threads, Mat<float>* dobs) {
     BatchBuilder builder(c, norm);
     Rng rng(5);
@@ -72,20 +74,19 @@ struct OneBatch {
     ShardedGradient g(model, threads);
     return g.compute(fb, dobs);
   }
+
+  PolicyConfig c;
+  std::shared_ptr<PoseEncoder> enc;
+  Dataset data;
+  Model<float> model;
+  Normalization norm;
+  std::vector<Window> picked{{0, 0}, {0, 3}, {1, 1}, {1, 5}, {0, 4}, {1, 2}};
 };
 
-TEST(EncoderTraining, GradientMatchesFiniteDifferencesOfThePolicyLoss) {
-  const PolicyConfig c = pose_policy();
-  auto enc = tiny_encoder(c);
-  const Dataset data = framed_demos(c, *enc, 2, 6);
-  Model<float> model(c);
-  Rng init(2);
-  model.init(init, 1.0);
-  const Normalization norm = compute_normalization(data, c);
+TEST_F(OneBatch, EncoderGradientMatchesFiniteDifferencesOfThePolicyLoss) {
   EncoderTraining et(*enc, c, norm, data, 1);
-  OneBatch batch{c, model, norm, data, {{0, 0}, {0, 3}, {1, 1}, {1, 5}, {0, 4}}};
   Mat<float> dobs;
-  batch.loss(et, 1, &dobs);
+  loss(et, 1, &dobs);
   et.backward(dobs);
   const Eigen::VectorXf g = enc->params().grad;
   ASSERT_GT(g.norm(), 0.0f);
@@ -94,9 +95,9 @@ TEST(EncoderTraining, GradientMatchesFiniteDifferencesOfThePolicyLoss) {
   const Eigen::VectorXf w = enc->params().value, dir = g / g.norm();
   const float eps = 2e-3f;
   enc->params().value = w + eps * dir;
-  const double up = batch.loss(et, 1, nullptr);
+  const double up = loss(et, 1, nullptr);
   enc->params().value = w - eps * dir;
-  const double down = batch.loss(et, 1, nullptr);
+  const double down = loss(et, 1, nullptr);
   enc->params().value = w;
   EXPECT_NEAR((up - down) / (2 * eps), g.norm(), 0.03 * g.norm());
   // Each camera's convolutions and the head all receive some of it.
@@ -107,24 +108,16 @@ TEST(EncoderTraining, GradientMatchesFiniteDifferencesOfThePolicyLoss) {
         << e.name;
 }
 
-TEST(EncoderTraining, TwoThreadsMatchOne) {
-  const PolicyConfig c = pose_policy();
-  auto enc = tiny_encoder(c);
-  const Dataset data = framed_demos(c, *enc, 2, 6);
-  Model<float> model(c);
-  Rng init(2);
-  model.init(init, 1.0);
-  const Normalization norm = compute_normalization(data, c);
-  OneBatch batch{c, model, norm, data, {{0, 0}, {0, 3}, {1, 1}, {1, 5}, {0, 4}, {1, 2}}};
+TEST_F(OneBatch, EncoderOnTwoThreadsMatchesOne) {
   Mat<float> dobs1, dobs2;
   EncoderTraining one(*enc, c, norm, data, 1);
-  const float l1 = batch.loss(one, 1, &dobs1);
-  const Eigen::MatrixXf est1 = one.estimate(data, batch.picked);
+  const float l1 = loss(one, 1, &dobs1);
+  const Eigen::MatrixXf est1 = one.estimate(data, picked);
   one.backward(dobs1);
   const Eigen::VectorXf g1 = enc->params().grad;
   EncoderTraining two(*enc, c, norm, data, 2);
-  const float l2 = batch.loss(two, 2, &dobs2);
-  EXPECT_TRUE(two.estimate(data, batch.picked).isApprox(est1, 1e-6f));
+  const float l2 = loss(two, 2, &dobs2);
+  EXPECT_TRUE(two.estimate(data, picked).isApprox(est1, 1e-6f));
   two.backward(dobs2);
   EXPECT_NEAR(l1, l2, 1e-5f);
   EXPECT_TRUE(dobs2.isApprox(dobs1, 1e-4f));
