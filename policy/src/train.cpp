@@ -9,7 +9,6 @@
 
 #include "tess/nn/batch.hpp"
 #include "tess/nn/checkpoint.hpp"
-#include "tess/nn/encoder_training.hpp"
 #include "tess/nn/sharded.hpp"
 
 #ifdef _OPENMP
@@ -118,7 +117,8 @@ void encoder_step(PoseEncoder& encoder, AdamWState& state, const TrainOptions& o
   adamw_step(p, state, o.adamw, all, lr, scale);
 }
 
-void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
+void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng,
+         const PoseSupervision* supervision = nullptr) {
   set_threads(o.threads);
   std::shared_ptr<PoseEncoder> encoder = trainable_encoder(policy, o);
   Model<float>& model = *policy.model;
@@ -149,8 +149,8 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
   std::unique_ptr<EncoderTraining> encoder_training;
   Mat<float> dobs;
   if (encoder)
-    encoder_training =
-        std::make_unique<EncoderTraining>(*encoder, policy.config, policy.norm, data, o.threads);
+    encoder_training = std::make_unique<EncoderTraining>(*encoder, policy.config, policy.norm, data,
+                                                         o.threads, supervision, o.seed);
   std::vector<Window> picked(static_cast<size_t>(o.batch));
   for (int step = start; step < o.steps; ++step) {
     // Epochs of a fresh Fisher-Yates shuffle: every window once per epoch.
@@ -188,7 +188,7 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
     const double lr = schedule_lr(step, o.steps, o.warmup, o.lr, o.min_lr);
     adamw_step(model.params(), policy.optimizer, o.adamw, trainable, lr, scale);
     if (encoder_training) {
-      encoder_training->backward(dobs);
+      encoder_training->backward(dobs, step);
       encoder_step(*encoder, policy.encoder_optimizer, o, step);
     }
     if (o.ema > 0) ema_update(policy.ema, model.params().value, o.ema);
@@ -212,7 +212,8 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng) {
 }  // namespace
 
 Policy train_policy(const Dataset& data, const PolicyConfig& cfg, const TrainOptions& opts,
-                    std::shared_ptr<const PoseEncoder> pose_encoder) {
+                    std::shared_ptr<const PoseEncoder> pose_encoder,
+                    const PoseSupervision* supervision) {
   check_options(opts);
   validate(data, cfg);
   Policy policy(cfg);
@@ -221,7 +222,7 @@ Policy train_policy(const Dataset& data, const PolicyConfig& cfg, const TrainOpt
   Rng rng(opts.seed);
   Rng init_rng = rng.split();
   policy.model->init(init_rng, opts.identity_init);
-  run(policy, data, opts, rng);
+  run(policy, data, opts, rng, supervision);
   return policy;
 }
 

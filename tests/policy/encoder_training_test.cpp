@@ -75,6 +75,35 @@ class OneBatch : public ::testing::Test {
     return g.compute(fb, dobs);
   }
 
+  // The flow loss plus the supervision's at step 3, and their gradient in enc->params().grad.
+  double total_loss(EncoderTraining& et) {
+    Mat<float> dobs;
+    const double flow = loss(et, 1, &dobs);
+    return flow + et.backward(dobs, 3);
+  }
+
+  // Along the gradient, the loss changes by |g| per unit step (the step is a small fraction of
+  // the weights, and float resolves the change to far better than the tolerance).
+  void expect_gradient_matches(EncoderTraining& et) {
+    total_loss(et);
+    const Eigen::VectorXf g = enc->params().grad;
+    ASSERT_GT(g.norm(), 0.0f);
+    const Eigen::VectorXf w = enc->params().value, dir = g / g.norm();
+    const float eps = 2e-3f;
+    enc->params().value = w + eps * dir;
+    const double up = total_loss(et);
+    enc->params().value = w - eps * dir;
+    const double down = total_loss(et);
+    enc->params().value = w;
+    EXPECT_NEAR((up - down) / (2 * eps), g.norm(), 0.03 * g.norm());
+    // Each camera's convolutions and the head all receive some of it.
+    for (const ParamEntry& e : enc->params().entries())
+      EXPECT_GT(g.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size()))
+                    .norm(),
+                0.0f)
+          << e.name;
+  }
+
   PolicyConfig c;
   std::shared_ptr<PoseEncoder> enc;
   Dataset data;
@@ -85,27 +114,35 @@ class OneBatch : public ::testing::Test {
 
 TEST_F(OneBatch, EncoderGradientMatchesFiniteDifferencesOfThePolicyLoss) {
   EncoderTraining et(*enc, c, norm, data, 1);
+  expect_gradient_matches(et);
+}
+
+// The pretraining's regression kept beside the flow loss: its gradient adds to the flow's, and
+// a step draws the same frames every time (a resumed run draws what the interrupted one would).
+TEST_F(OneBatch, SupervisedEncoderGradientMatchesFiniteDifferences) {
+  PoseSupervision sup;
+  sup.batch = 3;
+  sup.weight = 0.5f;
+  for (int t = 0; t < 4; ++t) {
+    const uint8_t* step = data.demos[0].frames.data() + 2 * kSide * kSide * 3 * t;
+    sup.frames.push_back({step, step + kSide * kSide * 3});
+  }
+  Rng rng(9);
+  sup.targets = Eigen::MatrixXf::NullaryExpr(c.obs_tokens * c.obs_dim, 4,
+                                             [&] { return static_cast<float>(rng.normal()); });
+  EncoderTraining plain(*enc, c, norm, data, 1);
+  EncoderTraining supervised(*enc, c, norm, data, 1, &sup, 4);
   Mat<float> dobs;
-  loss(et, 1, &dobs);
-  et.backward(dobs);
-  const Eigen::VectorXf g = enc->params().grad;
-  ASSERT_GT(g.norm(), 0.0f);
-  // Along the gradient, the loss changes by |g| per unit step (the step is a small fraction of
-  // the weights, and float resolves the change to far better than the tolerance).
-  const Eigen::VectorXf w = enc->params().value, dir = g / g.norm();
-  const float eps = 2e-3f;
-  enc->params().value = w + eps * dir;
-  const double up = loss(et, 1, nullptr);
-  enc->params().value = w - eps * dir;
-  const double down = loss(et, 1, nullptr);
-  enc->params().value = w;
-  EXPECT_NEAR((up - down) / (2 * eps), g.norm(), 0.03 * g.norm());
-  // Each camera's convolutions and the head all receive some of it.
-  for (const ParamEntry& e : enc->params().entries())
-    EXPECT_GT(
-        g.segment(static_cast<Eigen::Index>(e.offset), static_cast<Eigen::Index>(e.size())).norm(),
-        0.0f)
-        << e.name;
+  loss(plain, 1, &dobs);
+  EXPECT_EQ(plain.backward(dobs, 3), 0.0);
+  const Eigen::VectorXf g_plain = enc->params().grad;
+  loss(supervised, 1, &dobs);
+  const double at3 = supervised.backward(dobs, 3);
+  EXPECT_GT(at3, 0.0);
+  EXPECT_GT((enc->params().grad - g_plain).norm(), 1e-3f * g_plain.norm());
+  loss(supervised, 1, &dobs);
+  EXPECT_EQ(supervised.backward(dobs, 3), at3);
+  expect_gradient_matches(supervised);
 }
 
 TEST_F(OneBatch, EncoderOnTwoThreadsMatchesOne) {

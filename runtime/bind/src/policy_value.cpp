@@ -197,7 +197,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
       "start_repeat: 16, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
-      "encoder_layouts: 8000, encoder_lr: 0)",
+      "encoder_layouts: 8000, encoder_lr: 0, encoder_supervision: 1.0)",
       "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss "
       "curve.",
       [converted](Interpreter& in, CallArgs& a) {
@@ -240,7 +240,15 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           throw lang::Error(
               "train_policy(): encoder_lr trains the pose encoder with the policy; it needs obs: "
               "\"rgb\" and encoder: \"pose\"");
-        if (opts.encoder_lr > 0) describe["encoder"]["lr"] = opts.encoder_lr;
+        // And, so that it does not learn the demos' few layouts by heart, the pretraining's
+        // regression on its frames of many layouts beside the flow loss, at this weight.
+        const double supervision = a.get_number(CallArgs::keyword_only, "encoder_supervision", 1.0);
+        if (!(supervision >= 0) || !std::isfinite(supervision))
+          throw lang::Error("train_policy(): encoder_supervision must be 0 (none) or more");
+        if (opts.encoder_lr > 0) {
+          describe["encoder"]["lr"] = opts.encoder_lr;
+          if (supervision > 0) describe["encoder"]["supervision"] = supervision;
+        }
         return guarded("train_policy", [&] {
           const experiment::DemosFacts facts = experiment::demos_facts(d.info(), d.path());
           const int entities = facts.entities();
@@ -273,6 +281,8 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             context.slurm_after.clear();
             t.pose_encoder = e.path;
             t.loaded_encoder = e.encoder;
+            t.supervision_weight = opts.encoder_lr > 0 ? supervision : 0;
+            t.supervision_layouts = encoder_layouts;
             describe["encoder"]["weights"] = experiment::weights_key(*e.encoder);
           }
           t.config = cfg;

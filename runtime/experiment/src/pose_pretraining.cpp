@@ -231,6 +231,25 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
 
 }  // namespace
 
+std::unique_ptr<const SupervisionFrames> supervision_frames(const data::Dataset& d,
+                                                            const nn::PoseEncoderConfig& cfg,
+                                                            int layouts, float weight) {
+  Frames f = sample_frames(d, demos_facts(d).scene, cfg.targets / nn::kPoseDim, cfg, layouts);
+  auto out = std::make_unique<SupervisionFrames>();
+  out->pixels = std::move(f.pixels);
+  const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
+  std::vector<Eigen::Index> kept;
+  for (std::size_t j = 0; j < f.heldout.size(); ++j)
+    if (!f.heldout[j]) {
+      const std::uint8_t* at = out->pixels.data() + 2 * j * frame;
+      out->supervision.frames.push_back({at, at + frame});
+      kept.push_back(static_cast<Eigen::Index>(j));
+    }
+  out->supervision.targets = f.targets(Eigen::all, kept);
+  out->supervision.weight = weight;
+  return out;
+}
+
 std::string describe(const PosePretraining& p) {
   const nn::PoseEncoderConfig cfg = encoder_config(p);
   // "version": bumped when the network, its loss or the choice of pretraining frames change.

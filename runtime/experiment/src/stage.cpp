@@ -87,6 +87,7 @@ json inputs_json(const Training& t) {
           {"data", t.data},
           {"obs", t.obs},
           {"pose_encoder", t.pose_encoder},
+          {"supervision", {t.supervision_weight, t.supervision_layouts}},
           {"config", spec::config(t.config)},
           {"options", spec::options(t.options)},
           {"base", t.base}};
@@ -99,6 +100,8 @@ Training training_from(const json& j) {
   t.data = j.at("data");
   t.obs = j.at("obs");
   t.pose_encoder = j.at("pose_encoder");
+  t.supervision_weight = j.at("supervision").at(0);
+  t.supervision_layouts = j.at("supervision").at(1);
   if (!t.finetune) t.config = spec::config(j.at("config"));
   t.options = spec::options(j.at("options"));
   t.base = j.at("base");

@@ -5,6 +5,7 @@
 
 #include "tess/base/fnv1a.hpp"
 #include "tess/experiment/cache_lock.hpp"
+#include "tess/experiment/pose_pretraining.hpp"
 #include "tess/experiment/progress.hpp"
 #include "tess/experiment/slurm.hpp"
 #include "tess/experiment/stage.hpp"
@@ -135,7 +136,12 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
   if (!pose && !t.pose_encoder.empty())
     pose = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(t.pose_encoder));
   auto td = cache.get(*data, t.obs, pose.get(), nn::reads_keypoints(t.config), opts.encoder_lr > 0);
-  auto trained = std::make_shared<nn::Policy>(nn::train_policy(td->data, t.config, opts, pose));
+  std::unique_ptr<const SupervisionFrames> supervision;
+  if (opts.encoder_lr > 0 && pose && t.supervision_weight > 0)
+    supervision = supervision_frames(*data, pose->config(), t.supervision_layouts,
+                                     static_cast<float>(t.supervision_weight));
+  auto trained = std::make_shared<nn::Policy>(nn::train_policy(
+      td->data, t.config, opts, pose, supervision ? &supervision->supervision : nullptr));
   if (t.obs == "rgb" && !pose) trained->encoder = encoder_for(td->facts);
   out.policy = trained;
   out.obs = t.obs;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "tess/nn/encoder_training.hpp"
 #include "tess/nn/policy.hpp"
 
 namespace tess::nn {
@@ -62,9 +63,11 @@ struct TrainOptions {
 
 // A new policy: normalisation from `data`, weights from opts.seed, then opts.steps updates.
 // `pose_encoder` is the pretrained encoder whose estimates data's observations are (rgb mode);
-// the policy keeps it, or with opts.encoder_lr a copy trained with it.
+// the policy keeps it, or with opts.encoder_lr a copy trained with it, and with `supervision`
+// (which must outlive the call) the pretraining's regression beside the flow loss.
 Policy train_policy(const Dataset& data, const PolicyConfig& cfg, const TrainOptions& opts,
-                    std::shared_ptr<const PoseEncoder> pose_encoder = nullptr);
+                    std::shared_ptr<const PoseEncoder> pose_encoder = nullptr,
+                    const PoseSupervision* supervision = nullptr);
 
 // Continue training `policy` on `data` with its weights, optimizer moments and normalisation
 // (not recomputed, so the network's inputs keep their meaning); a new schedule of opts.steps.

@@ -8,6 +8,7 @@
 #include "tess/data/dataset.hpp"
 #include "tess/experiment/cache.hpp"
 #include "tess/experiment/demos_facts.hpp"
+#include "tess/nn/encoder_training.hpp"
 #include "tess/nn/pose_encoder.hpp"
 
 namespace tess::experiment {
@@ -38,5 +39,16 @@ void run_pose_pretraining(const PosePretraining& p, const std::filesystem::path&
 // whatever its own seed.
 PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const PosePretraining& p,
                                           const data::Dataset* loaded = nullptr);
+
+// The frames an encoder configured as `cfg` was pretrained on from `d`, its held-out demos left
+// out: a sample of the demos' frames and `layouts` new layouts (the same ones, drawn from
+// cfg.seed), for an encoder trained with the policy to go on regressing on at `weight`.
+struct SupervisionFrames {
+  std::vector<std::uint8_t> pixels;  // frame after frame, both cameras each
+  nn::PoseSupervision supervision;   // its frames point into `pixels`
+};
+std::unique_ptr<const SupervisionFrames> supervision_frames(const data::Dataset& d,
+                                                            const nn::PoseEncoderConfig& cfg,
+                                                            int layouts, float weight);
 
 }  // namespace tess::experiment

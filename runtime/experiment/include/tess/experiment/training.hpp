@@ -25,6 +25,10 @@ struct Training {
   std::string obs = "state";  // train: "state" or "rgb"
   std::string
       pose_encoder;  // train, rgb: the pretrained pose encoder's file; empty: the random encoder
+  // train, options.encoder_lr > 0: the pretraining's regression kept beside the flow loss at
+  // this weight (0: none), on the pretraining's frames with its `supervision_layouts` layouts.
+  double supervision_weight = 0;
+  int supervision_layouts = 0;
   nn::PolicyConfig config;   // train: the network
   nn::TrainOptions options;  // the schedule; progress, checkpoint and resume are set when it runs
   std::string base;          // finetune: the policy file it continues
