@@ -29,6 +29,18 @@ void on_shares(int n, const Body& body) {
     if (x) std::rethrow_exception(x);
 }
 
+// `image` (h x w x 3) moved by (dx, dy) pixels into `out`, the edge pixels repeated.
+void shift_frame(const uint8_t* image, int h, int w, int dx, int dy, uint8_t* out) {
+  for (int y = 0; y < h; ++y) {
+    const int sy = std::clamp(y - dy, 0, h - 1);
+    for (int x = 0; x < w; ++x) {
+      const int sx = std::clamp(x - dx, 0, w - 1);
+      std::copy_n(image + (static_cast<size_t>(sy) * w + sx) * 3, 3,
+                  out + (static_cast<size_t>(y) * w + x) * 3);
+    }
+  }
+}
+
 }  // namespace
 
 EncoderTraining::EncoderTraining(PoseEncoder& enc, const PolicyConfig& cfg,
@@ -105,15 +117,30 @@ void EncoderTraining::add_gradient(const Eigen::MatrixXf& dout, bool first) {
 }
 
 const Eigen::MatrixXf& EncoderTraining::estimate(const Dataset& data,
-                                                 const std::vector<Window>& picked) {
+                                                 const std::vector<Window>& picked, int shift,
+                                                 int step) {
   const PoseEncoderConfig& e = enc_.config();
   const size_t frame = static_cast<size_t>(e.height) * e.width * 3;
+  if (shift < 0) throw std::invalid_argument("encoder training: negative shift");
+  if (shift > 0) shifted_.resize(picked.size() * static_cast<size_t>(e.cameras) * frame);
+  Rng rng(seed_ ^ (0x5348494600000000ull + static_cast<uint64_t>(step)));  // "SHIF"
   std::vector<CameraFrame> frames;
-  for (const Window& w : picked) {
-    const uint8_t* step = data.demos[static_cast<size_t>(w.demo)].frames.data() +
-                          static_cast<size_t>(w.start) * e.cameras * frame;
+  for (size_t b = 0; b < picked.size(); ++b) {
+    const Window& w = picked[b];
+    const uint8_t* at = data.demos[static_cast<size_t>(w.demo)].frames.data() +
+                        static_cast<size_t>(w.start) * e.cameras * frame;
     CameraFrame f;
-    for (int c = 0; c < e.cameras; ++c) f.push_back(step + static_cast<size_t>(c) * frame);
+    for (int c = 0; c < e.cameras; ++c) {
+      const uint8_t* image = at + static_cast<size_t>(c) * frame;
+      if (shift > 0) {
+        uint8_t* out = shifted_.data() + (b * static_cast<size_t>(e.cameras) + c) * frame;
+        const int dx = static_cast<int>(rng.below_modulo(2 * shift + 1)) - shift;
+        const int dy = static_cast<int>(rng.below_modulo(2 * shift + 1)) - shift;
+        shift_frame(image, e.height, e.width, dx, dy, out);
+        image = out;
+      }
+      f.push_back(image);
+    }
     frames.push_back(std::move(f));
   }
   forward(frames, estimates_);

@@ -42,8 +42,8 @@ void check_options(const TrainOptions& o) {
   if (o.clip < 0) throw std::invalid_argument("train: clip must be >= 0");
   if (!(o.identity_init > 0) || !std::isfinite(o.identity_init))
     throw std::invalid_argument("train: identity_init must be positive and finite");
-  if (o.encoder_lr < 0 || !std::isfinite(o.encoder_lr))
-    throw std::invalid_argument("train: encoder_lr must be >= 0 and finite");
+  if (o.encoder_lr < 0 || !std::isfinite(o.encoder_lr) || o.encoder_shift < 0)
+    throw std::invalid_argument("train: encoder_lr and encoder_shift must be >= 0 and finite");
   if (o.checkpoint_every < 1)
     throw std::invalid_argument("train: checkpoint_every must be >= 1, got " +
                                 std::to_string(o.checkpoint_every));
@@ -162,9 +162,10 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng,
       }
       picked[static_cast<size_t>(b)] = all[order[cursor++]];
     }
-    FlowBatch<float>& fb =
-        builder.build(data, picked, noise_rng, o.time,
-                      encoder_training ? &encoder_training->estimate(data, picked) : nullptr);
+    FlowBatch<float>& fb = builder.build(
+        data, picked, noise_rng, o.time,
+        encoder_training ? &encoder_training->estimate(data, picked, o.encoder_shift, step)
+                         : nullptr);
 
     const float loss = gradient.compute(fb, encoder_training ? &dobs : nullptr);
     if (!std::isfinite(loss)) {

@@ -145,6 +145,20 @@ TEST_F(OneBatch, SupervisedEncoderGradientMatchesFiniteDifferences) {
   expect_gradient_matches(supervised);
 }
 
+// Random shifts: the estimates of shifted frames differ from the plain ones, and a step's shifts
+// are the same every time it is drawn.
+TEST_F(OneBatch, ShiftedFramesAreDrawnFromTheStep) {
+  EncoderTraining et(*enc, c, norm, data, 1);
+  const Eigen::MatrixXf plain = et.estimate(data, picked);
+  const Eigen::MatrixXf at1 = et.estimate(data, picked, 2, 1);
+  EXPECT_FALSE(at1.isApprox(plain, 1e-4f));
+  EXPECT_EQ(et.estimate(data, picked, 2, 1), at1);
+  EXPECT_FALSE(et.estimate(data, picked, 2, 2).isApprox(at1, 1e-4f));
+  EXPECT_EQ(et.estimate(data, picked, 0, 1), plain);
+  test::expect_error<std::invalid_argument>([&] { et.estimate(data, picked, -1, 0); },
+                                            "negative shift");
+}
+
 TEST_F(OneBatch, EncoderOnTwoThreadsMatchesOne) {
   Mat<float> dobs1, dobs2;
   EncoderTraining one(*enc, c, norm, data, 1);
@@ -229,7 +243,7 @@ TEST(EncoderTraining, BadInputIsNamed) {
                                             "(keypoints, which are not trained)");
   o.encoder_lr = -1;
   test::expect_error<std::invalid_argument>([&] { train_policy(data, c, o, enc); },
-                                            "encoder_lr must be >= 0");
+                                            "encoder_lr and encoder_shift must be >= 0");
 }
 
 }  // namespace

@@ -197,7 +197,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
       "start_repeat: 16, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
-      "encoder_layouts: 8000, encoder_lr: 0, encoder_supervision: 1.0)",
+      "encoder_layouts: 8000, encoder_lr: 0, encoder_supervision: 1.0, encoder_shift: 0)",
       "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss "
       "curve.",
       [converted](Interpreter& in, CallArgs& a) {
@@ -245,9 +245,14 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
         const double supervision = a.get_number(CallArgs::keyword_only, "encoder_supervision", 1.0);
         if (!(supervision >= 0) || !std::isfinite(supervision))
           throw lang::Error("train_policy(): encoder_supervision must be 0 (none) or more");
+        opts.encoder_shift =
+            static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_shift", 0));
+        if (opts.encoder_shift < 0)
+          throw lang::Error("train_policy(): encoder_shift must be 0 (none) or more pixels");
         if (opts.encoder_lr > 0) {
           describe["encoder"]["lr"] = opts.encoder_lr;
           if (supervision > 0) describe["encoder"]["supervision"] = supervision;
+          if (opts.encoder_shift > 0) describe["encoder"]["shift"] = opts.encoder_shift;
         }
         return guarded("train_policy", [&] {
           const experiment::DemosFacts facts = experiment::demos_facts(d.info(), d.path());

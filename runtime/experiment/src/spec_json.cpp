@@ -139,6 +139,7 @@ json options(const nn::TrainOptions& o) {
           {"identity_init", o.identity_init},
           {"freeze", o.freeze},
           {"encoder_lr", o.encoder_lr},
+          {"encoder_shift", o.encoder_shift},
           {"checkpoint_every", o.checkpoint_every}};
 }
 
@@ -165,6 +166,7 @@ nn::TrainOptions options(const json& j) {
   o.identity_init = j.at("identity_init");
   o.freeze = j.at("freeze").get<std::vector<std::string>>();
   o.encoder_lr = j.at("encoder_lr");
+  o.encoder_shift = j.at("encoder_shift");
   o.checkpoint_every = j.at("checkpoint_every");
   return o;
 }

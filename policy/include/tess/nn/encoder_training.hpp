@@ -36,8 +36,11 @@ class EncoderTraining {
                   uint64_t seed = 0);
 
   // The encoder's estimates, in raw units, of the observation at each window's start:
-  // (obs_tokens * obs_dim, windows), one column per window, as Demo::obs holds them.
-  const Eigen::MatrixXf& estimate(const Dataset& data, const std::vector<Window>& picked);
+  // (obs_tokens * obs_dim, windows), one column per window, as Demo::obs holds them. With
+  // `shift` > 0, each camera's frame is first shifted by up to that many pixels either way,
+  // edges repeated (robomimic's random crops, DrQ's random shifts), drawn from `step` alone.
+  const Eigen::MatrixXf& estimate(const Dataset& data, const std::vector<Window>& picked,
+                                  int shift = 0, int step = 0);
 
   // Sets enc.params().grad to the gradient of the loss whose gradient with respect to the
   // normalised observation tokens of the last estimate() is `dobs` (obs_dim, windows * tokens),
@@ -59,6 +62,7 @@ class EncoderTraining {
   std::vector<std::vector<Mat<float>>> inputs_;         // per share, camera_inputs of its frames
   std::vector<Mat<float>> outputs_;                     // per share, normalised estimates
   Eigen::MatrixXf estimates_, scratch_;
+  std::vector<uint8_t> shifted_;  // the shifted frames of the last estimate
   int shares_ = 1, batch_ = 0, windows_ = 0;
 };
 

@@ -46,6 +46,7 @@ struct TrainOptions {
   // Above 0, the policy's pose encoder trains with it, end to end (encoder_training.hpp), at this
   // peak lr on the same schedule, from Demo::frames; 0 keeps it frozen.
   double encoder_lr = 0;
+  int encoder_shift = 0;  // with encoder_lr: random shifts of the frames, up to this many pixels
   int progress_every = 100;
   std::function<void(const TrainProgress&)>
       progress;  // called every progress_every steps and at the end
