@@ -3,3 +3,8 @@
 add_executable(experiment_bench experiment_bench.cpp)
 target_link_libraries(experiment_bench PRIVATE tess_experiment)
 target_include_directories(experiment_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime/experiment)
+
+# encoder_errors: position errors of pose encoders (pretrained, or trained with a policy) on a
+# dataset's held-out demos; camera.md's tables of trained encoders come from it.
+add_executable(encoder_errors encoder_errors.cpp)
+target_link_libraries(encoder_errors PRIVATE tess_experiment)
