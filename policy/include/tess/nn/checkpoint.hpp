@@ -2,7 +2,8 @@
 // Layout: "TESSPOL\0", u32 version, u64 payload bytes, payload, u64 FNV-1a of the payload.
 // The payload holds the config, the normalisation, the parameter table (names and shapes) and
 // values, the AdamW state, the EMA weights, the loss curve and the encoder (rgb mode): the random
-// one's config, or the pretrained one's config, target statistics and weights.
+// one's config, or the pretrained one's config, target statistics, weights and (when it trained
+// with the policy) AdamW state.
 // A training checkpoint ("TESSTRN\0", same framing) holds such a payload for the policy part way
 // through training, then where training is in its schedule (TrainingState), so a killed run
 // resumes.
