@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -122,8 +123,11 @@ const Eigen::MatrixXf& EncoderTraining::estimate(const Dataset& data,
   const PoseEncoderConfig& e = enc_.config();
   const size_t frame = static_cast<size_t>(e.height) * e.width * 3;
   if (shift < 0) throw std::invalid_argument("encoder training: negative shift");
-  if (shift > 0) shifted_.resize(picked.size() * static_cast<size_t>(e.cameras) * frame);
-  Rng rng(seed_ ^ (0x5348494600000000ull + static_cast<uint64_t>(step)));  // "SHIF"
+  std::optional<Rng> rng;  // the step's shifts, when there are any
+  if (shift > 0) {
+    shifted_.resize(picked.size() * static_cast<size_t>(e.cameras) * frame);
+    rng.emplace(seed_ ^ (0x5348494600000000ull + static_cast<uint64_t>(step)));  // "SHIF"
+  }
   std::vector<CameraFrame> frames;
   for (size_t b = 0; b < picked.size(); ++b) {
     const Window& w = picked[b];
@@ -134,8 +138,8 @@ const Eigen::MatrixXf& EncoderTraining::estimate(const Dataset& data,
       const uint8_t* image = at + static_cast<size_t>(c) * frame;
       if (shift > 0) {
         uint8_t* out = shifted_.data() + (b * static_cast<size_t>(e.cameras) + c) * frame;
-        const int dx = static_cast<int>(rng.below_modulo(2 * shift + 1)) - shift;
-        const int dy = static_cast<int>(rng.below_modulo(2 * shift + 1)) - shift;
+        const int dx = static_cast<int>(rng->below_modulo(2 * shift + 1)) - shift;
+        const int dy = static_cast<int>(rng->below_modulo(2 * shift + 1)) - shift;
         shift_frame(image, e.height, e.width, dx, dy, out);
         image = out;
       }

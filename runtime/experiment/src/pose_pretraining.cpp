@@ -114,7 +114,6 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
 Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int entities,
                      const nn::PoseEncoderConfig& cfg, int layouts) {
   const long stride = std::max(1L, (d.total_steps() + kMaxFrames - 1) / kMaxFrames);
-  const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   Frames f;
   f.keypoints.channels = std::min(entities, cfg.features);
   std::vector<Eigen::VectorXf> targets;
@@ -126,9 +125,7 @@ Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int en
                             ": made with images: false, so obs: \"rgb\" cannot train on it");
     const Eigen::MatrixXf tokens = state_tokens(r.object.data(), r.steps, r.object_dim(), entities);
     for (int t = static_cast<int>(i % stride); t < r.steps; t += static_cast<int>(stride)) {
-      for (const auto* cam : {&r.agentview_image, &r.robot0_eye_in_hand_image})
-        f.pixels.insert(f.pixels.end(), cam->begin() + static_cast<std::ptrdiff_t>(t * frame),
-                        cam->begin() + static_cast<std::ptrdiff_t>((t + 1) * frame));
+      r.append_frames(t, f.pixels);
       targets.push_back(tokens.col(t));
       sim::Pose eef;
       std::copy_n(r.robot0_eef_pos.begin() + 3 * t, 3, eef.pos.begin());

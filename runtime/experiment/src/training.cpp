@@ -58,13 +58,9 @@ nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs,
 
 // Each step's frames of both cameras side by side, as nn::Demo::frames holds them.
 std::vector<std::uint8_t> interleaved_frames(const data::DemoRecord& d) {
-  const std::size_t frame = static_cast<std::size_t>(d.image_height) * d.image_width * 3;
   std::vector<std::uint8_t> out;
-  out.reserve(2 * frame * static_cast<std::size_t>(d.steps));
-  for (int t = 0; t < d.steps; ++t)
-    for (const auto* cam : {&d.agentview_image, &d.robot0_eye_in_hand_image})
-      out.insert(out.end(), cam->begin() + static_cast<std::ptrdiff_t>(t * frame),
-                 cam->begin() + static_cast<std::ptrdiff_t>((t + 1) * frame));
+  out.reserve(d.agentview_image.size() + d.robot0_eye_in_hand_image.size());
+  for (int t = 0; t < d.steps; ++t) d.append_frames(t, out);
   return out;
 }
 

@@ -39,6 +39,13 @@ struct DemoRecord {
   std::vector<double> object;                          // T x object_dim
   int state_dim() const { return steps ? static_cast<int>(states.size()) / steps : 0; }
   int object_dim() const { return steps ? static_cast<int>(object.size()) / steps : 0; }
+  // Appends step t's two camera frames to out, agentview then eye-in-hand: the order in which
+  // the pose encoder takes them.
+  void append_frames(int t, std::vector<std::uint8_t>& out) const {
+    const std::ptrdiff_t frame = static_cast<std::ptrdiff_t>(image_height) * image_width * 3;
+    for (const auto* cam : {&agentview_image, &robot0_eye_in_hand_image})
+      out.insert(out.end(), cam->begin() + t * frame, cam->begin() + (t + 1) * frame);
+  }
 };
 
 // File-level attributes on the `data` group besides robomimic's `total`.
