@@ -76,6 +76,18 @@ experiment::Evaluation eval_request(Interpreter& in, const CallArgs& a) {
     if (!(agent.ensemble >= 0) || !std::isfinite(agent.ensemble))
       throw lang::Error("evaluate(): ensemble must be a finite number, 0 or more");
   }
+  agent.obs_noise = a.get_number(CallArgs::keyword_only, "obs_noise", 0);
+  agent.obs_jitter = a.get_number(CallArgs::keyword_only, "obs_jitter", 0);
+  if (!(agent.obs_noise >= 0) || !(agent.obs_jitter >= 0) || !std::isfinite(agent.obs_noise) ||
+      !std::isfinite(agent.obs_jitter))
+    throw lang::Error("evaluate(): obs_noise and obs_jitter are metres, finite, 0 or more");
+  if (agent.obs_noise > 0 || agent.obs_jitter > 0)
+    for (const PolicyValue* p : policies)
+      if (!p->promised && p->policy->encoder)
+        throw lang::Error(
+            "evaluate(): obs_noise and obs_jitter move the entities' positions, and this policy "
+            "reads random patch features (obs: \"rgb\", encoder: \"random\"); use a state or "
+            "pose-encoder policy");
   for (const PolicyValue* p : policies)
     if (agent.execute < 1 || agent.execute > p->policy->config.chunk)
       throw lang::Error("evaluate(): execute must be 1 to the policy's chunk (" +
@@ -234,13 +246,15 @@ void define_result_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       in, calls, "experiments",
       "evaluate(policy, T, D, train: nil, trials: 10, seed: nil, horizon: 500, video: 0, label: "
       "\"\", "
-      "execute: 8, sample_steps: 10, ensemble: nil)",
+      "execute: 8, sample_steps: 10, ensemble: nil, obs_noise: 0, obs_jitter: 0)",
       "Rolls out every tuple of D trials times (in worker processes); the result has total, id, "
       "ood, "
       "per_tuple, per_stage, failures, runs (per policy), same_receptacle, seen_correlation "
       "(cached). A policy runs "
       "`execute` "
-      "actions of each chunk; ensemble: k samples a chunk every step and averages them (ACT).",
+      "actions of each chunk; ensemble: k samples a chunk every step and averages them (ACT). "
+      "obs_noise: m reads each entity's position m metres off (one offset per episode), "
+      "obs_jitter: m adds fresh noise at each chunk: how accurate must perception be?",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(3, 3);
         experiment::Evaluation r = eval_request(in, a);

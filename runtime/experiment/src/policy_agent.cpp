@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "tess/base/seed.hpp"
 #include "tess/experiment/evaluate.hpp"
 #include "tess/nn/batch.hpp"
 #include "tess/nn/sharded.hpp"
@@ -53,6 +54,8 @@ class PolicyAgent final : public Agent {
       : policy_(p.config),
         execute_(options.execute),
         ensemble_(options.ensemble),
+        obs_noise_(options.obs_noise),
+        obs_jitter_(options.obs_jitter),
         opts_(options.sample) {
     const nn::PolicyConfig& cfg = p.config;
     const nn::SampleOptions& opts = options.sample;
@@ -61,6 +64,13 @@ class PolicyAgent final : public Agent {
                                   std::to_string(cfg.chunk) + "], got " + std::to_string(execute_));
     if (!std::isfinite(ensemble_))
       throw std::invalid_argument("policy agent: ensemble must be finite");
+    if (!(obs_noise_ >= 0) || !(obs_jitter_ >= 0) || !std::isfinite(obs_noise_) ||
+        !std::isfinite(obs_jitter_))
+      throw std::invalid_argument("policy agent: obs_noise and obs_jitter must be finite, >= 0");
+    if (perturbed() && p.encoder)
+      throw std::invalid_argument(
+          "policy agent: obs_noise and obs_jitter move the entities' positions; a policy on "
+          "random patch features reads none");
     if (opts.steps < 1 || opts.threads < 1)
       throw std::invalid_argument("policy agent: sampling steps and threads must be >= 1");
     check_normalizer(p.norm.obs, cfg.obs_dim, "observation");
@@ -107,7 +117,16 @@ class PolicyAgent final : public Agent {
                                     ", the policy knows " + std::to_string(cfg.levels[k]));
     if (slot >= static_cast<int>(episodes_.size()))
       episodes_.resize(static_cast<std::size_t>(slot) + 1);
-    episodes_[static_cast<std::size_t>(slot)] = Episode{instruction, nn::Rng(seed), {}, {}, true};
+    Episode& e = episodes_[static_cast<std::size_t>(slot)];
+    e = Episode{};
+    e.instruction = instruction;
+    e.rng = nn::Rng(seed);
+    e.started = true;
+    if (!perturbed()) return;
+    // Its own stream, so the flow noise is the same with and without the perturbation.
+    e.perception = nn::Rng(perception_seed(seed));
+    e.offset.resize(static_cast<Eigen::Index>(cfg.obs_tokens) * 3);
+    for (float& v : e.offset) v = static_cast<float>(obs_noise_ * e.perception.normal());
   }
 
   std::vector<sim::Action> act(const std::vector<int>& slots,
@@ -152,9 +171,21 @@ class PolicyAgent final : public Agent {
     std::deque<sim::Action> queue;  // chunk execution: the actions still to run
     std::deque<Kept> kept;          // temporal ensembling: chunks oldest first
     bool started = false;
+    nn::Rng perception{0};   // obs_noise's offsets, then obs_jitter's draws
+    Eigen::VectorXf offset;  // 3 per entity
   };
 
   bool ensembling() const { return ensemble_ >= 0; }
+  bool perturbed() const { return obs_noise_ > 0 || obs_jitter_ > 0; }
+
+  // The perception error of AgentOptions on one observation column, in place.
+  void perturb(Episode& e, Eigen::Ref<Eigen::VectorXf> tokens) const {
+    const int D = policy_.config.obs_dim;
+    for (int t = 0; t < policy_.config.obs_tokens; ++t)
+      for (int axis = 0; axis < 3; ++axis)
+        tokens(t * D + axis) +=
+            e.offset(3 * t + axis) + static_cast<float>(obs_jitter_ * e.perception.normal());
+  }
 
   // This step's action from every kept chunk, the i-th oldest weighted exp(-ensemble * i);
   // chunks past their last kept step are dropped.
@@ -187,6 +218,7 @@ class PolicyAgent final : public Agent {
       const int k = need[static_cast<std::size_t>(b)];
       Episode& e = episodes_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])];
       o.col(b) = observation_tokens(policy_, encoder_.get(), *obs[static_cast<std::size_t>(k)]);
+      if (perturbed()) perturb(e, o.col(b));
       pr.col(b) = proprio_tokens(*obs[static_cast<std::size_t>(k)]);
       instruction.insert(instruction.end(), e.instruction.begin(), e.instruction.end());
       // The episode's own noise stream: its chunk is the same whatever shares the batch.
@@ -266,11 +298,16 @@ class PolicyAgent final : public Agent {
   std::vector<std::unique_ptr<nn::Model<float>>> replicas_;
   int execute_;
   double ensemble_;
+  double obs_noise_, obs_jitter_;
   nn::SampleOptions opts_;
   std::vector<Episode> episodes_;  // by slot
 };
 
 }  // namespace
+
+std::uint64_t perception_seed(std::uint64_t episode_seed) {
+  return base::splitmix64(episode_seed ^ 0x6f62735f6e6f6973ull);  // "obs_nois"
+}
 
 std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute, int threads) {
   AgentOptions options;

@@ -23,7 +23,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PolicyConfig, obs_tokens, obs_dim, levels, pr
                                    mlp_ratio, relative_positions)
 }  // namespace tess::nn
 namespace tess::experiment {
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AgentOptions, execute, sample, ensemble)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AgentOptions, execute, sample, ensemble, obs_noise, obs_jitter)
 }
 
 namespace tess::experiment::spec {

@@ -212,6 +212,51 @@ TEST(PolicyAgent, TemporalEnsemblingAveragesKeptChunks) {
   }
 }
 
+// obs_noise moves each entity's position, and only it, by one offset for the whole episode: the
+// perturbed agent acts exactly as a plain one that sees the entities moved by the offsets that
+// perception_seed's stream gives. The flow noise is not touched. obs_jitter draws afresh at each
+// chunk, the same for the same seed.
+TEST(PolicyAgent, PerceptionErrorMovesPositionsOnly) {
+  const nn::Policy policy = test::random_state_policy(4, {2, 2}, true, 7);
+  const std::uint64_t seed = 77;
+  auto agent = [&](double noise, double jitter) {
+    AgentOptions o;
+    o.execute = 1;
+    o.obs_noise = noise;
+    o.obs_jitter = jitter;
+    std::unique_ptr<Agent> a = policy_agent(policy, o);
+    a->reset(0, {1, 0}, seed);
+    return a;
+  };
+  const double sigma = 0.05;
+  base::Rng offsets(perception_seed(seed));
+  std::vector<double> offset(4 * 3);
+  for (double& v : offset) v = sigma * offsets.normal();
+  std::unique_ptr<Agent> noisy = agent(sigma, 0), plain = agent(0, 0), clean = agent(0, 0),
+                         jitter = agent(0, 0.02), jitter_again = agent(0, 0.02);
+  sim::World world(kSpace.scene(), 3);
+  bool jitter_moved = false;
+  for (int step = 0; step < 6; ++step) {
+    const sim::Observation o = sim::observe(world, nullptr);
+    sim::Observation moved = o;
+    for (int e = 0; e < 4; ++e)  // two objects and two receptacles, 7 numbers each
+      for (int axis = 0; axis < 3; ++axis)
+        moved.object[static_cast<std::size_t>(7 * e + axis)] +=
+            static_cast<float>(offset[static_cast<std::size_t>(3 * e + axis)]);
+    const sim::Action n = noisy->act({0}, {&o})[0], p = plain->act({0}, {&moved})[0],
+                      c = clean->act({0}, {&o})[0];
+    const sim::Action j = jitter->act({0}, {&o})[0], j2 = jitter_again->act({0}, {&o})[0];
+    for (std::size_t d = 0; d < n.size(); ++d) {
+      EXPECT_NEAR(n[d], p[d], 1e-5) << "step " << step << ", dim " << d;
+      EXPECT_EQ(j[d], j2[d]) << "step " << step << ", dim " << d;
+    }
+    EXPECT_NE(n, c) << "step " << step;
+    jitter_moved = jitter_moved || j != c;
+    world.step(p);
+  }
+  EXPECT_TRUE(jitter_moved);
+}
+
 TEST(PolicyAgent, BadUseIsNamed) {
   const nn::Policy policy = test::random_state_policy(4, {2, 2}, true, 5);
   std::unique_ptr<Agent> agent = policy_agent(policy, 8);
@@ -224,6 +269,17 @@ TEST(PolicyAgent, BadUseIsNamed) {
   AgentOptions nan_weights;
   nan_weights.ensemble = std::nan("");
   EXPECT_THROW(policy_agent(policy, nan_weights), std::invalid_argument);
+  AgentOptions negative_noise;
+  negative_noise.obs_noise = -0.01;
+  EXPECT_THROW(policy_agent(policy, negative_noise), std::invalid_argument);
+  AgentOptions infinite_jitter;
+  infinite_jitter.obs_jitter = INFINITY;
+  EXPECT_THROW(policy_agent(policy, infinite_jitter), std::invalid_argument);
+  nn::EncoderConfig enc;
+  enc.seed = 1;
+  AgentOptions noise;
+  noise.obs_noise = 0.01;  // patch features have no positions to move
+  EXPECT_THROW(policy_agent(test::random_rgb_policy(enc, {2, 2}, 6), noise), std::invalid_argument);
   nn::Policy untrained(policy.config);
   EXPECT_THROW(policy_agent(untrained, 8), std::invalid_argument);
 }

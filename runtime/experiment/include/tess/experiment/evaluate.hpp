@@ -46,7 +46,16 @@ struct AgentOptions {
   // the action run is the mean of every kept chunk's action for this step, the i-th oldest
   // weighted exp(-ensemble * i). `execute` is then how many steps a chunk is kept.
   double ensemble = -1;
+  // Perception error, to ask how accurate a camera's estimates must be. Each entity's position
+  // (the first 3 numbers of its pose token; state and pose-encoder policies) is read `obs_noise`
+  // metres off, per axis rms, one offset per entity and episode, plus `obs_jitter` metres of
+  // fresh noise whenever a chunk is sampled. Drawn from the episode's seed, not its flow noise.
+  double obs_noise = 0;
+  double obs_jitter = 0;
 };
+// The seed of an episode's perception error stream (obs_noise's offsets, entity by entity and
+// x, y, z, each a normal draw times obs_noise; then obs_jitter's draws, chunk by chunk).
+std::uint64_t perception_seed(std::uint64_t episode_seed);
 std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, int execute = 8, int threads = 1);
 std::unique_ptr<Agent> policy_agent(const nn::Policy& policy, const AgentOptions& options);
 
