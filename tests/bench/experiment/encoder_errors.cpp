@@ -5,6 +5,7 @@
 // that trained its encoder saw them, through its flow loss only). Every entity's error is also
 // split into its mean over each demo (an offset for the whole episode, evaluate's obs_noise) and
 // what varies within the demo about it (obs_jitter); the squares of the two add up to its square.
+// Last, the objects' error along each axis.
 // Usage: encoder_errors DATASET.hdf5 ENCODER.tenc|POLICY.tpol...
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,7 @@
 #include "tess/experiment/tokens.hpp"
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/observation.hpp"
+#include "tess/sim/camera.hpp"
 
 namespace {
 
@@ -37,6 +39,7 @@ void report(const data::Dataset& d, const std::string& file) {
   const int objects = static_cast<int>(experiment::demos_facts(d).scene.objects.size());
   constexpr double kEdges[] = {0.03, 0.06, 0.12, 1e9};  // m, as the pretraining's .json bins
   double near[4] = {}, all = 0, offsets = 0;
+  Eigen::Vector3d axes = Eigen::Vector3d::Zero();  // the objects' squared error along x, y, z
   long n[4] = {}, cells = 0;
   for (int i = 9; i < d.size(); i += 10) {
     const data::DemoRecord r = d.read(i, true);
@@ -59,6 +62,7 @@ void report(const data::Dataset& d, const std::string& file) {
         all += sq;
         ++cells;
         if (e >= objects) continue;
+        axes += (est.col(t).segment(e * nn::kPoseDim, 3).cast<double>() - at).cwiseAbs2();
         int b = 0;
         while ((at - hand).norm() > kEdges[b]) ++b;
         near[b] += sq;
@@ -76,6 +80,100 @@ void report(const data::Dataset& d, const std::string& file) {
   for (int b = 0; b < 4; ++b)
     std::printf(" %s %.1f (%ld)%s", bins[b], n[b] ? 1000 * std::sqrt(near[b] / n[b]) : NAN, n[b],
                 b < 3 ? "," : "\n");
+  long objects_seen = 0;
+  for (int b = 0; b < 4; ++b) objects_seen += n[b];
+  const Eigen::Vector3d rms = 1000 * (axes / static_cast<double>(objects_seen)).cwiseSqrt();
+  std::printf("  objects along x, y, z: %.1f, %.1f, %.1f\n", rms.x(), rms.y(), rms.z());
+}
+
+// How far each object's supervised keypoint (channel e, on the middle map) falls from where the
+// object projects, per camera, by the hand's distance from the object: in pixels of the frame,
+// and as the sideways distance at the object's depth that it stands for.
+void keypoint_report(const data::Dataset& d, const nn::PoseEncoder& enc) {
+  const nn::PoseEncoderConfig& cfg = enc.config();
+  const int entities = cfg.targets / nn::kPoseDim, F = cfg.features;
+  const int objects =
+      std::min(F, static_cast<int>(experiment::demos_facts(d).scene.objects.size()));
+  const int w2 = cfg.middle_width(), h2 = cfg.middle_height();
+  double px[2][3] = {}, mm[2][3] = {};  // [camera][held, 3-12 cm, farther], squared
+  long n[2][3] = {};
+  // The eye-in-hand keypoint's ray met with the plane at the regression's height, against the
+  // regression, in x and y, for objects whose regressed position is within 12 cm of the hand;
+  // and, as the bound of what the ray can do, at the true height for objects truly that near.
+  double ray_sq = 0, regression_sq = 0, bound_sq = 0;
+  long rays = 0, bounds = 0;
+  for (int i = 9; i < d.size(); i += 10) {
+    const data::DemoRecord r = d.read(i, true);
+    const Eigen::MatrixXf truth =
+        experiment::state_tokens(r.object.data(), r.steps, r.object_dim(), entities);
+    Eigen::MatrixXf points;
+    const Eigen::MatrixXf est =
+        enc.encode({r.agentview_image.data(), r.robot0_eye_in_hand_image.data()}, r.steps, &points);
+    for (int t = 0; t < r.steps; ++t) {
+      sim::Pose eef;
+      std::copy_n(r.robot0_eef_pos.begin() + 3 * t, 3, eef.pos.begin());
+      std::copy_n(r.robot0_eef_quat.begin() + 4 * t, 4, eef.quat.begin());
+      const Eigen::Vector3d hand(eef.pos[0], eef.pos[1], eef.pos[2]);
+      for (int c = 0; c < 2; ++c) {
+        const sim::CameraView view =
+            sim::camera_view(c == 0 ? sim::CameraId::agentview : sim::CameraId::eye_in_hand, eef);
+        const Eigen::Vector3d eye(view.eye[0], view.eye[1], view.eye[2]),
+            look = (Eigen::Vector3d(view.target[0], view.target[1], view.target[2]) - eye)
+                       .normalized();
+        for (int e = 0; e < objects; ++e) {
+          const Eigen::Vector3d at = truth.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
+          // Keypoint coordinates in [-1, 1] over the middle map's cell centres; cell j covers
+          // the frame's pixels 4j .. 4j + 3, as nn::keypoint_target has it.
+          const double kx = points(c * 2 * F + e, t), ky = points(c * 2 * F + F + e, t);
+          const double x = 4 * (kx + 1) / 2 * (w2 - 1) + 0.5, y = 4 * (ky + 1) / 2 * (h2 - 1) + 0.5;
+          const Eigen::Vector3d guess = est.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
+          if (c == 1) {
+            const Eigen::Vector3d
+                side = look.cross(Eigen::Vector3d(view.up[0], view.up[1], view.up[2])).normalized(),
+                up = side.cross(look);
+            const double tan_half = std::tan(view.fovy_deg * M_PI / 360);
+            const Eigen::Vector3d ray =
+                look + (2 * x / cfg.width - 1) * tan_half * cfg.width / cfg.height * side +
+                (1 - 2 * y / cfg.height) * tan_half * up;
+            const auto at_height = [&](double z) { return eye + (z - eye.z()) / ray.z() * ray; };
+            if ((guess - hand).norm() <= 0.12) {
+              ray_sq += (at_height(guess.z()) - at).head<2>().squaredNorm() / 2;
+              regression_sq += (guess - at).head<2>().squaredNorm() / 2;
+              ++rays;
+            }
+            if ((at - hand).norm() <= 0.12) {
+              bound_sq += (at_height(at.z()) - at).head<2>().squaredNorm() / 2;
+              ++bounds;
+            }
+          }
+          const auto proj = sim::project(view, {at.x(), at.y(), at.z()}, cfg.width, cfg.height);
+          if (!proj) continue;
+          const double err = std::hypot(x - (*proj)[0], y - (*proj)[1]);
+          const double metres_per_pixel =
+              2 * (at - eye).dot(look) * std::tan(view.fovy_deg * M_PI / 360) / cfg.height;
+          const double away = (at - hand).norm();
+          const int b = away <= 0.03 ? 0 : (away <= 0.12 ? 1 : 2);
+          px[c][b] += err * err;
+          mm[c][b] += 1e6 * err * err * metres_per_pixel * metres_per_pixel;
+          ++n[c][b];
+        }
+      }
+    }
+  }
+  const char* cams[] = {"agentview", "eye in hand"};
+  const char* bins[] = {"up to 3 cm from the hand", "3-12 cm", "farther"};
+  for (int c = 0; c < 2; ++c) {
+    std::printf("  %s keypoints of the objects, rms:", cams[c]);
+    for (int b = 0; b < 3; ++b)
+      std::printf(" %s %.1f px = %.1f mm (%ld)%s", bins[b], std::sqrt(px[c][b] / n[c][b]),
+                  std::sqrt(mm[c][b] / n[c][b]), n[c][b], b < 2 ? "," : "\n");
+  }
+  std::printf(
+      "  objects regressed within 12 cm of the hand (%ld), rms over x and y: the eye in "
+      "hand keypoint's ray at the regressed height %.1f mm, the regression %.1f mm\n",
+      rays, 1000 * std::sqrt(ray_sq / rays), 1000 * std::sqrt(regression_sq / rays));
+  std::printf("  objects within 12 cm of the hand (%ld): the ray at the true height %.1f mm\n",
+              bounds, 1000 * std::sqrt(bound_sq / bounds));
 }
 
 }  // namespace
@@ -87,7 +185,10 @@ int main(int argc, char** argv) {
   }
   try {
     const data::Dataset d = data::Dataset::open(argv[1]);
-    for (int k = 2; k < argc; ++k) report(d, argv[k]);
+    for (int k = 2; k < argc; ++k) {
+      report(d, argv[k]);
+      keypoint_report(d, *encoder_of(argv[k]));
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "encoder_errors: %s\n", e.what());
     return 1;
