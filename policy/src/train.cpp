@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "tess/base/seed.hpp"
 #include "tess/nn/batch.hpp"
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/sharded.hpp"
@@ -44,6 +45,8 @@ void check_options(const TrainOptions& o) {
     throw std::invalid_argument("train: identity_init must be positive and finite");
   if (o.encoder_lr < 0 || !std::isfinite(o.encoder_lr) || o.encoder_shift < 0)
     throw std::invalid_argument("train: encoder_lr and encoder_shift must be >= 0 and finite");
+  if (!(o.obs_noise >= 0) || !std::isfinite(o.obs_noise))
+    throw std::invalid_argument("train: obs_noise must be >= 0 and finite");
   if (o.checkpoint_every < 1)
     throw std::invalid_argument("train: checkpoint_every must be >= 1, got " +
                                 std::to_string(o.checkpoint_every));
@@ -51,6 +54,28 @@ void check_options(const TrainOptions& o) {
     throw std::invalid_argument("train: start_steps must be >= 0 and start_repeat >= 1, got " +
                                 std::to_string(o.start_steps) + " and " +
                                 std::to_string(o.start_repeat));
+}
+
+// The windows' observations (`given`, or the demos' own) with every token's position moved by
+// TrainOptions::obs_noise, drawn from the step alone so that a resumed run draws the same.
+const Eigen::MatrixXf& perturbed(const Dataset& data, const std::vector<Window>& picked,
+                                 const Eigen::MatrixXf* given, const PolicyConfig& cfg,
+                                 const TrainOptions& o, int step, Eigen::MatrixXf& out) {
+  const int F = cfg.obs_dim;
+  out.resize(static_cast<Eigen::Index>(cfg.obs_tokens) * F,
+             static_cast<Eigen::Index>(picked.size()));
+  Rng rng(
+      base::splitmix64(o.seed ^ (0x4f42534e00000000ull + static_cast<uint64_t>(step))));  // "OBSN"
+  for (size_t b = 0; b < picked.size(); ++b) {
+    const Window& w = picked[b];
+    const Eigen::Index col = static_cast<Eigen::Index>(b);
+    out.col(col) =
+        given ? given->col(col) : data.demos[static_cast<size_t>(w.demo)].obs.col(w.start);
+    for (int t = 0; t < cfg.obs_tokens; ++t)
+      for (int axis = 0; axis < 3; ++axis)
+        out(t * F + axis, col) += static_cast<float>(o.obs_noise * rng.normal());
+  }
+  return out;
 }
 
 // Names the first parameter tensor whose gradient is NaN or Inf.
@@ -152,6 +177,7 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng,
     encoder_training = std::make_unique<EncoderTraining>(*encoder, policy.config, policy.norm, data,
                                                          o.threads, supervision, o.seed);
   std::vector<Window> picked(static_cast<size_t>(o.batch));
+  Eigen::MatrixXf noisy;  // the batch's observations with obs_noise
   for (int step = start; step < o.steps; ++step) {
     // Epochs of a fresh Fisher-Yates shuffle: every window once per epoch.
     for (int b = 0; b < o.batch; ++b) {
@@ -162,10 +188,11 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng,
       }
       picked[static_cast<size_t>(b)] = all[order[cursor++]];
     }
-    FlowBatch<float>& fb = builder.build(
-        data, picked, noise_rng, o.time,
+    const Eigen::MatrixXf* obs =
         encoder_training ? &encoder_training->estimate(data, picked, o.encoder_shift, step)
-                         : nullptr);
+                         : nullptr;
+    if (o.obs_noise > 0) obs = &perturbed(data, picked, obs, policy.config, o, step, noisy);
+    FlowBatch<float>& fb = builder.build(data, picked, noise_rng, o.time, obs);
 
     const float loss = gradient.compute(fb, encoder_training ? &dobs : nullptr);
     if (!std::isfinite(loss)) {

@@ -219,6 +219,25 @@ struct Stopped : std::runtime_error {
   Stopped() : std::runtime_error("stopped") {}
 };
 
+// obs_noise's draws come from the step alone: a stopped run resumes to the same bits.
+TEST_F(Checkpoint, TrainingWithObsNoiseResumesToTheSameBits) {
+  const PolicyConfig c = test::small_config(2, 4, {2, 3});
+  const Dataset data = test::smooth_demos(c, 3, 10, 5);
+  TrainOptions whole_options = resumable("");
+  whole_options.obs_noise = 0.2;
+  const Policy whole = train_policy(data, c, whole_options);
+  TrainOptions o = whole_options;
+  o.checkpoint_path = path("n.tpol.partial");
+  o.progress = [](const TrainProgress& p) {
+    if (p.step == 25) throw Stopped();
+  };
+  EXPECT_THROW(train_policy(data, c, o), Stopped);
+  o.progress = nullptr;
+  expect_same_training(train_policy(data, c, o), whole);
+  whole_options.obs_noise = 0;
+  EXPECT_NE(train_policy(data, c, whole_options).losses, whole.losses);
+}
+
 TEST_F(Checkpoint, TrainingStoppedPartWayResumesToTheSameBits) {
   const PolicyConfig c = test::small_config(2, 4, {2, 3});
   const Dataset data = test::smooth_demos(c, 3, 10, 5);

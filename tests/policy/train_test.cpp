@@ -92,6 +92,42 @@ TEST(Train, SameSeedSameBitsOtherSeedOtherBits) {
   EXPECT_NE(hash_floats(d.model->params().value.data(), d.model->params().size()), ha);
 }
 
+// obs_noise moves the tokens' positions (their first 3 numbers) in every window, so a policy
+// trained with it learns to discount them: moving the positions changes its chunks far less than
+// a clean policy's, and 0 is the same as no noise, bit for bit.
+TEST(Train, ObsNoiseTeachesThePolicyToDiscountPositions) {
+  const PolicyConfig c = small_config(2, 4, {2});
+  const Dataset data = smooth_demos(c, 2, 24, 1);
+  TrainOptions o;
+  o.steps = 800;
+  o.batch = 48;
+  o.lr = 2e-3;
+  o.warmup = 50;
+  o.seed = 3;
+  Policy clean = train_policy(data, c, o);
+  o.obs_noise = 0;
+  EXPECT_EQ(train_policy(data, c, o).model->params().value, clean.model->params().value);
+  o.obs_noise = 1.0;
+  Policy noisy = train_policy(data, c, o);
+  // How far the chunks move when every position moves by 0.3 (same flow noise for both).
+  auto sensitivity = [&](Policy& p) {
+    double sum = 0;
+    for (const Demo& d : data.demos)
+      for (int s : {0, 7, 15}) {
+        Eigen::MatrixXf moved = d.obs.col(s);
+        for (int t = 0; t < c.obs_tokens; ++t) moved.middleRows(t * c.obs_dim, 3).array() += 0.3f;
+        Rng a(5), b(5);
+        sum += (sample_chunk(p, d.obs.col(s), d.proprio.col(s), d.instruction, a) -
+                sample_chunk(p, moved, d.proprio.col(s), d.instruction, b))
+                   .cwiseAbs()
+                   .mean();
+      }
+    return sum / 6;
+  };
+  const double from_clean = sensitivity(clean), from_noisy = sensitivity(noisy);
+  EXPECT_LT(from_noisy, 0.5 * from_clean) << "clean " << from_clean << ", noisy " << from_noisy;
+}
+
 TEST(Train, FinetuneContinuesAndFreezes) {
   const PolicyConfig c = small_config(2, 4, {2});
   const Dataset data = smooth_demos(c, 2, 12, 3);

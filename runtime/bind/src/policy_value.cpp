@@ -197,9 +197,12 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
       "start_repeat: 16, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
-      "encoder_layouts: 8000, encoder_lr: 0, encoder_supervision: 1.0, encoder_shift: 0)",
+      "encoder_layouts: 8000, encoder_lr: 0, encoder_supervision: 1.0, encoder_shift: 0, "
+      "obs_noise: 0, train_on: \"estimates\")",
       "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss "
-      "curve.",
+      "curve. obs_noise: m moves every entity's position by m metres of noise in each window; "
+      "train_on: \"poses\" trains a pose-encoder policy on the recorded poses, to act on the "
+      "encoder's estimates.",
       [converted](Interpreter& in, CallArgs& a) {
         a.expect_count(1, 1);
         const DatasetValue& d = dataset_arg(a, 0, "data");
@@ -249,6 +252,27 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_shift", 0));
         if (opts.encoder_shift < 0)
           throw lang::Error("train_policy(): encoder_shift must be 0 (none) or more pixels");
+        // Perception error to train against: state and pose-encoder tokens carry positions.
+        opts.obs_noise = a.get_number(CallArgs::keyword_only, "obs_noise", 0.0);
+        if (!(opts.obs_noise >= 0) || !std::isfinite(opts.obs_noise))
+          throw lang::Error("train_policy(): obs_noise is metres, finite, 0 or more");
+        if (opts.obs_noise > 0 && obs == "rgb" && !pose)
+          throw lang::Error(
+              "train_policy(): obs_noise moves the entities' positions, and encoder: \"random\" "
+              "gives patch features; use obs: \"state\" or a pose encoder");
+        if (opts.obs_noise > 0) describe["obs_noise"] = opts.obs_noise;
+        // A pose-encoder policy taught from the recorded poses, as a state policy is (privileged
+        // training), that reads the frozen encoder's estimates only when it acts.
+        const std::string train_on = a.get_string(CallArgs::keyword_only, "train_on", "estimates");
+        if (train_on != "estimates" && train_on != "poses")
+          throw lang::Error("train_policy(): train_on must be \"estimates\" or \"poses\"" +
+                            lang::suggest(train_on, {"estimates", "poses"}));
+        const bool true_poses = train_on == "poses";
+        if (true_poses && !(pose && encoder == "pose" && opts.encoder_lr == 0))
+          throw lang::Error(
+              "train_policy(): train_on: \"poses\" needs obs: \"rgb\" with the frozen pose "
+              "encoder (encoder: \"pose\", encoder_lr: 0)");
+        if (true_poses) describe["train_on"] = train_on;
         if (opts.encoder_lr > 0) {
           describe["encoder"]["lr"] = opts.encoder_lr;
           if (supervision > 0) describe["encoder"]["supervision"] = supervision;
@@ -288,6 +312,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             t.loaded_encoder = e.encoder;
             t.supervision_weight = opts.encoder_lr > 0 ? supervision : 0;
             t.supervision_layouts = encoder_layouts;
+            t.true_poses = true_poses;
             describe["encoder"]["weights"] = experiment::weights_key(*e.encoder);
           }
           t.config = cfg;

@@ -140,6 +140,7 @@ json options(const nn::TrainOptions& o) {
           {"freeze", o.freeze},
           {"encoder_lr", o.encoder_lr},
           {"encoder_shift", o.encoder_shift},
+          {"obs_noise", o.obs_noise},
           {"checkpoint_every", o.checkpoint_every}};
 }
 
@@ -167,6 +168,7 @@ nn::TrainOptions options(const json& j) {
   o.freeze = j.at("freeze").get<std::vector<std::string>>();
   o.encoder_lr = j.at("encoder_lr");
   o.encoder_shift = j.at("encoder_shift");
+  o.obs_noise = j.at("obs_noise");
   o.checkpoint_every = j.at("checkpoint_every");
   return o;
 }

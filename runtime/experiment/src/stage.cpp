@@ -88,6 +88,7 @@ json inputs_json(const Training& t) {
           {"obs", t.obs},
           {"pose_encoder", t.pose_encoder},
           {"supervision", {t.supervision_weight, t.supervision_layouts}},
+          {"true_poses", t.true_poses},
           {"config", spec::config(t.config)},
           {"options", spec::options(t.options)},
           {"base", t.base}};
@@ -102,6 +103,7 @@ Training training_from(const json& j) {
   t.pose_encoder = j.at("pose_encoder");
   t.supervision_weight = j.at("supervision").at(0);
   t.supervision_layouts = j.at("supervision").at(1);
+  t.true_poses = j.at("true_poses");
   if (!t.finetune) t.config = spec::config(j.at("config"));
   t.options = spec::options(j.at("options"));
   t.base = j.at("base");

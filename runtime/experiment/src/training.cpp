@@ -131,7 +131,9 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
   std::shared_ptr<const nn::PoseEncoder> pose = t.loaded_encoder;
   if (!pose && !t.pose_encoder.empty())
     pose = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(t.pose_encoder));
-  auto td = cache.get(*data, t.obs, pose.get(), nn::reads_keypoints(t.config), opts.encoder_lr > 0);
+  auto td = t.true_poses ? cache.get(*data, "state", nullptr, false)
+                         : cache.get(*data, t.obs, pose.get(), nn::reads_keypoints(t.config),
+                                     opts.encoder_lr > 0);
   std::unique_ptr<const SupervisionFrames> supervision;
   if (opts.encoder_lr > 0 && pose && t.supervision_weight > 0)
     supervision = supervision_frames(*data, pose->config(), t.supervision_layouts,

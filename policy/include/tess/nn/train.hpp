@@ -47,6 +47,10 @@ struct TrainOptions {
   // peak lr on the same schedule, from Demo::frames; 0 keeps it frozen.
   double encoder_lr = 0;
   int encoder_shift = 0;  // with encoder_lr: random shifts of the frames, up to this many pixels
+  // Above 0, every observation token's position (its first 3 numbers: state and pose-encoder
+  // policies) is moved by normal noise of this many metres per axis, fresh for each window and
+  // drawn from the step alone: a policy trained to expect perception error.
+  double obs_noise = 0;
   int progress_every = 100;
   std::function<void(const TrainProgress&)>
       progress;  // called every progress_every steps and at the end

@@ -29,6 +29,9 @@ struct Training {
   // this weight (0: none), on the pretraining's frames with its `supervision_layouts` layouts.
   double supervision_weight = 0;
   int supervision_layouts = 0;
+  // train, rgb with a frozen pose encoder: the policy learns from the recorded poses, as a state
+  // policy does, and reads the encoder's estimates only when it acts.
+  bool true_poses = false;
   nn::PolicyConfig config;   // train: the network
   nn::TrainOptions options;  // the schedule; progress, checkpoint and resume are set when it runs
   std::string base;          // finetune: the policy file it continues
