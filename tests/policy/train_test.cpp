@@ -33,15 +33,21 @@ double mean_of(const std::vector<float>& v, size_t from, size_t to) {
   return s / static_cast<double>(to - from);
 }
 
-TEST(Train, OverfitsTinyDatasetAndSamplerReproducesIt) {
-  PolicyConfig c = small_config(2, 4, {2});
-  const Dataset data = smooth_demos(c, 2, 24, 1);
+// The schedule the tiny dataset of two demos is learnt with.
+TrainOptions tiny_schedule(int steps) {
   TrainOptions o;
-  o.steps = 1500;
+  o.steps = steps;
   o.batch = 48;
   o.lr = 2e-3;
   o.warmup = 50;
   o.seed = 3;
+  return o;
+}
+
+TEST(Train, OverfitsTinyDatasetAndSamplerReproducesIt) {
+  PolicyConfig c = small_config(2, 4, {2});
+  const Dataset data = smooth_demos(c, 2, 24, 1);
+  TrainOptions o = tiny_schedule(1500);
   o.time = TimeSampling::Beta;
   const Policy trained = train_policy(data, c, o);
   Policy& p = const_cast<Policy&>(trained);
@@ -98,12 +104,7 @@ TEST(Train, SameSeedSameBitsOtherSeedOtherBits) {
 TEST(Train, ObsNoiseTeachesThePolicyToDiscountPositions) {
   const PolicyConfig c = small_config(2, 4, {2});
   const Dataset data = smooth_demos(c, 2, 24, 1);
-  TrainOptions o;
-  o.steps = 800;
-  o.batch = 48;
-  o.lr = 2e-3;
-  o.warmup = 50;
-  o.seed = 3;
+  TrainOptions o = tiny_schedule(800);
   Policy clean = train_policy(data, c, o);
   o.obs_noise = 0;
   EXPECT_EQ(train_policy(data, c, o).model->params().value, clean.model->params().value);
