@@ -182,9 +182,11 @@ class PolicyAgent final : public Agent {
   void perturb(Episode& e, Eigen::Ref<Eigen::VectorXf> tokens) const {
     const int D = policy_.config.obs_dim;
     for (int t = 0; t < policy_.config.obs_tokens; ++t)
-      for (int axis = 0; axis < 3; ++axis)
-        tokens(t * D + axis) +=
-            e.offset(3 * t + axis) + static_cast<float>(obs_jitter_ * e.perception.normal());
+      for (int axis = 0; axis < 3; ++axis) {
+        tokens(t * D + axis) += e.offset(3 * t + axis);
+        if (obs_jitter_ > 0)
+          tokens(t * D + axis) += static_cast<float>(obs_jitter_ * e.perception.normal());
+      }
   }
 
   // This step's action from every kept chunk, the i-th oldest weighted exp(-ensemble * i);
