@@ -49,6 +49,12 @@ void im2col_3x3_stride2(const uint8_t* image, int height, int width, Mat<S>& X,
     }
 }
 
+std::array<double, 2> keypoint_pixel(const PoseEncoderConfig& cfg, double kx, double ky) {
+  const double c = (kx + 1) / 2 * (cfg.middle_width() - 1),
+               r = (ky + 1) / 2 * (cfg.middle_height() - 1);
+  return {4 * c + 0.5, 4 * r + 0.5};
+}
+
 KeypointTarget keypoint_target(const PoseEncoderConfig& cfg, double x, double y) {
   KeypointTarget t;
   if (!(x >= 0 && x < cfg.width && y >= 0 && y < cfg.height)) return t;

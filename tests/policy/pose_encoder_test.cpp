@@ -152,6 +152,10 @@ TEST(PoseEncoder, KeypointTargetIsBilinearAroundThePoint) {
   EXPECT_EQ(keypoint_target(cfg, 83.9, 83.9).cell[3], 21 * 21 - 1);
   EXPECT_FALSE(keypoint_target(cfg, -1, 5).visible());
   EXPECT_FALSE(keypoint_target(cfg, 5, 84).visible());
+  // keypoint_pixel takes the keypoint those weights make, in [-1, 1], back to the point.
+  const std::array<double, 2> back = keypoint_pixel(cfg, 2 * c / 20 - 1, 2 * r / 20 - 1);
+  EXPECT_NEAR(back[0], 10.5, 1e-5);
+  EXPECT_NEAR(back[1], 30.0, 1e-5);
 }
 
 TEST(PoseEncoder, Im2colPadsWithZeroAndCentresPixels) {

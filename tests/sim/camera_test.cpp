@@ -37,6 +37,31 @@ TEST(Camera, TargetAtTheCentreAndPointsOutsideHaveNoPixel) {
   EXPECT_FALSE(project(v, {0, 5, 0}, 84, 64));
 }
 
+// pixel_ray inverts project: the ray through a point's pixel passes through the point.
+TEST(Camera, PixelRayPassesThroughWhatProjectsThere) {
+  int checked = 0;
+  for (const Pose& eef :
+       {Pose{{0.1, -0.05, 1.0}, {0, 0, 0, 1}}, Pose{{0, 0.1, 0.9}, {0.1, 0, 0, 0.995}}})
+    for (CameraId id : {CameraId::agentview, CameraId::eye_in_hand}) {
+      const CameraView v = camera_view(id, eef);
+      for (const std::array<double, 3>& p :
+           {std::array<double, 3>{0.05, 0.02, 0.82}, {-0.1, 0.1, 0.8}, {0.12, -0.08, 0.85}}) {
+        const auto at = project(v, p, 84, 64);
+        if (!at) continue;
+        const std::array<double, 3> r = pixel_ray(v, (*at)[0], (*at)[1], 84, 64);
+        const double d[3] = {p[0] - v.eye[0], p[1] - v.eye[1], p[2] - v.eye[2]};
+        const double cross[3] = {r[1] * d[2] - r[2] * d[1], r[2] * d[0] - r[0] * d[2],
+                                 r[0] * d[1] - r[1] * d[0]};
+        EXPECT_NEAR(std::hypot(cross[0], cross[1], cross[2]) /
+                        (std::hypot(r[0], r[1], r[2]) * std::hypot(d[0], d[1], d[2])),
+                    0, 1e-12);
+        EXPECT_GT(r[0] * d[0] + r[1] * d[1] + r[2] * d[2], 0);  // in front, not behind
+        ++checked;
+      }
+    }
+  EXPECT_GE(checked, 4);
+}
+
 TEST(Camera, EntitiesAreDrawnWhereTheyProject) {
   const SceneSpec spec = default_scene();
   Renderer r(84, 84);

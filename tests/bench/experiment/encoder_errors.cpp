@@ -94,7 +94,6 @@ void keypoint_report(const data::Dataset& d, const nn::PoseEncoder& enc) {
   const int entities = cfg.targets / nn::kPoseDim, F = cfg.features;
   const int objects =
       std::min(F, static_cast<int>(experiment::demos_facts(d).scene.objects.size()));
-  const int w2 = cfg.middle_width(), h2 = cfg.middle_height();
   double px[2][3] = {}, mm[2][3] = {};  // [camera][held, 3-12 cm, farther], squared
   long n[2][3] = {};
   // The eye-in-hand keypoint's ray met with the plane at the regression's height, against the
@@ -122,19 +121,12 @@ void keypoint_report(const data::Dataset& d, const nn::PoseEncoder& enc) {
                        .normalized();
         for (int e = 0; e < objects; ++e) {
           const Eigen::Vector3d at = truth.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
-          // Keypoint coordinates in [-1, 1] over the middle map's cell centres; cell j covers
-          // the frame's pixels 4j .. 4j + 3, as nn::keypoint_target has it.
-          const double kx = points(c * 2 * F + e, t), ky = points(c * 2 * F + F + e, t);
-          const double x = 4 * (kx + 1) / 2 * (w2 - 1) + 0.5, y = 4 * (ky + 1) / 2 * (h2 - 1) + 0.5;
+          const auto [x, y] =
+              nn::keypoint_pixel(cfg, points(c * 2 * F + e, t), points(c * 2 * F + F + e, t));
           const Eigen::Vector3d guess = est.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
           if (c == 1) {
-            const Eigen::Vector3d
-                side = look.cross(Eigen::Vector3d(view.up[0], view.up[1], view.up[2])).normalized(),
-                up = side.cross(look);
-            const double tan_half = std::tan(view.fovy_deg * M_PI / 360);
-            const Eigen::Vector3d ray =
-                look + (2 * x / cfg.width - 1) * tan_half * cfg.width / cfg.height * side +
-                (1 - 2 * y / cfg.height) * tan_half * up;
+            const std::array<double, 3> r = sim::pixel_ray(view, x, y, cfg.width, cfg.height);
+            const Eigen::Vector3d ray(r[0], r[1], r[2]);
             const auto at_height = [&](double z) { return eye + (z - eye.z()) / ray.z() * ray; };
             if ((guess - hand).norm() <= 0.12) {
               ray_sq += (at_height(guess.z()) - at).head<2>().squaredNorm() / 2;

@@ -60,6 +60,9 @@ struct KeypointTarget {
 // The target of a point at image position (x, y) in pixels (sim::project's convention): the
 // middle map's cell (r, c) is centred on input pixel (4r, 4c) after two stride-2 convolutions.
 KeypointTarget keypoint_target(const PoseEncoderConfig& cfg, double x, double y);
+// The image position, in pixels, of a middle-map keypoint (kx, ky) in [-1, 1]: the inverse of
+// the mapping keypoint_target trains the keypoints towards.
+std::array<double, 2> keypoint_pixel(const PoseEncoderConfig& cfg, double kx, double ky);
 
 // Direct supervision of the keypoints: channel e of every camera's middle map learns, by a
 // cross-entropy on its softmax, to peak where entity e is in that camera's frame.

@@ -17,4 +17,8 @@ CameraView camera_view(CameraId id, const Pose& eef);
 std::optional<std::array<double, 2>> project(const CameraView& view, const std::array<double, 3>& p,
                                              int width, int height);
 
+// The direction from view.eye through image position (x, y) of a width x height frame, in
+// project's convention: the points that project to (x, y) are eye + s * ray for s > 0.
+std::array<double, 3> pixel_ray(const CameraView& view, double x, double y, int width, int height);
+
 }  // namespace tess::sim
