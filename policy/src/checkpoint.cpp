@@ -248,8 +248,7 @@ Policy read_policy(Reader& r, uint32_t version) {
     policy.pose_encoder = read_pose_encoder(r);
     // The policy reads the encoder's estimates, with its keypoints after each token's when
     // obs_dim says so.
-    const int reads =
-        cfg.obs_tokens * (reads_keypoints(cfg) || reads_rays(cfg) ? kPoseDim : cfg.obs_dim);
+    const int reads = cfg.obs_tokens * (reads_keypoints(cfg) ? kPoseDim : cfg.obs_dim);
     if (policy.pose_encoder->config().targets != reads)
       r.fail("the pose encoder estimates " + std::to_string(policy.pose_encoder->config().targets) +
              " numbers, the policy reads " + std::to_string(reads));

@@ -27,10 +27,9 @@ PolicyConfig state_config(int entities, const std::vector<int>& levels) {
   return c;
 }
 
-PolicyConfig pose_config(int entities, const std::vector<int>& levels, PoseReadout readout) {
+PolicyConfig pose_config(int entities, const std::vector<int>& levels, bool keypoints) {
   PolicyConfig c = state_config(entities, levels);
-  if (readout == PoseReadout::keypoints) c.obs_dim = kPoseDim + kKeypointDim;
-  if (readout == PoseReadout::rays) c.obs_dim = kPoseDim + kRayDim;
+  if (keypoints) c.obs_dim = kPoseDim + kKeypointDim;
   return c;
 }
 

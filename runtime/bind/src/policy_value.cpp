@@ -217,12 +217,10 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 8000));
         const int encoder_layouts =
             static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 8000));
-        if (encoder != "pose" && encoder != "pose_keypoints" && encoder != "pose_rays" &&
-            encoder != "random")
+        if (encoder != "pose" && encoder != "pose_keypoints" && encoder != "random")
           throw lang::Error(
-              "train_policy(): encoder must be \"pose\", \"pose_keypoints\", \"pose_rays\" or "
-              "\"random\"" +
-              lang::suggest(encoder, {"pose", "pose_keypoints", "pose_rays", "random"}));
+              "train_policy(): encoder must be \"pose\", \"pose_keypoints\" or \"random\"" +
+              lang::suggest(encoder, {"pose", "pose_keypoints", "random"}));
         auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
         if (obs != "rgb" &&
             (given("encoder") || given("encoder_steps") || given("encoder_layouts")))
@@ -289,11 +287,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           nn::PolicyConfig cfg =
               obs == "rgb" && !pose
                   ? nn::rgb_config(nn::FrozenEncoder(experiment::encoder_for(facts)), levels)
-                  : nn::pose_config(entities, levels,
-                                    !pose                         ? nn::PoseReadout::estimates
-                                    : encoder == "pose_keypoints" ? nn::PoseReadout::keypoints
-                                    : encoder == "pose_rays"      ? nn::PoseReadout::rays
-                                                                  : nn::PoseReadout::estimates);
+                  : nn::pose_config(entities, levels, encoder == "pose_keypoints" && pose);
           // Object positions seen from the hand: the same function in every layout.
           cfg.relative_positions =
               a.get_bool(CallArgs::keyword_only, "relative", obs == "state" || pose);

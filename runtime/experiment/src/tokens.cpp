@@ -2,14 +2,11 @@
 // versions with one step, so training data and evaluation see identical numbers.
 #include "tess/experiment/tokens.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "tess/nn/observation.hpp"
-#include "tess/nn/pose_encoder.hpp"
-#include "tess/sim/camera.hpp"
 
 namespace tess::experiment {
 
@@ -39,42 +36,6 @@ void check_images(const sim::Observation& obs, int height, int width) {
           "observation tokens: the encoder takes " + std::to_string(height) + "x" +
           std::to_string(width) + " images, the observation has " + std::to_string(img->height) +
           "x" + std::to_string(img->width) + (img->empty() ? " (not rendered)" : ""));
-}
-
-// Pose tokens with rays: each entity's estimate, then where the ray through its eye-in-hand
-// keypoint meets the plane at the estimated height, relative to the hand (zeros when the ray
-// does not go down to it). Seen from a few centimetres, the keypoint places an object to a few
-// millimetres, where the estimate misses it by centimetres (docs/results/camera.md).
-Eigen::MatrixXf ray_tokens(const nn::PoseEncoderConfig& cfg, const Eigen::MatrixXf& poses,
-                           const Eigen::MatrixXf& points, const double* eef_pos,
-                           const double* eef_quat) {
-  constexpr double kFarthest = 1.0;  // m from the hand: beyond it the ray is nearly level
-  const int entities = cfg.targets / kPose, F = cfg.features, D = kPose + nn::kRayDim;
-  const Eigen::Index steps = poses.cols();
-  Eigen::MatrixXf out = Eigen::MatrixXf::Zero(static_cast<Eigen::Index>(entities) * D, steps);
-  for (Eigen::Index t = 0; t < steps; ++t) {
-    sim::Pose eef;
-    std::copy_n(eef_pos + 3 * t, 3, eef.pos.begin());
-    std::copy_n(eef_quat + 4 * t, 4, eef.quat.begin());
-    const sim::CameraView view = sim::camera_view(sim::CameraId::eye_in_hand, eef);
-    for (int e = 0; e < entities; ++e) {
-      out.block(static_cast<Eigen::Index>(e) * D, t, kPose, 1) =
-          poses.block(e * kPose, t, kPose, 1);
-      if (e >= F) continue;  // no keypoint channel of its own
-      const auto px = nn::keypoint_pixel(cfg, points(2 * F + e, t), points(2 * F + F + e, t));
-      const std::array<double, 3> r = sim::pixel_ray(view, px[0], px[1], cfg.width, cfg.height);
-      const double z = poses(e * kPose + 2, t), along = (z - view.eye[2]) / r[2];
-      if (!(r[2] < 0) || !(along > 0)) continue;
-      for (int k = 0; k < 3; ++k) {
-        const double rel = view.eye[static_cast<std::size_t>(k)] +
-                           along * r[static_cast<std::size_t>(k)] -
-                           eef.pos[static_cast<std::size_t>(k)];
-        out(static_cast<Eigen::Index>(e) * D + kPose + k, t) =
-            static_cast<float>(std::clamp(rel, -kFarthest, kFarthest));
-      }
-    }
-  }
-  return out;
 }
 
 }  // namespace
@@ -118,24 +79,17 @@ Eigen::MatrixXf rgb_tokens(const nn::FrozenEncoder& encoder, const std::uint8_t*
 }
 
 Eigen::MatrixXf pose_tokens(const nn::PoseEncoder& encoder, const std::uint8_t* agentview,
-                            const std::uint8_t* eye_in_hand, int steps, nn::PoseReadout readout,
-                            const double* eef_pos, const double* eef_quat) {
+                            const std::uint8_t* eye_in_hand, int steps, bool keypoints) {
   check_steps(steps, "pose tokens");
   const nn::PoseEncoderConfig& cfg = encoder.config();
-  if (readout == nn::PoseReadout::estimates) return encoder.encode({agentview, eye_in_hand}, steps);
+  if (!keypoints) return encoder.encode({agentview, eye_in_hand}, steps);
   if (cfg.cameras != 2 || cfg.targets % kPose != 0)
     throw std::invalid_argument("pose tokens: the encoder takes " + std::to_string(cfg.cameras) +
                                 " cameras and estimates " + std::to_string(cfg.targets) +
                                 " numbers; keypoint tokens need 2 cameras and 7 numbers an entity");
   Eigen::MatrixXf points;
   const Eigen::MatrixXf poses = encoder.encode({agentview, eye_in_hand}, steps, &points);
-  const int entities = cfg.targets / kPose, F = cfg.features;
-  if (readout == nn::PoseReadout::rays) {
-    if (!eef_pos || !eef_quat)
-      throw std::invalid_argument("pose tokens: rays need the hand's pose at every step");
-    return ray_tokens(cfg, poses, points, eef_pos, eef_quat);
-  }
-  const int D = kPose + nn::kKeypointDim;
+  const int entities = cfg.targets / kPose, F = cfg.features, D = kPose + nn::kKeypointDim;
   // Entity e's keypoint is channel e's, which pretraining supervised to peak on it; an entity
   // beyond the channels has none and reads zeros.
   Eigen::MatrixXf out = Eigen::MatrixXf::Zero(static_cast<Eigen::Index>(entities) * D, steps);
@@ -176,8 +130,7 @@ Eigen::VectorXf observation_tokens(const nn::Policy& policy, const nn::FrozenEnc
     const nn::PoseEncoderConfig& e = policy.pose_encoder->config();
     check_images(obs, e.height, e.width);
     return pose_tokens(*policy.pose_encoder, obs.agentview_image.data.data(),
-                       obs.robot0_eye_in_hand_image.data.data(), 1, nn::pose_readout(cfg),
-                       obs.robot0_eef_pos.data(), obs.robot0_eef_quat.data())
+                       obs.robot0_eye_in_hand_image.data.data(), 1, nn::reads_keypoints(cfg))
         .col(0);
   }
   if (!encoder) {

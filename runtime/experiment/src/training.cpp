@@ -35,16 +35,16 @@ std::vector<int> levels_of(const DemosFacts& facts, const data::DemoRecord& demo
 }
 
 // One demo in the network's layout (column per step), observations in the policy's mode: rgb
-// through the pretrained pose encoder when there is one (read out as `readout` says), else
-// through the random one.
+// through the pretrained pose encoder when there is one (with its keypoints when `keypoints`),
+// else through the random one.
 nn::Demo to_nn_demo(const data::DemoRecord& d, const std::string& obs,
-                    const nn::FrozenEncoder* encoder, const nn::PoseEncoder* pose,
-                    nn::PoseReadout readout, int entities) {
+                    const nn::FrozenEncoder* encoder, const nn::PoseEncoder* pose, bool keypoints,
+                    int entities) {
   nn::Demo out;
   const int T = d.steps;
   if (pose) {
     out.obs = pose_tokens(*pose, d.agentview_image.data(), d.robot0_eye_in_hand_image.data(), T,
-                          readout, d.robot0_eef_pos.data(), d.robot0_eef_quat.data());
+                          keypoints);
   } else if (obs == "rgb") {
     out.obs = rgb_tokens(*encoder, d.agentview_image.data(), d.robot0_eye_in_hand_image.data(), T);
   } else {
@@ -65,7 +65,7 @@ std::vector<std::uint8_t> interleaved_frames(const data::DemoRecord& d) {
 }
 
 std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::string& obs,
-                                            const nn::PoseEncoder* pose, nn::PoseReadout readout,
+                                            const nn::PoseEncoder* pose, bool keypoints,
                                             bool frames) {
   auto td = std::make_shared<TrainingData>();
   td->facts = demos_facts(d);
@@ -78,7 +78,7 @@ std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::s
     if (obs == "rgb" && demo.image_height == 0)
       throw data::DataError(d.path() +
                             ": made with images: false, so obs: \"rgb\" cannot train on it");
-    nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), pose, readout, entities);
+    nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), pose, keypoints, entities);
     nd.instruction = levels_of(td->facts, demo, d.path(), i);
     if (frames) nd.frames = interleaved_frames(demo);
     td->data.demos.push_back(std::move(nd));
@@ -110,7 +110,7 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
     std::shared_ptr<const TrainedPolicy> base = t.loaded_base;
     if (!base) base = std::make_shared<const TrainedPolicy>(load_trained_policy(t.base));
     auto td = cache.get(*data, base->obs, base->policy->pose_encoder.get(),
-                        nn::pose_readout(base->policy->config), opts.encoder_lr > 0);
+                        nn::reads_keypoints(base->policy->config), opts.encoder_lr > 0);
     if (td->facts.vocab != base->vocab)
       throw std::runtime_error("the dataset's instruction levels differ from the policy's");
     const nn::Policy& src = *base->policy;
@@ -131,8 +131,8 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
   std::shared_ptr<const nn::PoseEncoder> pose = t.loaded_encoder;
   if (!pose && !t.pose_encoder.empty())
     pose = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(t.pose_encoder));
-  auto td = t.true_poses ? cache.get(*data, "state", nullptr, nn::PoseReadout::estimates)
-                         : cache.get(*data, t.obs, pose.get(), nn::pose_readout(t.config),
+  auto td = t.true_poses ? cache.get(*data, "state", nullptr, false)
+                         : cache.get(*data, t.obs, pose.get(), nn::reads_keypoints(t.config),
                                      opts.encoder_lr > 0);
   std::unique_ptr<const SupervisionFrames> supervision;
   if (opts.encoder_lr > 0 && pose && t.supervision_weight > 0)
@@ -152,18 +152,17 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
 std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& d,
                                                            const std::string& obs,
                                                            const nn::PoseEncoder* pose,
-                                                           nn::PoseReadout readout, bool frames) {
+                                                           bool keypoints, bool frames) {
   std::string key = d.info().key + "/" + obs;
   if (pose) {
     key += "/pose-" + weights_key(*pose);  // one loaded again from the cache converts nothing twice
-    if (readout == nn::PoseReadout::keypoints) key += "/keypoints";
-    if (readout == nn::PoseReadout::rays) key += "/rays";
+    if (keypoints) key += "/keypoints";
     if (frames) key += "/frames";
   }
-  if (!pose) readout = nn::PoseReadout::estimates;
+  keypoints = keypoints && pose;
   frames = frames && pose;
   if (auto it = converted_.find(key); it != converted_.end()) return it->second;
-  auto td = convert(d, obs, pose, readout, frames);
+  auto td = convert(d, obs, pose, keypoints, frames);
   converted_[key] = td;
   return td;
 }

@@ -4,11 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "policies.hpp"
-#include "tess/nn/pose_encoder.hpp"
-#include "tess/sim/camera.hpp"
 #include "tess/sim/renderer.hpp"
 
 namespace tess::experiment {
@@ -108,10 +104,8 @@ TEST(Tokens, PoseTokensCarryEachEntitysKeypointsAfterItsEstimate) {
   Eigen::MatrixXf points;
   const Eigen::MatrixXf poses = enc->encode({agentview.data(), eye.data()}, 2, &points);
   ASSERT_EQ(points.rows(), 2 * 2 * F);
-  using nn::PoseReadout;
-  EXPECT_EQ(pose_tokens(*enc, agentview.data(), eye.data(), 2, PoseReadout::estimates), poses);
-  const Eigen::MatrixXf tokens =
-      pose_tokens(*enc, agentview.data(), eye.data(), 2, PoseReadout::keypoints);
+  EXPECT_EQ(pose_tokens(*enc, agentview.data(), eye.data(), 2, false), poses);
+  const Eigen::MatrixXf tokens = pose_tokens(*enc, agentview.data(), eye.data(), 2, true);
   ASSERT_EQ(tokens.rows(), entities * 11);
   for (int t = 0; t < 2; ++t) {
     const int e = 5;  // entity 5: its estimate, then channel 5's x, y in agentview, eye-in-hand
@@ -122,47 +116,17 @@ TEST(Tokens, PoseTokensCarryEachEntitysKeypointsAfterItsEstimate) {
     EXPECT_EQ(tokens(e * 11 + 10, t), points(3 * F + e, t));
   }
   EXPECT_NE(tokens.col(0), tokens.col(1));  // the gripper moved
-  // Rays: each estimate, then a point relative to the hand at the estimate's height that the
-  // eye-in-hand camera sees where the entity's keypoint is.
-  std::vector<double> eef_pos, eef_quat;
-  for (const sim::Observation& o : obs) {
-    eef_pos.insert(eef_pos.end(), o.robot0_eef_pos.begin(), o.robot0_eef_pos.end());
-    eef_quat.insert(eef_quat.end(), o.robot0_eef_quat.begin(), o.robot0_eef_quat.end());
-  }
-  const Eigen::MatrixXf rays = pose_tokens(*enc, agentview.data(), eye.data(), 2, PoseReadout::rays,
-                                           eef_pos.data(), eef_quat.data());
-  ASSERT_EQ(rays.rows(), entities * 10);
-  int met = 0;
-  for (int t = 0; t < 2; ++t)
-    for (int e = 0; e < entities; ++e) {
-      for (int k = 0; k < 7; ++k) EXPECT_EQ(rays(e * 10 + k, t), poses(e * 7 + k, t));
-      const Eigen::Vector3d rel = rays.block(e * 10 + 7, t, 3, 1).cast<double>();
-      if (rel.isZero()) continue;  // the ray does not go down to the estimate's height
-      ++met;
-      const std::array<double, 3> p = {eef_pos[3 * t] + rel.x(), eef_pos[3 * t + 1] + rel.y(),
-                                       eef_pos[3 * t + 2] + rel.z()};
-      EXPECT_NEAR(p[2], poses(e * 7 + 2, t), 1e-5) << "entity " << e << ", step " << t;
-      sim::Pose hand;
-      std::copy_n(eef_pos.begin() + 3 * t, 3, hand.pos.begin());
-      std::copy_n(eef_quat.begin() + 4 * t, 4, hand.quat.begin());
-      const auto at = sim::project(sim::camera_view(sim::CameraId::eye_in_hand, hand), p, 84, 84);
-      if (!at || rel.cwiseAbs().maxCoeff() > 0.999) continue;  // outside the frame, or clamped
-      const auto px = nn::keypoint_pixel(ec, points(2 * F + e, t), points(3 * F + e, t));
-      EXPECT_NEAR((*at)[0], px[0], 1e-3) << "entity " << e << ", step " << t;
-      EXPECT_NEAR((*at)[1], px[1], 1e-3) << "entity " << e << ", step " << t;
-    }
-  EXPECT_GT(met, 4);
   // Per step (one frame a forward pass: a batch of two may round its GEMMs differently).
   const std::size_t frame = 84 * 84 * 3;
-  for (PoseReadout readout : {PoseReadout::estimates, PoseReadout::keypoints, PoseReadout::rays}) {
-    nn::Policy policy = test::random_policy(nn::pose_config(entities, {4, 4}, readout), true, 2);
+  for (bool keypoints : {false, true}) {
+    nn::Policy policy = test::random_policy(nn::pose_config(entities, {4, 4}, keypoints), true, 2);
     policy.pose_encoder = enc;
     for (int t = 0; t < 2; ++t)
-      EXPECT_EQ(observation_tokens(policy, obs[static_cast<std::size_t>(t)]),
-                pose_tokens(*enc, agentview.data() + t * frame, eye.data() + t * frame, 1, readout,
-                            eef_pos.data() + 3 * t, eef_quat.data() + 4 * t)
-                    .col(0))
-          << "step " << t << ", readout " << static_cast<int>(readout);
+      EXPECT_EQ(
+          observation_tokens(policy, obs[static_cast<std::size_t>(t)]),
+          pose_tokens(*enc, agentview.data() + t * frame, eye.data() + t * frame, 1, keypoints)
+              .col(0))
+          << "step " << t << (keypoints ? " with keypoints" : "");
   }
 }
 

@@ -6,9 +6,7 @@
 //         which is which. A step's (7, entities) pose matrix is Demo::obs's column as it is.
 //  rgb through the pretrained pose encoder: the state tokens as the encoder estimates them, and
 //         with encoder "pose_keypoints" each token followed by the encoder's keypoint of that
-//         entity in both cameras (x, y in [-1, 1], agentview then eye-in-hand; F = 11), or with
-//         "pose_rays" by where the eye-in-hand keypoint's ray meets the estimate's height,
-//         relative to the hand (x, y, z in metres; F = 10).
+//         entity in both cameras (x, y in [-1, 1], agentview then eye-in-hand; F = 11).
 #pragma once
 #include <vector>
 
@@ -19,23 +17,13 @@ namespace tess::nn {
 
 inline constexpr int kPoseDim = 7;
 inline constexpr int kKeypointDim = 4;  // an entity's keypoint (x, y) in each of the two cameras
-inline constexpr int kRayDim = 3;       // where its eye-in-hand keypoint's ray meets its height
-
-// What a pose-encoder policy reads besides the encoder's estimates.
-enum class PoseReadout { estimates, keypoints, rays };
 
 // The network configuration for each mode; the width, depths and chunk keep their defaults.
 PolicyConfig rgb_config(const FrozenEncoder& encoder, const std::vector<int>& levels);
 PolicyConfig state_config(int entities, const std::vector<int>& levels);
-// A pose-encoder policy: state-shaped, with each token's keypoints or ray appended.
-PolicyConfig pose_config(int entities, const std::vector<int>& levels, PoseReadout readout);
-// Whether a pose-encoder policy of configuration `c` reads the keypoints (F = 11, not 7), or
-// the rays (F = 10).
+// A pose-encoder policy: state-shaped, with each token's keypoints appended when `keypoints`.
+PolicyConfig pose_config(int entities, const std::vector<int>& levels, bool keypoints);
+// Whether a pose-encoder policy of configuration `c` reads the keypoints (F = 11, not 7).
 inline bool reads_keypoints(const PolicyConfig& c) { return c.obs_dim == kPoseDim + kKeypointDim; }
-inline bool reads_rays(const PolicyConfig& c) { return c.obs_dim == kPoseDim + kRayDim; }
-inline PoseReadout pose_readout(const PolicyConfig& c) {
-  return reads_keypoints(c) ? PoseReadout::keypoints
-                            : (reads_rays(c) ? PoseReadout::rays : PoseReadout::estimates);
-}
 
 }  // namespace tess::nn

@@ -11,7 +11,6 @@
 #include <cstdint>
 
 #include "tess/nn/encoder.hpp"
-#include "tess/nn/observation.hpp"
 #include "tess/nn/policy.hpp"
 #include "tess/sim/observation.hpp"
 
@@ -31,13 +30,10 @@ Eigen::MatrixXf rgb_tokens(const nn::FrozenEncoder& encoder, const std::uint8_t*
                            const std::uint8_t* eye_in_hand, int steps);
 
 // The same through the pretrained pose encoder: its estimate of the state tokens, (entities * 7,
-// steps); with PoseReadout::keypoints, each token followed by the encoder's keypoint of that
-// entity in both cameras (nn::observation.hpp), (entities * 11, steps); with rays, by where the
-// ray through its eye-in-hand keypoint meets the estimate's height, relative to the hand,
-// (entities * 10, steps), for which eef_pos (steps x 3) and eef_quat (steps x 4) are needed.
+// steps); with `keypoints`, each token followed by the encoder's keypoint of that entity in both
+// cameras (nn::observation.hpp), (entities * 11, steps).
 Eigen::MatrixXf pose_tokens(const nn::PoseEncoder& encoder, const std::uint8_t* agentview,
-                            const std::uint8_t* eye_in_hand, int steps, nn::PoseReadout readout,
-                            const double* eef_pos = nullptr, const double* eef_quat = nullptr);
+                            const std::uint8_t* eye_in_hand, int steps, bool keypoints);
 
 // eef_pos steps x 3, eef_quat steps x 4 (x, y, z, w), gripper_qpos steps x 2, row-major.
 // Returns (9, steps): pos, quat, gripper.

@@ -12,7 +12,6 @@
 #include "tess/experiment/cache.hpp"
 #include "tess/experiment/demos_facts.hpp"
 #include "tess/experiment/policy_file.hpp"
-#include "tess/nn/observation.hpp"
 #include "tess/nn/pose_encoder.hpp"
 #include "tess/nn/train.hpp"
 
@@ -52,11 +51,11 @@ struct TrainingData {
 // the frozen encoder's features of a dataset are computed once.
 class TrainingDataCache {
  public:
-  // `readout`: what a pose-encoder policy's tokens carry besides the estimates (ignored without
+  // `keypoints`: a pose-encoder policy's tokens carry the encoder's keypoints (ignored without
   // `pose`). `frames`: the demos keep their camera images, for an encoder trained with the
   // policy (ignored without `pose`).
   std::shared_ptr<const TrainingData> get(const data::Dataset& d, const std::string& obs,
-                                          const nn::PoseEncoder* pose, nn::PoseReadout readout,
+                                          const nn::PoseEncoder* pose, bool keypoints,
                                           bool frames = false);
 
  private:
