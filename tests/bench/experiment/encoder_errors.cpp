@@ -5,7 +5,8 @@
 // that trained its encoder saw them, through its flow loss only). Every entity's error is also
 // split into its mean over each demo (an offset for the whole episode, evaluate's obs_noise) and
 // what varies within the demo about it (obs_jitter); the squares of the two add up to its square.
-// Last, the objects' error along each axis.
+// Then the objects' error along each axis, and how well the keypoints that pretraining
+// supervised place the objects in each camera (keypoint_report).
 // Usage: encoder_errors DATASET.hdf5 ENCODER.tenc|POLICY.tpol...
 #include <algorithm>
 #include <cmath>
@@ -125,8 +126,8 @@ void keypoint_report(const data::Dataset& d, const nn::PoseEncoder& enc) {
               nn::keypoint_pixel(cfg, points(c * 2 * F + e, t), points(c * 2 * F + F + e, t));
           const Eigen::Vector3d guess = est.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
           if (c == 1) {
-            const std::array<double, 3> r = sim::pixel_ray(view, x, y, cfg.width, cfg.height);
-            const Eigen::Vector3d ray(r[0], r[1], r[2]);
+            const std::array<double, 3> dir = sim::pixel_ray(view, x, y, cfg.width, cfg.height);
+            const Eigen::Vector3d ray(dir[0], dir[1], dir[2]);
             const auto at_height = [&](double z) { return eye + (z - eye.z()) / ray.z() * ray; };
             if ((guess - hand).norm() <= 0.12) {
               ray_sq += (at_height(guess.z()) - at).head<2>().squaredNorm() / 2;
