@@ -81,18 +81,18 @@ experiment::Evaluation eval_request(Interpreter& in, const CallArgs& a) {
   if (!(agent.obs_noise >= 0) || !(agent.obs_jitter >= 0) || !std::isfinite(agent.obs_noise) ||
       !std::isfinite(agent.obs_jitter))
     throw lang::Error("evaluate(): obs_noise and obs_jitter are metres, finite, 0 or more");
-  if (agent.obs_noise > 0 || agent.obs_jitter > 0)
-    for (const PolicyValue* p : policies)
-      if (!p->promised && p->policy->encoder)
-        throw lang::Error(
-            "evaluate(): obs_noise and obs_jitter move the entities' positions, and this policy "
-            "reads random patch features (obs: \"rgb\", encoder: \"random\"); use a state or "
-            "pose-encoder policy");
-  for (const PolicyValue* p : policies)
+  for (const PolicyValue* p : policies) {
     if (agent.execute < 1 || agent.execute > p->policy->config.chunk)
       throw lang::Error("evaluate(): execute must be 1 to the policy's chunk (" +
                         std::to_string(p->policy->config.chunk) + "), got " +
                         std::to_string(agent.execute));
+    // A policy still being trained elsewhere has no encoder yet; its agent checks this again.
+    if ((agent.obs_noise > 0 || agent.obs_jitter > 0) && p->policy->encoder)
+      throw lang::Error(
+          "evaluate(): obs_noise and obs_jitter move the entities' positions, and this policy "
+          "reads random patch features (obs: \"rgb\", encoder: \"random\"); use a state or "
+          "pose-encoder policy");
+  }
   if (agent.sample.steps < 1) throw lang::Error("evaluate(): sample_steps must be 1 or more");
 
   design::CoverageReport cov = design::coverage(train, test, 2);

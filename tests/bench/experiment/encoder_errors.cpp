@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "tess/data/dataset.hpp"
 #include "tess/experiment/demos_facts.hpp"
@@ -34,20 +35,41 @@ std::shared_ptr<const nn::PoseEncoder> encoder_of(const std::string& file) {
   return std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(file));
 }
 
-void report(const data::Dataset& d, const std::string& file) {
-  const auto enc = encoder_of(file);
-  const int entities = enc->config().targets / nn::kPoseDim;
-  const int objects = static_cast<int>(experiment::demos_facts(d).scene.objects.size());
+// A held-out demo as one encoder sees it: the recorded state tokens, the encoder's estimates
+// and its keypoints, step by step.
+struct Seen {
+  const data::DemoRecord* r;
+  Eigen::MatrixXf truth, est, points;
+};
+
+// The demos pose pretraining held out, read once for every encoder.
+std::vector<data::DemoRecord> heldout_demos(const data::Dataset& d) {
+  std::vector<data::DemoRecord> out;
+  for (int i = 9; i < d.size(); i += 10) out.push_back(d.read(i, true));
+  return out;
+}
+
+std::vector<Seen> encode(const std::vector<data::DemoRecord>& demos, const nn::PoseEncoder& enc) {
+  const int entities = enc.config().targets / nn::kPoseDim;
+  std::vector<Seen> out;
+  for (const data::DemoRecord& r : demos) {
+    Seen s{
+        &r, experiment::state_tokens(r.object.data(), r.steps, r.object_dim(), entities), {}, {}};
+    s.est = enc.encode({r.agentview_image.data(), r.robot0_eye_in_hand_image.data()}, r.steps,
+                       &s.points);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+void report(const std::vector<Seen>& seen, int entities, int objects, const std::string& file) {
   constexpr double kEdges[] = {0.03, 0.06, 0.12, 1e9};  // m, as the pretraining's .json bins
   double near[4] = {}, all = 0, offsets = 0;
   Eigen::Vector3d axes = Eigen::Vector3d::Zero();  // the objects' squared error along x, y, z
   long n[4] = {}, cells = 0;
-  for (int i = 9; i < d.size(); i += 10) {
-    const data::DemoRecord r = d.read(i, true);
-    const Eigen::MatrixXf truth =
-        experiment::state_tokens(r.object.data(), r.steps, r.object_dim(), entities);
-    const Eigen::MatrixXf est =
-        enc->encode({r.agentview_image.data(), r.robot0_eye_in_hand_image.data()}, r.steps);
+  for (const Seen& s : seen) {
+    const data::DemoRecord& r = *s.r;
+    const Eigen::MatrixXf &truth = s.truth, &est = s.est;
     for (int e = 0; e < entities; ++e) {
       const Eigen::MatrixXf miss =
           est.middleRows(e * nn::kPoseDim, 3) - truth.middleRows(e * nn::kPoseDim, 3);
@@ -90,11 +112,9 @@ void report(const data::Dataset& d, const std::string& file) {
 // How far each object's supervised keypoint (channel e, on the middle map) falls from where the
 // object projects, per camera, by the hand's distance from the object: in pixels of the frame,
 // and as the sideways distance at the object's depth that it stands for.
-void keypoint_report(const data::Dataset& d, const nn::PoseEncoder& enc) {
-  const nn::PoseEncoderConfig& cfg = enc.config();
-  const int entities = cfg.targets / nn::kPoseDim, F = cfg.features;
-  const int objects =
-      std::min(F, static_cast<int>(experiment::demos_facts(d).scene.objects.size()));
+void keypoint_report(const std::vector<Seen>& seen, const nn::PoseEncoderConfig& cfg,
+                     int scene_objects) {
+  const int F = cfg.features, objects = std::min(F, scene_objects);
   double px[2][3] = {}, mm[2][3] = {};  // [camera][held, 3-12 cm, farther], squared
   long n[2][3] = {};
   // The eye-in-hand keypoint's ray met with the plane at the regression's height, against the
@@ -102,13 +122,9 @@ void keypoint_report(const data::Dataset& d, const nn::PoseEncoder& enc) {
   // and, as the bound of what the ray can do, at the true height for objects truly that near.
   double ray_sq = 0, regression_sq = 0, bound_sq = 0;
   long rays = 0, bounds = 0;
-  for (int i = 9; i < d.size(); i += 10) {
-    const data::DemoRecord r = d.read(i, true);
-    const Eigen::MatrixXf truth =
-        experiment::state_tokens(r.object.data(), r.steps, r.object_dim(), entities);
-    Eigen::MatrixXf points;
-    const Eigen::MatrixXf est =
-        enc.encode({r.agentview_image.data(), r.robot0_eye_in_hand_image.data()}, r.steps, &points);
+  for (const Seen& s : seen) {
+    const data::DemoRecord& r = *s.r;
+    const Eigen::MatrixXf &truth = s.truth, &est = s.est, &points = s.points;
     for (int t = 0; t < r.steps; ++t) {
       sim::Pose eef;
       std::copy_n(r.robot0_eef_pos.begin() + 3 * t, 3, eef.pos.begin());
@@ -178,9 +194,13 @@ int main(int argc, char** argv) {
   }
   try {
     const data::Dataset d = data::Dataset::open(argv[1]);
+    const int objects = static_cast<int>(experiment::demos_facts(d).scene.objects.size());
+    const std::vector<data::DemoRecord> demos = heldout_demos(d);
     for (int k = 2; k < argc; ++k) {
-      report(d, argv[k]);
-      keypoint_report(d, *encoder_of(argv[k]));
+      const auto enc = encoder_of(argv[k]);
+      const std::vector<Seen> seen = encode(demos, *enc);
+      report(seen, enc->config().targets / nn::kPoseDim, objects, argv[k]);
+      keypoint_report(seen, enc->config(), objects);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "encoder_errors: %s\n", e.what());
