@@ -8,7 +8,8 @@ if(TARGET tessera)
   add_test(NAME experiments/concurrent_runs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/concurrent_test.sh $<TARGET_FILE:tessera>)
   add_test(NAME experiments/handles COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/handles_test.sh $<TARGET_FILE:tessera>)
   add_test(NAME experiments/plan
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_test.sh $<TARGET_FILE:tessera> ${PROJECT_SOURCE_DIR}/tests/cluster/toy.tess)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_test.sh $<TARGET_FILE:tessera> ${PROJECT_SOURCE_DIR}/tests/cluster/toy.tess
+                   ${CMAKE_CURRENT_SOURCE_DIR}/plan_camera.tess)
   set_tests_properties(experiments/kill_and_resume experiments/robomimic_layout experiments/concurrent_runs
                        experiments/handles experiments/plan
                        PROPERTIES LABELS experiments)

@@ -2,11 +2,14 @@
 # `tessera plan` runs nothing costly: on a fresh --out it makes no cache entry and lists every
 # stage as planned; after the script has run, every stage is cached and none is planned. With
 # --calibrate it runs each stage call shrunk into <out>/calibration, keeps a rate for each, and
-# the plan then has a cost for every stage.
-# usage: plan_test.sh TESSERA SCRIPT
+# the plan then has a cost for every stage. Camera trainings (CAMERA_SCRIPT) are rated apart from
+# state ones: in an --out that has made only state trainings, a frozen encoder's takes their rate
+# and an end-to-end one has none.
+# usage: plan_test.sh TESSERA SCRIPT CAMERA_SCRIPT
 set -euo pipefail
 tessera="$1"
 script="$2"
+camera="$3"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
@@ -19,6 +22,11 @@ grep -Eq "^demos +1 +0 " "$work/plan.txt" && grep -Eq "^train +2 +0 " "$work/pla
 "$tessera" plan "$script" --out "$work/out" > "$work/cached.txt" 2> /dev/null
 grep -Eq "^train +0 +2 " "$work/cached.txt" && ! grep -q "^  #" "$work/cached.txt" ||
   { echo "FAIL: after the run the plan does not find every stage cached"; cat "$work/cached.txt"; exit 1; }
+
+"$tessera" plan "$camera" --out "$work/out" > "$work/camera.txt" 2> /dev/null
+grep -Eq "^train_rgb +1 +0 +100 steps +[0-9.]+ (s|min|h)$" "$work/camera.txt" &&
+  grep -Eq "^train_e2e +1 +0 +100 steps +no rate$" "$work/camera.txt" ||
+  { echo "FAIL: camera trainings are not rated apart from state ones"; cat "$work/camera.txt"; exit 1; }
 
 "$tessera" plan "$script" --out "$work/fresh" --calibrate --cores 2 > "$work/calibrated.txt" 2> /dev/null
 [ "$(tail -n +2 "$work/fresh/calibration/rates.csv" | cut -d, -f1 | sort -u | wc -l)" = 4 ] ||

@@ -197,12 +197,15 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
       "start_repeat: 16, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
-      "encoder_layouts: 8000, encoder_lr: 0, encoder_supervision: 1.0, encoder_shift: 0, "
+      "encoder_layouts: 8000, encoder_grasps: 0, encoder_lr: 0, encoder_supervision: 1.0, "
+      "encoder_shift: 0, "
       "obs_noise: 0, train_on: \"estimates\")",
       "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss "
       "curve. obs_noise: m moves every entity's position by m metres of noise in each window; "
       "train_on: \"poses\" trains a pose-encoder policy on the recorded poses, to act on the "
-      "encoder's estimates.",
+      "encoder's estimates. encoder_grasps: n adds n layouts in which a scripted hand grasps an "
+      "object "
+      "to the encoder's pretraining frames.",
       [converted](Interpreter& in, CallArgs& a) {
         a.expect_count(1, 1);
         const DatasetValue& d = dataset_arg(a, 0, "data");
@@ -217,23 +220,27 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 8000));
         const int encoder_layouts =
             static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 8000));
+        const int encoder_grasps =
+            static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_grasps", 0));
         if (encoder != "pose" && encoder != "pose_keypoints" && encoder != "random")
           throw lang::Error(
               "train_policy(): encoder must be \"pose\", \"pose_keypoints\" or \"random\"" +
               lang::suggest(encoder, {"pose", "pose_keypoints", "random"}));
         auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
-        if (obs != "rgb" &&
-            (given("encoder") || given("encoder_steps") || given("encoder_layouts")))
+        if (obs != "rgb" && (given("encoder") || given("encoder_steps") ||
+                             given("encoder_layouts") || given("encoder_grasps")))
           throw lang::Error(
-              "train_policy(): encoder, encoder_steps and encoder_layouts apply to obs: \"rgb\" "
-              "only");
-        if (encoder_steps < 1 || encoder_layouts < 0)
+              "train_policy(): encoder, encoder_steps, encoder_layouts and encoder_grasps apply "
+              "to obs: \"rgb\" only");
+        if (encoder_steps < 1 || encoder_layouts < 0 || encoder_grasps < 0)
           throw lang::Error(
-              "train_policy(): encoder_steps must be 1 or more, encoder_layouts 0 or more");
+              "train_policy(): encoder_steps must be 1 or more, encoder_layouts and "
+              "encoder_grasps 0 or more");
         const bool pose = obs == "rgb" && encoder != "random";
         if (pose)
           describe["encoder"] = {
               {"kind", encoder}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
+        if (pose && encoder_grasps > 0) describe["encoder"]["grasps"] = encoder_grasps;
         nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
         // The pose encoder trained with the policy, end to end, from its pretrained weights.
         opts.encoder_lr = a.get_number(CallArgs::keyword_only, "encoder_lr", 0.0);
@@ -303,7 +310,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             const experiment::PretrainedEncoder e = experiment::pretrained_pose_encoder(
                 context,
                 {d.path(), d.info().key, camera.height, camera.width, entities, encoder_steps,
-                 encoder_layouts},
+                 encoder_layouts, encoder_grasps},
                 d.data.get());
             // The dataset is made now: a cluster job need not wait for it (nor could it, once
             // the controller has forgotten a job that ended minutes ago).
@@ -312,6 +319,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             t.loaded_encoder = e.encoder;
             t.supervision_weight = opts.encoder_lr > 0 ? supervision : 0;
             t.supervision_layouts = encoder_layouts;
+            t.supervision_grasps = encoder_grasps;
             t.true_poses = true_poses;
             describe["encoder"]["weights"] = experiment::weights_key(*e.encoder);
           }

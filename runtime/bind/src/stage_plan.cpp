@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "tess/experiment/cache.hpp"
+#include "tess/experiment/training.hpp"
 #include "tess/experiment/workers.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/stage_jobs.hpp"
@@ -78,11 +79,25 @@ void set_keyword(CallArgs& a, const std::string& name, Value v) {
   a.keywords().emplace_back(name, std::move(v));
 }
 
-// The builtin's own stage kind.
-std::string kind_of(const std::string& builtin) {
-  if (builtin == "train_policy") return "train";
-  return builtin;  // demos, finetune, evaluate
+std::string keyword_string(const CallArgs& a, const char* name, const std::string& fallback) {
+  const Value* v = a.keyword(name);
+  return v && v->type() == lang::Type::String ? lang::str(*v) : fallback;
 }
+
+double keyword_number(const CallArgs& a, const char* name, double fallback) {
+  const Value* v = a.keyword(name);
+  return v && v->is_number() ? v->as_number() : fallback;
+}
+
+// The call's own stage kind, as its stages.csv lines name it (train_policy's by what its steps
+// run: experiment::timed_kind).
+std::string kind_of(const std::string& builtin, const CallArgs& a) {
+  if (builtin != "train_policy") return builtin;  // demos, finetune, evaluate
+  return experiment::timed_kind(false, keyword_string(a, "obs", "state"),
+                                keyword_number(a, "encoder_lr", 0.0));
+}
+
+bool trains(const std::string& kind) { return kind.rfind("train", 0) == 0 || kind == "finetune"; }
 
 struct Rate {
   double cpu_seconds = 0;
@@ -179,13 +194,13 @@ class StagePlan {
       CallArgs copy = args;
       Value v = fn(in, copy);
       state.planning = false;
-      stages_.push_back({call, what, kind_of(name), 0, "", 1, {}, true});
+      stages_.push_back({call, what, kind_of(name, args), 0, "", 1, {}, true});
       return v;
     } catch (const experiment::StageNotMade& s) {
       state.planning = false;
       stages_.push_back({call, what, s.kind, s.items, s.unit, s.cores, {}, false});
       // A training run whose encoder is to be pretrained first: the run itself comes after.
-      if (s.kind != kind_of(name)) add_from_arguments(call, what, name, args, {stages_.size() - 1});
+      if (s.kind == "pretrain") add_from_arguments(call, what, name, args, {stages_.size() - 1});
       return planned_value();
     } catch (...) {
       state.planning = false;
@@ -211,7 +226,10 @@ class StagePlan {
       for (const Rates* by_kind :
            std::initializer_list<const Rates*>{&calibrated_kinds, &measured}) {
         auto m = by_kind->find(s.kind);
-        if (m == by_kind->end() && s.kind == "finetune") m = by_kind->find("train");  // a step
+        // A finetune's step is a training step's; a frozen camera policy's too, once the
+        // encoder's features are computed. An end-to-end step has no stand-in.
+        if (m == by_kind->end() && (s.kind == "finetune" || s.kind == "train_rgb"))
+          m = by_kind->find("train");
         if (m != by_kind->end()) return m->second.per_item();
       }
       return -1.0;
@@ -284,13 +302,14 @@ class StagePlan {
  private:
   void add_from_arguments(int call, const std::string& what, const std::string& name,
                           const CallArgs& a, std::vector<size_t> needs) {
-    PlannedStage s{call, what, kind_of(name), 0, "", 1, std::move(needs), false};
+    PlannedStage s{call, what, kind_of(name, a), 0, "", 1, std::move(needs), false};
     if (name == "train_policy" && pretrains(a) && !s.needs.empty()) {
       // Camera policies read a pose encoder pretrained on their dataset's frames first; the
       // training runs of one dataset share it.
       const std::string key = std::to_string(s.needs.front()) + " " +
                               std::to_string(keyword_int(a, "encoder_steps", 8000)) + " " +
-                              std::to_string(keyword_int(a, "encoder_layouts", 8000));
+                              std::to_string(keyword_int(a, "encoder_layouts", 8000)) + " " +
+                              std::to_string(keyword_int(a, "encoder_grasps", 0));
       auto [it, fresh] = encoders_.emplace(key, stages_.size());
       if (fresh)
         stages_.push_back({call, what, "pretrain", keyword_int(a, "encoder_steps", 8000), "steps",
@@ -316,10 +335,8 @@ class StagePlan {
   }
 
   static bool pretrains(const CallArgs& a) {
-    const Value* obs = a.keyword("obs");
-    const Value* encoder = a.keyword("encoder");
-    return obs && obs->type() == lang::Type::String && lang::str(*obs) == "rgb" &&
-           !(encoder && encoder->type() == lang::Type::String && lang::str(*encoder) == "random");
+    return keyword_string(a, "obs", "state") == "rgb" &&
+           keyword_string(a, "encoder", "pose") != "random";
   }
 
   // The wall time on n cores of the stages not made, in call order as cores free up: a training
@@ -339,16 +356,14 @@ class StagePlan {
         bool ready = true;
         for (size_t d : s.needs) ready = ready && end[d] >= 0 && end[d] <= now;
         if (!ready) continue;
-        const int width = s.kind == "train" || s.kind == "finetune" ? std::min(n, s.cores)
+        const int width = trains(s.kind)      ? std::min(n, s.cores)
                           : s.kind == "demos" ? static_cast<int>((s.items + 7) / 8)
                                               : static_cast<int>(std::max<long>(1, s.items));
         const int take = std::min(std::max(1, width), free);
         if (s.cached || cpu[i] == 0) {
           end[i] = now;
         } else {
-          if (free == 0 ||
-              ((s.kind == "train" || s.kind == "finetune") && take < std::min(n, s.cores)))
-            continue;
+          if (free == 0 || (trains(s.kind) && take < std::min(n, s.cores))) continue;
           end[i] = now + cpu[i] / take;
           running.push_back({end[i], take});
           free -= take;
@@ -392,10 +407,11 @@ class StagePlan {
     if (name == "train_policy" || name == "finetune") {
       set_keyword(args, "steps",
                   Value::integer(std::min<int64_t>(100, keyword_int(args, "steps", 100))));
-      const Value* obs = args.keyword("obs");
-      if (obs && obs->type() == lang::Type::String && lang::str(*obs) == "rgb") {
+      if (keyword_string(args, "obs", "state") == "rgb") {
         set_keyword(args, "encoder_steps", Value::integer(100));  // and its rendered layouts
         set_keyword(args, "encoder_layouts", Value::integer(100));
+        if (keyword_int(args, "encoder_grasps", 0) > 0)
+          set_keyword(args, "encoder_grasps", Value::integer(25));
       }
     }
     if (name == "evaluate") {

@@ -1,8 +1,9 @@
 // The pose encoder's pretraining data: a sample of a dataset's frames (both cameras) with their
 // state tokens, every tenth demo held out to measure how well the encoder locates each entity,
-// and frames of new layouts of the dataset's scene with the hand wandering over the table. The
-// demos hold a few hundred layouts at most: on those alone the encoder learns them by heart and
-// does not locate objects in a layout it has not seen. Every frame is also labelled with where
+// and frames of new layouts of the dataset's scene with the hand wandering over the table, and
+// optionally with the scripted oracle grasping an object and carrying it. The demos hold a few
+// hundred layouts at most: on those alone the encoder learns them by heart and does not locate
+// objects in a layout it has not seen. Every frame is also labelled with where
 // each entity is in both cameras (the renderer's projection of its recorded position), which
 // trains one keypoint channel per entity directly.
 #include "tess/experiment/pose_pretraining.hpp"
@@ -21,6 +22,7 @@
 #include "tess/nn/observation.hpp"
 #include "tess/sim/camera.hpp"
 #include "tess/sim/observation.hpp"
+#include "tess/sim/oracle.hpp"
 #include "tess/sim/renderer.hpp"
 #include "tess/sim/rng.hpp"
 #include "tess/sim/world.hpp"
@@ -55,6 +57,18 @@ void add_keypoints(const nn::PoseEncoderConfig& cfg, const Eigen::VectorXf& toke
                                        : nn::KeypointTarget{});
     }
   }
+}
+
+// Records the frame of both cameras at observation `o` (state tokens, keypoints, hand).
+void add_frame(const nn::PoseEncoderConfig& cfg, const sim::Observation& o, int entities, Frames& f,
+               std::vector<Eigen::VectorXf>& targets) {
+  for (const sim::Image* img : {&o.agentview_image, &o.robot0_eye_in_hand_image})
+    f.pixels.insert(f.pixels.end(), img->data.begin(), img->data.end());
+  targets.push_back(
+      state_tokens(o.object.data(), 1, static_cast<int>(o.object.size()), entities).col(0));
+  add_keypoints(cfg, targets.back(), {o.robot0_eef_pos, o.robot0_eef_quat}, f);
+  f.hands.insert(f.hands.end(), o.robot0_eef_pos.begin(), o.robot0_eef_pos.end());
+  f.heldout.push_back(0);
 }
 
 // `layouts` new layouts, each seen at the start pose and after three moves of the hand (gripper
@@ -97,14 +111,49 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
           world.step(a);
         }
       }
-      const sim::Observation o = sim::observe(world, &renderer);
-      for (const sim::Image* img : {&o.agentview_image, &o.robot0_eye_in_hand_image})
-        f.pixels.insert(f.pixels.end(), img->data.begin(), img->data.end());
-      targets.push_back(
-          state_tokens(o.object.data(), 1, static_cast<int>(o.object.size()), entities).col(0));
-      add_keypoints(cfg, targets.back(), {o.robot0_eef_pos, o.robot0_eef_quat}, f);
-      f.hands.insert(f.hands.end(), o.robot0_eef_pos.begin(), o.robot0_eef_pos.end());
-      f.heldout.push_back(0);
+      add_frame(cfg, sim::observe(world, &renderer), entities, f, targets);
+    }
+    progress.update(i + 1);
+  }
+  progress.finish();
+}
+
+// `grasps` new layouts in which the oracle picks a random object and carries it towards a random
+// receptacle. Of the steps where the hand is within kNear of that object (coming down to it,
+// closing on it, holding it), about kGraspFrames a grasp are rendered, at random: the frames a
+// policy grasps from, which the other layouts' hand, stopping 3-20 cm above things, never shows.
+void add_grasp_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& spec, int grasps,
+                      int entities, Frames& f, std::vector<Eigen::VectorXf>& targets) {
+  constexpr double kNear = 0.12;   // m
+  constexpr int kGraspFrames = 4;  // frames a grasp, on average
+  constexpr int kNearSteps = 60;   // about how many steps of a grasp are that near
+  constexpr int kMaxSteps = 160;   // the pick and most of the carry
+  if (spec.objects.empty() || spec.receptacles.empty()) return;
+  sim::Renderer renderer(spec.camera.width, spec.camera.height);
+  Progress progress("encoder grasps", grasps, "grasps");
+  for (int i = 0; i < grasps; ++i) {
+    const std::uint64_t s =
+        derive_seed(cfg.seed ^ 0x6772617370ull, {static_cast<std::uint64_t>(i)});
+    sim::World world(spec, s);
+    sim::Rng rng(s ^ 0x6c61796fu);
+    const auto pick_one = [&](std::size_t n) {
+      return std::min(n - 1, static_cast<std::size_t>(rng.uniform(0, static_cast<double>(n))));
+    };
+    const std::size_t object = pick_one(spec.objects.size());
+    const std::string& name = spec.objects[object].name;
+    sim::Oracle oracle(
+        spec, {sim::pick(name),
+               sim::place(name, spec.receptacles[pick_one(spec.receptacles.size())].name)});
+    for (int t = 0; t < kMaxSteps && !oracle.finished(); ++t) {
+      const sim::Observation o = sim::observe(world, nullptr);
+      const sim::Pose at = world.object(static_cast<int>(object));
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k)
+        d2 +=
+            std::pow(at.pos[static_cast<size_t>(k)] - o.robot0_eef_pos[static_cast<size_t>(k)], 2);
+      if (d2 < kNear * kNear && rng.uniform(0, 1) < static_cast<double>(kGraspFrames) / kNearSteps)
+        add_frame(cfg, sim::observe(world, &renderer), entities, f, targets);
+      world.step(oracle.act(o));
     }
     progress.update(i + 1);
   }
@@ -112,7 +161,7 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
 }
 
 Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int entities,
-                     const nn::PoseEncoderConfig& cfg, int layouts) {
+                     const nn::PoseEncoderConfig& cfg, int layouts, int grasps) {
   const long stride = std::max(1L, (d.total_steps() + kMaxFrames - 1) / kMaxFrames);
   Frames f;
   f.keypoints.channels = std::min(entities, cfg.features);
@@ -138,6 +187,7 @@ Frames sample_frames(const data::Dataset& d, const sim::SceneSpec& scene, int en
   }
   progress.finish();
   if (layouts > 0) add_layout_frames(cfg, scene, layouts, entities, f, targets);
+  if (grasps > 0) add_grasp_frames(cfg, scene, grasps, entities, f, targets);
   f.targets.resize(static_cast<Eigen::Index>(entities) * nn::kPoseDim,
                    static_cast<Eigen::Index>(targets.size()));
   for (std::size_t j = 0; j < targets.size(); ++j)
@@ -201,7 +251,7 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
                                           const fs::path& output) {
   const nn::PoseEncoderConfig cfg = encoder_config(p);
   const sim::SceneSpec scene = demos_facts(d).scene;
-  const Frames f = sample_frames(d, scene, p.entities, cfg, p.layouts);
+  const Frames f = sample_frames(d, scene, p.entities, cfg, p.layouts, p.grasps);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
   std::vector<nn::CameraFrame> frames;
   for (std::size_t j = 0; j < f.heldout.size(); ++j)
@@ -230,8 +280,9 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
 
 std::unique_ptr<const SupervisionFrames> supervision_frames(const data::Dataset& d,
                                                             const nn::PoseEncoderConfig& cfg,
-                                                            int layouts, float weight) {
-  Frames f = sample_frames(d, demos_facts(d).scene, cfg.targets / nn::kPoseDim, cfg, layouts);
+                                                            int layouts, int grasps, float weight) {
+  Frames f =
+      sample_frames(d, demos_facts(d).scene, cfg.targets / nn::kPoseDim, cfg, layouts, grasps);
   auto out = std::make_unique<SupervisionFrames>();
   out->pixels = std::move(f.pixels);
   const std::size_t frame = static_cast<std::size_t>(cfg.height) * cfg.width * 3;
@@ -250,17 +301,18 @@ std::unique_ptr<const SupervisionFrames> supervision_frames(const data::Dataset&
 std::string describe(const PosePretraining& p) {
   const nn::PoseEncoderConfig cfg = encoder_config(p);
   // "version": bumped when the network, its loss or the choice of pretraining frames change.
-  return json{{"pose_encoder", p.data_key},
-              {"version", 4},
-              {"steps", p.steps},
-              {"layouts", p.layouts},
-              {"channels", cfg.channels},
-              {"features", cfg.features},
-              {"hidden", cfg.hidden},
-              {"batch", cfg.batch},
-              {"lr", cfg.lr},
-              {"seed", cfg.seed}}
-      .dump();
+  json j{{"pose_encoder", p.data_key},
+         {"version", 4},
+         {"steps", p.steps},
+         {"layouts", p.layouts},
+         {"channels", cfg.channels},
+         {"features", cfg.features},
+         {"hidden", cfg.hidden},
+         {"batch", cfg.batch},
+         {"lr", cfg.lr},
+         {"seed", cfg.seed}};
+  if (p.grasps > 0) j["grasps"] = p.grasps;  // the keys of encoders without them stay
+  return j.dump();
 }
 
 void run_pose_pretraining(const PosePretraining& p, const fs::path& output) {

@@ -71,14 +71,14 @@ DemoMerge merge_from(const json& j) {
 }
 
 json inputs_json(const PosePretraining& p) {
-  return {{"data", p.data},      {"data_key", p.data_key}, {"height", p.height},
-          {"width", p.width},    {"entities", p.entities}, {"steps", p.steps},
-          {"layouts", p.layouts}};
+  return {{"data", p.data},       {"data_key", p.data_key}, {"height", p.height},
+          {"width", p.width},     {"entities", p.entities}, {"steps", p.steps},
+          {"layouts", p.layouts}, {"grasps", p.grasps}};
 }
 
 PosePretraining pretraining_from(const json& j) {
-  return {j.at("data"),     j.at("data_key"), j.at("height"), j.at("width"),
-          j.at("entities"), j.at("steps"),    j.at("layouts")};
+  return {j.at("data"),     j.at("data_key"), j.at("height"),  j.at("width"),
+          j.at("entities"), j.at("steps"),    j.at("layouts"), j.at("grasps")};
 }
 
 json inputs_json(const Training& t) {
@@ -87,7 +87,7 @@ json inputs_json(const Training& t) {
           {"data", t.data},
           {"obs", t.obs},
           {"pose_encoder", t.pose_encoder},
-          {"supervision", {t.supervision_weight, t.supervision_layouts}},
+          {"supervision", {t.supervision_weight, t.supervision_layouts, t.supervision_grasps}},
           {"true_poses", t.true_poses},
           {"config", spec::config(t.config)},
           {"options", spec::options(t.options)},
@@ -103,6 +103,7 @@ Training training_from(const json& j) {
   t.pose_encoder = j.at("pose_encoder");
   t.supervision_weight = j.at("supervision").at(0);
   t.supervision_layouts = j.at("supervision").at(1);
+  t.supervision_grasps = j.at("supervision").at(2);
   t.true_poses = j.at("true_poses");
   if (!t.finetune) t.config = spec::config(j.at("config"));
   t.options = spec::options(j.at("options"));

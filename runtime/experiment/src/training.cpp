@@ -136,8 +136,9 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
                                      opts.encoder_lr > 0);
   std::unique_ptr<const SupervisionFrames> supervision;
   if (opts.encoder_lr > 0 && pose && t.supervision_weight > 0)
-    supervision = supervision_frames(*data, pose->config(), t.supervision_layouts,
-                                     static_cast<float>(t.supervision_weight));
+    supervision =
+        supervision_frames(*data, pose->config(), t.supervision_layouts, t.supervision_grasps,
+                           static_cast<float>(t.supervision_weight));
   auto trained = std::make_shared<nn::Policy>(nn::train_policy(
       td->data, t.config, opts, pose, supervision ? &supervision->supervision : nullptr));
   if (t.obs == "rgb" && !pose) trained->encoder = encoder_for(td->facts);
@@ -181,6 +182,12 @@ nn::EncoderConfig encoder_for(const DemosFacts& f) {
   return cfg;
 }
 
+const char* timed_kind(bool finetune, const std::string& obs, double encoder_lr) {
+  if (finetune) return "finetune";
+  if (obs != "rgb") return "train";
+  return encoder_lr > 0 ? "train_e2e" : "train_rgb";
+}
+
 TrainedPolicy run_training(const Training& t, const std::string& key, const fs::path& output,
                            TrainingDataCache* converted) {
   const std::string kind = t.finetune ? "finetune" : "policy";
@@ -219,9 +226,10 @@ TrainedPolicy trained_policy(const StageContext& context, Training t,
   const Training& tr = std::get<Training>(stage.inputs);
   const fs::path& path = stage.output;
   const std::string name = stage.kind();
-  const StageTimer timer(context, name, path, tr.options.threads);
+  const std::string timed = timed_kind(tr.finetune, tr.obs, tr.options.encoder_lr);
+  const StageTimer timer(context, timed, path, tr.options.threads);
   if (context.dry_run && !made(stage))
-    throw StageNotMade{name, tr.options.steps, "steps", tr.options.threads};
+    throw StageNotMade{timed, tr.options.steps, "steps", tr.options.threads};
   if (context.slurm) {  // the job's worker takes the entry's lock
     const bool cached = run_on_slurm_unless_made(stage, context);
     TrainedPolicy p = load_trained_policy(path.string());

@@ -14,6 +14,7 @@
 #include "policies.hpp"
 #include "tess/base/fnv1a.hpp"
 #include "tess/nn/checkpoint.hpp"
+#include "tess/nn/observation.hpp"
 
 namespace tess::experiment {
 namespace {
@@ -66,14 +67,16 @@ class StageTest : public ::testing::Test {
     return s;
   }
 
-  // A dataset of two planned demos with the attributes demos() gives its files.
-  fs::path demos_file() {
+  // A dataset of two planned demos with the attributes demos() gives its files (and, with
+  // `render`, both cameras' frames).
+  fs::path demos_file(bool render = false) {
     DemosFacts facts;
     facts.task = "pp";
     facts.scene = kPickPlace.scene();
     facts.episode.horizon = 200;
     facts.vocab = {kPickPlace.objects, kPickPlace.receptacles};
     DemoShard shard = demo_shard();
+    shard.episode.render = render;
     for (const DemoJob& j : shard.jobs) facts.instructions[tuple_key(j.tuple)] = j.instruction;
     shard.info = dataset_info(facts, "fedcba9876543210");
     const fs::path path = dir_ / "demos.hdf5";
@@ -287,6 +290,38 @@ TEST_F(StageTest, TrainingAndFinetuningFromTheirSpecsInAFreshProcessWriteTheSame
   const auto [tuned_here, tuned_fresh] = run_both_ways(make_stage(f, context_));
   EXPECT_EQ(bytes(tuned_fresh), bytes(tuned_here));
   EXPECT_NE(bytes(tuned_here), bytes(here));
+}
+
+TEST_F(StageTest, APretrainingReadBackFromItsSpecKeepsItsGrasps) {
+  PosePretraining p{"demos.hdf5", "fedcba9876543210", 84, 84, 4, 20, 3, 5};
+  const Stage stage = make_stage(p, context_);
+  EXPECT_EQ(to_spec(stage_from_spec(to_spec(stage), "stage.json")), to_spec(stage));
+  p.grasps = 0;
+  EXPECT_NE(make_stage(p, context_).key, stage.key);
+}
+
+// The grasp layouts' frames show what the wandering hand's never do: the hand at an object and
+// the object lifted in the gripper. They come after the demos' frames, drawn from the encoder's
+// seed, so the same call gives the same frames.
+TEST_F(StageTest, GraspLayoutsShowTheHandAtAndHoldingAnObject) {
+  const data::Dataset d = data::Dataset::open(demos_file(true).string());
+  nn::PoseEncoderConfig cfg;
+  cfg.height = cfg.width = kPickPlace.scene().camera.height;
+  cfg.targets = 4 * nn::kPoseDim;
+  const auto plain = supervision_frames(d, cfg, 0, 0, 1.0f);
+  const auto grasps = supervision_frames(d, cfg, 0, 12, 1.0f);
+  const Eigen::Index demo_frames = plain->supervision.targets.cols();
+  const Eigen::Index added = grasps->supervision.targets.cols() - demo_frames;
+  EXPECT_GE(added, 12);  // about 4 a grasp
+  EXPECT_LE(added, 120);
+  const double rest = plain->supervision.targets(2, 0);  // the first object on the table
+  double highest = 0;
+  for (Eigen::Index j = demo_frames; j < grasps->supervision.targets.cols(); ++j)
+    for (int o = 0; o < 2; ++o)
+      highest = std::max<double>(highest, grasps->supervision.targets(o * nn::kPoseDim + 2, j));
+  EXPECT_GT(highest, rest + 0.03);  // lifted in the gripper
+  const auto again = supervision_frames(d, cfg, 0, 12, 1.0f);
+  EXPECT_EQ(again->pixels, grasps->pixels);
 }
 
 }  // namespace

@@ -8,10 +8,12 @@
 //
 // A stage's cost is its size times a rate in CPU-seconds per item of its kind: the rate measured
 // for its call by `plan --calibrate` (<out>/calibration/rates.csv), else the mean of its kind
-// there, else the mean of the made stages of its kind in <out>/stages.csv (a finetune with none
-// takes a training step's). --calibrate runs the calls up to the second evaluation, and the first
-// two of each stage builtin, for real and shrunk (one demo per tuple, at most 100 training and 100
-// encoder steps, one trial of two tuples), into <out>/calibration/.
+// there, else the mean of the made stages of its kind in <out>/stages.csv (a finetune or a frozen
+// camera policy's training with none takes a state training step's; an end-to-end encoder
+// training's step has no stand-in, see experiment::timed_kind). --calibrate runs the calls up to
+// the second evaluation, and the first two of each stage builtin, for real and shrunk (one demo per
+// tuple, at most 100 training and 100 encoder steps, one trial of two tuples), into
+// <out>/calibration/.
 #pragma once
 #include <memory>
 

@@ -19,11 +19,13 @@ struct PretrainedEncoder {
 };
 
 // A pretraining as a stage: the dataset it learns from, the frames' size, the entities of its
-// state tokens, its steps and how many new layouts of the scene it renders besides the demos.
+// state tokens, its steps, how many new layouts of the scene it renders besides the demos, and
+// how many grasps of new layouts (frames near the hand and of a held object, where a policy needs
+// the estimates most and the wandering hand of the other layouts rarely goes).
 struct PosePretraining {
   std::string data;      // the dataset file
   std::string data_key;  // its cache key
-  int height = 0, width = 0, entities = 0, steps = 0, layouts = 0;
+  int height = 0, width = 0, entities = 0, steps = 0, layouts = 0, grasps = 0;
 };
 
 // The description its cache key is made of.
@@ -41,14 +43,14 @@ PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const Pos
                                           const data::Dataset* loaded = nullptr);
 
 // The frames an encoder configured as `cfg` was pretrained on from `d`, its held-out demos left
-// out: a sample of the demos' frames and `layouts` new layouts (the same ones, drawn from
-// cfg.seed), for an encoder trained with the policy to go on regressing on at `weight`.
+// out: a sample of the demos' frames, `layouts` new layouts and `grasps` grasps (the same ones,
+// drawn from cfg.seed), for an encoder trained with the policy to go on regressing on at `weight`.
 struct SupervisionFrames {
   std::vector<std::uint8_t> pixels;  // frame after frame, both cameras each
   nn::PoseSupervision supervision;   // its frames point into `pixels`
 };
 std::unique_ptr<const SupervisionFrames> supervision_frames(const data::Dataset& d,
                                                             const nn::PoseEncoderConfig& cfg,
-                                                            int layouts, float weight);
+                                                            int layouts, int grasps, float weight);
 
 }  // namespace tess::experiment

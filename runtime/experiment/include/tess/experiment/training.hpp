@@ -28,7 +28,7 @@ struct Training {
   // train, options.encoder_lr > 0: the pretraining's regression kept beside the flow loss at
   // this weight (0: none), on the pretraining's frames with its `supervision_layouts` layouts.
   double supervision_weight = 0;
-  int supervision_layouts = 0;
+  int supervision_layouts = 0, supervision_grasps = 0;
   // train, rgb with a frozen pose encoder: the policy learns from the recorded poses, as a state
   // policy does, and reads the encoder's estimates only when it acts.
   bool true_poses = false;
@@ -40,6 +40,12 @@ struct Training {
   std::shared_ptr<const nn::PoseEncoder> loaded_encoder;
   std::shared_ptr<const TrainedPolicy> loaded_base;
 };
+
+// A training stage's kind as <out>/stages.csv and `tessera plan` rate it: "finetune", "train" (a
+// state policy), "train_rgb" (a camera policy through a frozen encoder, whose features are
+// computed once) or "train_e2e" (the encoder trained with the policy: every step runs it on the
+// frames), since their steps differ in cost by orders of magnitude.
+const char* timed_kind(bool finetune, const std::string& obs, double encoder_lr);
 
 // A dataset's demos in the network's layout, with the facts demos recorded about them.
 struct TrainingData {
