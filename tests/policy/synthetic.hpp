@@ -5,6 +5,7 @@
 
 #include "tess/nn/data.hpp"
 #include "tess/nn/rng.hpp"
+#include "tess/nn/train.hpp"
 
 namespace tess::nn::test {
 
@@ -52,6 +53,17 @@ inline Dataset smooth_demos(const PolicyConfig& c, int demos, int T, uint64_t se
     data.demos.push_back(std::move(demo));
   }
   return data;
+}
+
+// The schedule a dataset of a few such demos is learnt with.
+inline TrainOptions tiny_schedule(int steps) {
+  TrainOptions o;
+  o.steps = steps;
+  o.batch = 48;
+  o.lr = 2e-3;
+  o.warmup = 50;
+  o.seed = 3;
+  return o;
 }
 
 }  // namespace tess::nn::test

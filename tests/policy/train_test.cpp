@@ -16,6 +16,7 @@ namespace {
 using test::expect_error;
 using test::small_config;
 using test::smooth_demos;
+using test::tiny_schedule;
 
 uint64_t hash_floats(const float* p, size_t n) {
   uint64_t h = 1469598103934665603ull;
@@ -31,17 +32,6 @@ double mean_of(const std::vector<float>& v, size_t from, size_t to) {
   double s = 0;
   for (size_t i = from; i < to; ++i) s += v[i];
   return s / static_cast<double>(to - from);
-}
-
-// The schedule the tiny dataset of two demos is learnt with.
-TrainOptions tiny_schedule(int steps) {
-  TrainOptions o;
-  o.steps = steps;
-  o.batch = 48;
-  o.lr = 2e-3;
-  o.warmup = 50;
-  o.seed = 3;
-  return o;
 }
 
 TEST(Train, OverfitsTinyDatasetAndSamplerReproducesIt) {

@@ -10,6 +10,7 @@
 #include "tess/experiment/stage.hpp"
 #include "tess/experiment/training.hpp"
 #include "tess/nn/observation.hpp"
+#include "tess/nn/reliance.hpp"
 #include "tess/runtime/dataset_value.hpp"
 #include "tess/runtime/design_value.hpp"
 #include "tess/runtime/task_value.hpp"
@@ -384,6 +385,46 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
              return promised_policy(stage, base.policy->config, base.obs, base.vocab);
            },
        .takes_promises = true});
+  in.define(
+      "experiments", "reliance(policy, data, start_steps: 16)",
+      "How much the policy's predictions depend on its instruction where only the instruction "
+      "can decide, the first start_steps steps of each stage of data's demos (the policy's own "
+      "training data, say): per stage start, {stage, demos, windows, loss, tuple, slots} (demos: "
+      "how many have that stage start; a few, for a regrasp). tuple is how "
+      "many times the flow-matching loss there grows when the policy is told another of data's "
+      "instructions, slots the same when one slot names another level. A policy that reads its "
+      "instruction shows tens; one that blends the candidates, and misses its own tuples, near 1.",
+      [converted](Interpreter&, CallArgs& a) {
+        a.expect_count(2, 2);
+        const PolicyValue& p = policy_arg(a, 0, "policy");
+        const DatasetValue& d = dataset_arg(a, 1, "data");
+        const int64_t start_steps = a.get_int(CallArgs::keyword_only, "start_steps", 16);
+        if (start_steps < 1) throw lang::Error("reliance(): start_steps must be 1 or more");
+        return guarded("reliance", [&] {
+          const nn::Policy& policy = *p.policy;
+          auto td = converted->get(*d.data, p.obs, policy.pose_encoder.get(),
+                                   nn::reads_keypoints(policy.config));
+          if (td->facts.vocab != p.vocab)
+            throw lang::Error(
+                "reliance(): the dataset's instruction levels differ from the policy's");
+          std::vector<Value> items;
+          for (const nn::StageReliance& r :
+               nn::instruction_reliance(policy, td->data, static_cast<int>(start_steps))) {
+            Value rec = lang::make_record();
+            auto* fields = rec.as<lang::RecordObj>();
+            fields->set("stage", Value::integer(r.stage + 1));
+            fields->set("demos", Value::integer(r.demos));
+            fields->set("windows", Value::integer(r.windows));
+            fields->set("loss", Value::number(r.loss));
+            fields->set("tuple", Value::number(r.other_tuple));
+            std::vector<Value> slots;
+            for (double x : r.other_level) slots.push_back(Value::number(x));
+            fields->set("slots", lang::make_list(std::move(slots)));
+            items.push_back(rec);
+          }
+          return lang::make_list(std::move(items));
+        });
+      });
 }
 
 }  // namespace tess::runtime

@@ -1,0 +1,98 @@
+// instruction_reliance (reliance.hpp): losses of the stage-start windows under other
+// instructions.
+#include "tess/nn/reliance.hpp"
+
+#include <map>
+#include <set>
+
+#include "tess/nn/batch.hpp"
+#include "tess/nn/train.hpp"
+
+namespace tess::nn {
+
+namespace {
+
+constexpr size_t kBatch = 256;
+
+// The stage each window starts: the last of its demo's stage starts at or before it.
+std::map<int, std::vector<Window>> windows_by_stage(const Dataset& data, int start_steps) {
+  std::map<int, std::vector<Window>> out;
+  for (const Window& w : stage_start_windows(data, start_steps)) {
+    const std::vector<int> starts = stage_starts(data.demos[static_cast<size_t>(w.demo)]);
+    int stage = 0;
+    while (stage + 1 < static_cast<int>(starts.size()) &&
+           starts[static_cast<size_t>(stage) + 1] <= w.start)
+      ++stage;
+    out[stage].push_back(w);
+  }
+  return out;
+}
+
+// The summed loss of `windows` when told `instruction`, with the flow noise and time of `seed`
+// (the same for every instruction).
+double summed_loss(const Policy& p, Model<float>& model, const Dataset& data,
+                   const std::vector<Window>& windows, const std::vector<int>& instruction,
+                   uint64_t seed) {
+  BatchBuilder builder(p.config, p.norm);
+  Rng rng(seed);
+  double sum = 0;
+  for (size_t from = 0; from < windows.size(); from += kBatch) {
+    const auto first = windows.begin() + static_cast<std::ptrdiff_t>(from);
+    const std::vector<Window> picked(
+        first, first + static_cast<std::ptrdiff_t>(std::min(kBatch, windows.size() - from)));
+    FlowBatch<float>& fb = builder.build(data, picked, rng, TimeSampling::Uniform);
+    for (size_t b = 0; b < picked.size(); ++b)
+      std::copy(instruction.begin(), instruction.end(),
+                fb.cond.instruction.begin() + static_cast<std::ptrdiff_t>(b * instruction.size()));
+    sum += static_cast<double>(model.loss(fb)) * static_cast<double>(picked.size());
+  }
+  return sum;
+}
+
+}  // namespace
+
+std::vector<StageReliance> instruction_reliance(const Policy& p, const Dataset& data,
+                                                int start_steps, uint64_t seed) {
+  validate(data, p.config);
+  Model<float> model(p.config);  // the weights it acts with; loss() keeps its activations here
+  model.params().value = p.ema.size() > 0 ? p.ema : p.model->params().value;
+  std::set<std::vector<int>> tuples;
+  for (const Demo& d : data.demos) tuples.insert(d.instruction);
+  const size_t slots = static_cast<size_t>(p.config.slots());
+  std::vector<StageReliance> out;
+  for (const auto& [stage, windows] : windows_by_stage(data, start_steps)) {
+    std::map<std::vector<int>, std::vector<Window>> by_instruction;
+    for (const Window& w : windows)
+      by_instruction[data.demos[static_cast<size_t>(w.demo)].instruction].push_back(w);
+    std::set<int> demos;
+    for (const Window& w : windows) demos.insert(w.demo);
+    double told = 0, other_tuple = 0;
+    std::vector<double> other_level(slots, 0.0);
+    for (const auto& [instruction, ws] : by_instruction) {
+      told += summed_loss(p, model, data, ws, instruction, seed);
+      for (const std::vector<int>& u : tuples)
+        if (u != instruction)
+          other_tuple +=
+              summed_loss(p, model, data, ws, u, seed) / static_cast<double>(tuples.size() - 1);
+      for (size_t s = 0; s < slots; ++s) {
+        const int levels = p.config.levels[s];
+        for (int shift = 1; shift < levels; ++shift) {
+          std::vector<int> changed = instruction;
+          changed[s] = (instruction[s] + shift) % levels;
+          other_level[s] += summed_loss(p, model, data, ws, changed, seed) / (levels - 1);
+        }
+      }
+    }
+    StageReliance r;
+    r.stage = stage;
+    r.demos = static_cast<int>(demos.size());
+    r.windows = static_cast<long>(windows.size());
+    r.loss = told / static_cast<double>(windows.size());
+    r.other_tuple = other_tuple / told;
+    for (double x : other_level) r.other_level.push_back(x / told);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace tess::nn
