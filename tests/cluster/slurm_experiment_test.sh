@@ -116,9 +116,12 @@ grep -Eq "error: train_policy\(\): slurm: sbatch did not take the 1 train stage\
 # may still run. The controller then goes on, and the job is cancelled.
 "$here/slurm_cluster.sh" stop "$work/cluster"
 eval "$("$here/slurm_cluster.sh" start "$work/cluster")"
+# Its demos made first, on this machine: with 3 s of patience, a controller merely slow on a
+# loaded machine while the demo jobs ran would end the run before the training job is queued.
+"$tessera" run "$here/toy.tess" --out silent --set steps=1 > /dev/null 2>&1
 TESSERA_SLURM_PATIENCE=3 "$tessera" run "$here/toy.tess" --out silent --executor slurm --set steps=100000 > /dev/null 2> silent.err &
 driver=$!
-# Waits for the training job (the demos come first, slower on a loaded machine).
+# Waits for the training job to run.
 for _ in $(seq 1 900); do
   [ -n "$(squeue -h -n tessera-train -t R -o %i)" ] && break
   sleep 0.2
