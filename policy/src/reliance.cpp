@@ -28,25 +28,27 @@ std::map<int, std::vector<Window>> windows_by_stage(const Dataset& data, int sta
   return out;
 }
 
-// The summed loss of `windows` when told `instruction`, with the flow noise and time of `seed`
-// (the same for every instruction).
-double summed_loss(const Policy& p, Model<float>& model, const Dataset& data,
-                   const std::vector<Window>& windows, const std::vector<int>& instruction,
-                   uint64_t seed) {
+// The summed loss of `windows` when told each of `told` in turn, with the flow noise and time
+// of `seed`: each batch is built once and read under every instruction.
+std::vector<double> summed_losses(const Policy& p, Model<float>& model, const Dataset& data,
+                                  const std::vector<Window>& windows,
+                                  const std::vector<std::vector<int>>& told, uint64_t seed) {
   BatchBuilder builder(p.config, p.norm);
   Rng rng(seed);
-  double sum = 0;
+  std::vector<double> sums(told.size(), 0.0);
   for (size_t from = 0; from < windows.size(); from += kBatch) {
     const auto first = windows.begin() + static_cast<std::ptrdiff_t>(from);
     const std::vector<Window> picked(
         first, first + static_cast<std::ptrdiff_t>(std::min(kBatch, windows.size() - from)));
     FlowBatch<float>& fb = builder.build(data, picked, rng, TimeSampling::Uniform);
-    for (size_t b = 0; b < picked.size(); ++b)
-      std::copy(instruction.begin(), instruction.end(),
-                fb.cond.instruction.begin() + static_cast<std::ptrdiff_t>(b * instruction.size()));
-    sum += static_cast<double>(model.loss(fb)) * static_cast<double>(picked.size());
+    for (size_t i = 0; i < told.size(); ++i) {
+      for (size_t b = 0; b < picked.size(); ++b)
+        std::copy(told[i].begin(), told[i].end(),
+                  fb.cond.instruction.begin() + static_cast<std::ptrdiff_t>(b * told[i].size()));
+      sums[i] += static_cast<double>(model.loss(fb)) * static_cast<double>(picked.size());
+    }
   }
-  return sum;
+  return sums;
 }
 
 }  // namespace
@@ -69,19 +71,23 @@ std::vector<StageReliance> instruction_reliance(const Policy& p, const Dataset& 
     double told = 0, other_tuple = 0;
     std::vector<double> other_level(slots, 0.0);
     for (const auto& [instruction, ws] : by_instruction) {
-      told += summed_loss(p, model, data, ws, instruction, seed);
+      // As trained, then each other tuple, then each slot's other levels, slot by slot.
+      std::vector<std::vector<int>> told_as{instruction};
       for (const std::vector<int>& u : tuples)
-        if (u != instruction)
-          other_tuple +=
-              summed_loss(p, model, data, ws, u, seed) / static_cast<double>(tuples.size() - 1);
-      for (size_t s = 0; s < slots; ++s) {
-        const int levels = p.config.levels[s];
-        for (int shift = 1; shift < levels; ++shift) {
-          std::vector<int> changed = instruction;
-          changed[s] = (instruction[s] + shift) % levels;
-          other_level[s] += summed_loss(p, model, data, ws, changed, seed) / (levels - 1);
+        if (u != instruction) told_as.push_back(u);
+      for (size_t s = 0; s < slots; ++s)
+        for (int shift = 1; shift < p.config.levels[s]; ++shift) {
+          told_as.push_back(instruction);
+          told_as.back()[s] = (instruction[s] + shift) % p.config.levels[s];
         }
-      }
+      const std::vector<double> sums = summed_losses(p, model, data, ws, told_as, seed);
+      size_t i = 0;
+      told += sums[i++];
+      for (; i < tuples.size(); ++i)
+        other_tuple += sums[i] / static_cast<double>(tuples.size() - 1);
+      for (size_t s = 0; s < slots; ++s)
+        for (int shift = 1; shift < p.config.levels[s]; ++shift)
+          other_level[s] += sums[i++] / (p.config.levels[s] - 1);
     }
     StageReliance r;
     r.stage = stage;

@@ -401,15 +401,10 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
         const int64_t start_steps = a.get_int(CallArgs::keyword_only, "start_steps", 16);
         if (start_steps < 1) throw lang::Error("reliance(): start_steps must be 1 or more");
         return guarded("reliance", [&] {
-          const nn::Policy& policy = *p.policy;
-          auto td = converted->get(*d.data, p.obs, policy.pose_encoder.get(),
-                                   nn::reads_keypoints(policy.config));
-          if (td->facts.vocab != p.vocab)
-            throw lang::Error(
-                "reliance(): the dataset's instruction levels differ from the policy's");
+          const nn::Dataset& data = converted->get(*d.data, p)->data;
           std::vector<Value> items;
           for (const nn::StageReliance& r :
-               nn::instruction_reliance(policy, td->data, static_cast<int>(start_steps))) {
+               nn::instruction_reliance(*p.policy, data, static_cast<int>(start_steps))) {
             Value rec = lang::make_record();
             auto* fields = rec.as<lang::RecordObj>();
             fields->set("stage", Value::integer(r.stage + 1));

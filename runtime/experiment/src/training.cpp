@@ -109,10 +109,7 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
   if (t.finetune) {
     std::shared_ptr<const TrainedPolicy> base = t.loaded_base;
     if (!base) base = std::make_shared<const TrainedPolicy>(load_trained_policy(t.base));
-    auto td = cache.get(*data, base->obs, base->policy->pose_encoder.get(),
-                        nn::reads_keypoints(base->policy->config), opts.encoder_lr > 0);
-    if (td->facts.vocab != base->vocab)
-      throw std::runtime_error("the dataset's instruction levels differ from the policy's");
+    auto td = cache.get(*data, *base, opts.encoder_lr > 0);
     const nn::Policy& src = *base->policy;
     auto copy = std::make_shared<nn::Policy>(src.config);
     copy->model->params().value = src.model->params().value;
@@ -165,6 +162,15 @@ std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& 
   if (auto it = converted_.find(key); it != converted_.end()) return it->second;
   auto td = convert(d, obs, pose, keypoints, frames);
   converted_[key] = td;
+  return td;
+}
+
+std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& d,
+                                                           const TrainedPolicy& p, bool frames) {
+  auto td =
+      get(d, p.obs, p.policy->pose_encoder.get(), nn::reads_keypoints(p.policy->config), frames);
+  if (td->facts.vocab != p.vocab)
+    throw std::runtime_error("the dataset's instruction levels differ from the policy's");
   return td;
 }
 

@@ -11,7 +11,6 @@
 #include "tess/data/dataset.hpp"
 #include "tess/experiment/policy_file.hpp"
 #include "tess/experiment/training.hpp"
-#include "tess/nn/observation.hpp"
 #include "tess/nn/reliance.hpp"
 
 int main(int argc, char** argv) {
@@ -33,8 +32,7 @@ int main(int argc, char** argv) {
     for (int i = 2; i < argc; ++i) {
       const experiment::TrainedPolicy trained = experiment::load_trained_policy(argv[i]);
       const nn::Policy& p = *trained.policy;
-      const nn::Dataset& data =
-          cache.get(d, trained.obs, p.pose_encoder.get(), nn::reads_keypoints(p.config))->data;
+      const nn::Dataset& data = cache.get(d, trained)->data;
       std::printf("%s\n  stage start  demos  windows  loss    x loss told another: tuple", argv[i]);
       for (size_t s = 0; s < trained.vocab.size(); ++s) std::printf("  slot %zu", s + 1);
       std::printf("\n");

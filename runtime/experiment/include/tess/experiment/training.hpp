@@ -63,6 +63,10 @@ class TrainingDataCache {
   std::shared_ptr<const TrainingData> get(const data::Dataset& d, const std::string& obs,
                                           const nn::PoseEncoder* pose, bool keypoints,
                                           bool frames = false);
+  // `d` as trained policy `p` reads it (its observation mode, pose encoder and keypoints);
+  // throws std::runtime_error when d's instruction levels are not the policy's.
+  std::shared_ptr<const TrainingData> get(const data::Dataset& d, const TrainedPolicy& p,
+                                          bool frames = false);
 
  private:
   std::map<std::string, std::shared_ptr<const TrainingData>> converted_;
