@@ -1,6 +1,7 @@
 // Euler / Heun integration of the flow, with the conditioning encoded once per chunk.
 #include "tess/nn/sampler.hpp"
 
+#include <cmath>
 #include <exception>
 #include <memory>
 #include <stdexcept>
@@ -31,28 +32,86 @@ class EmaSwap {
 }  // namespace
 
 namespace {
-// Integrates x from t = 0 to 1 in place with m's velocity field for the conditioning c.
-void integrate(Model<float>& m, const Condition<float>& c, Eigen::MatrixXf& x,
-               const SampleOptions& opts) {
-  m.condition(c);
-  Eigen::MatrixXf v, v2, xp;
+// c's B items told their own instruction (block 0), then, block by block, each slot s of more
+// than one level told (own + shift) % levels_s for shift 1 .. levels_s - 1: item b of block k is
+// item k*B + b, its chunk columns k*B*Hc + b*Hc ...
+struct GuidedCondition {
+  Condition<float> cond;
+  std::vector<int> block_slot;  // the slot that blocks 1.. change
+};
+
+GuidedCondition guided_condition(const Condition<float>& c, const PolicyConfig& cfg) {
+  GuidedCondition g;
+  const int Sl = cfg.slots();
+  for (int s = 0; s < Sl; ++s)
+    for (int shift = 1; shift < cfg.levels[static_cast<size_t>(s)]; ++shift)
+      g.block_slot.push_back(s);
+  const int K = 1 + static_cast<int>(g.block_slot.size());
+  Condition<float>& e = g.cond;
+  e.B = K * c.B;
+  e.obs = c.obs.replicate(1, K);
+  for (int k = 0; k < K; ++k)
+    e.obs_mask.insert(e.obs_mask.end(), c.obs_mask.begin(), c.obs_mask.end());
+  e.proprio = c.proprio.replicate(1, K);
+  e.instruction = c.instruction;
+  std::vector<int> shift(static_cast<size_t>(Sl), 0);
+  for (int s : g.block_slot) {
+    const int L = cfg.levels[static_cast<size_t>(s)], by = ++shift[static_cast<size_t>(s)];
+    for (int b = 0; b < c.B; ++b)
+      for (int j = 0; j < Sl; ++j) {
+        const int own = c.instruction[static_cast<size_t>(b * Sl + j)];
+        e.instruction.push_back(j == s ? (own + by) % L : own);
+      }
+  }
+  return g;
+}
+
+// The guided velocity at x (A, n) from the velocities V (A, K*n) of a guided condition's blocks.
+void guide(const Eigen::MatrixXf& V, const std::vector<int>& block_slot, const PolicyConfig& cfg,
+           double w, Eigen::MatrixXf& v) {
+  const Eigen::Index n = V.cols() / (1 + static_cast<Eigen::Index>(block_slot.size()));
+  v = V.leftCols(n);
+  Eigen::MatrixXf push = Eigen::MatrixXf::Zero(v.rows(), n), mean;
+  for (size_t k = 0; k < block_slot.size(); ++k) {
+    const int s = block_slot[k];
+    if (k == 0 || block_slot[k - 1] != s) mean = v;
+    mean += V.middleCols(static_cast<Eigen::Index>(k + 1) * n, n);
+    if (k + 1 == block_slot.size() || block_slot[k + 1] != s)
+      push += v - mean / static_cast<float>(cfg.levels[static_cast<size_t>(s)]);
+  }
+  v += static_cast<float>(w - 1) * push;
+}
+
+}  // namespace
+
+void integrate_flow(Model<float>& m, const Condition<float>& c, Eigen::MatrixXf& x,
+                    const SampleOptions& opts) {
+  const bool guided = opts.guidance != 1;
+  GuidedCondition g;
+  if (guided) g = guided_condition(c, m.config());
+  const int K = 1 + static_cast<int>(g.block_slot.size());
+  m.condition(guided ? g.cond : c);
+  Eigen::MatrixXf v, v2, xp, V;
   const float dt = 1.0f / static_cast<float>(opts.steps);
-  Eigen::VectorXf t(c.B);
+  Eigen::VectorXf t(static_cast<Eigen::Index>(K) * c.B);
+  auto velocity = [&](const Eigen::MatrixXf& at, Eigen::MatrixXf& out) {
+    if (!guided) return m.velocity(at, t, out);
+    m.velocity(at.replicate(1, K), t, V);
+    guide(V, g.block_slot, m.config(), opts.guidance, out);
+  };
   for (int k = 0; k < opts.steps; ++k) {
     t.setConstant(static_cast<float>(k) * dt);
-    m.velocity(x, t, v);
+    velocity(x, v);
     if (opts.heun) {
       xp = x + dt * v;
       t.setConstant(static_cast<float>(k + 1) * dt);
-      m.velocity(xp, t, v2);
+      velocity(xp, v2);
       x += (0.5f * dt) * (v + v2);
     } else {
       x += dt * v;
     }
   }
 }
-
-}  // namespace
 
 Eigen::MatrixXf sample_chunk(Policy& policy, const Eigen::MatrixXf& obs,
                              const Eigen::MatrixXf& proprio, const std::vector<int>& instruction,
@@ -62,6 +121,9 @@ Eigen::MatrixXf sample_chunk(Policy& policy, const Eigen::MatrixXf& obs,
   if (opts.threads < 1)
     throw std::invalid_argument("sample: threads must be >= 1, got " +
                                 std::to_string(opts.threads));
+  if (!(opts.guidance >= 0) || !std::isfinite(opts.guidance))
+    throw std::invalid_argument("sample: guidance must be finite and >= 0, got " +
+                                std::to_string(opts.guidance));
   const PolicyConfig& cfg = policy.config;
   EmaSwap swap(policy, opts.use_ema);
   Condition<float> c;
@@ -72,7 +134,7 @@ Eigen::MatrixXf sample_chunk(Policy& policy, const Eigen::MatrixXf& obs,
   for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = static_cast<float>(rng.normal());
   const int T = B >= opts.threads ? opts.threads : 1;
   if (T == 1) {
-    integrate(*policy.model, c, x, opts);
+    integrate_flow(*policy.model, c, x, opts);
   } else {
     std::vector<std::unique_ptr<Model<float>>> replicas;
     for (int s = 1; s < T; ++s) {
@@ -89,7 +151,7 @@ Eigen::MatrixXf sample_chunk(Policy& policy, const Eigen::MatrixXf& obs,
             x.middleCols(static_cast<Eigen::Index>(b0) * Hc, static_cast<Eigen::Index>(n) * Hc);
         Condition<float> cs;
         slice_condition(c, cfg, b0, n, cs);
-        integrate(m, cs, xs, opts);
+        integrate_flow(m, cs, xs, opts);
         x.middleCols(static_cast<Eigen::Index>(b0) * Hc, static_cast<Eigen::Index>(n) * Hc) = xs;
       } catch (...) {
         error[static_cast<size_t>(s)] = std::current_exception();

@@ -71,6 +71,9 @@ experiment::Evaluation eval_request(Interpreter& in, const CallArgs& a) {
   agent.execute = static_cast<int>(a.get_int(CallArgs::keyword_only, "execute", agent.execute));
   agent.sample.steps =
       static_cast<int>(a.get_int(CallArgs::keyword_only, "sample_steps", agent.sample.steps));
+  agent.sample.guidance = a.get_number(CallArgs::keyword_only, "guidance", agent.sample.guidance);
+  if (!(agent.sample.guidance >= 0) || !std::isfinite(agent.sample.guidance))
+    throw lang::Error("evaluate(): guidance must be a finite number, 0 or more (1 is none)");
   if (const Value* e = a.keyword("ensemble"); e && !e->is_nil()) {
     agent.ensemble = a.get_number(CallArgs::keyword_only, "ensemble", 0);
     if (!(agent.ensemble >= 0) || !std::isfinite(agent.ensemble))
@@ -246,7 +249,7 @@ void define_result_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       in, calls, "experiments",
       "evaluate(policy, T, D, train: nil, trials: 10, seed: nil, horizon: 500, video: 0, label: "
       "\"\", "
-      "execute: 8, sample_steps: 10, ensemble: nil, obs_noise: 0, obs_jitter: 0)",
+      "execute: 8, sample_steps: 10, guidance: 1, ensemble: nil, obs_noise: 0, obs_jitter: 0)",
       "Rolls out every tuple of D trials times (in worker processes); the result has total, id, "
       "ood, "
       "per_tuple, per_stage, failures, runs (per policy), same_receptacle, seen_correlation "
@@ -254,7 +257,11 @@ void define_result_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "`execute` "
       "actions of each chunk; ensemble: k samples a chunk every step and averages them (ACT). "
       "obs_noise: m reads each entity's position m metres off (one offset per episode), "
-      "obs_jitter: m adds fresh noise at each chunk: how accurate must perception be?",
+      "obs_jitter: m adds fresh noise at each chunk: how accurate must perception be? guidance: w "
+      "> 1 "
+      "pushes each sampled chunk away from its mean over each slot's levels (classifier-free "
+      "guidance without a null instruction), so the policy follows its instruction more firmly; "
+      "it costs 1 + sum of (levels - 1) evaluations of the network",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(3, 3);
         experiment::Evaluation r = eval_request(in, a);

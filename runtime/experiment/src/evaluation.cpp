@@ -31,6 +31,7 @@ std::string describe(const Evaluation& e) {
   const AgentOptions defaults;
   if (e.agent.execute != defaults.execute) d["execute"] = e.agent.execute;
   if (e.agent.sample.steps != defaults.sample.steps) d["sample_steps"] = e.agent.sample.steps;
+  if (e.agent.sample.guidance != defaults.sample.guidance) d["guidance"] = e.agent.sample.guidance;
   if (e.agent.ensemble != defaults.ensemble) d["ensemble"] = e.agent.ensemble;
   if (e.agent.obs_noise != defaults.obs_noise) d["obs_noise"] = e.agent.obs_noise;
   if (e.agent.obs_jitter != defaults.obs_jitter) d["obs_jitter"] = e.agent.obs_jitter;

@@ -27,27 +27,6 @@ void check_normalizer(const nn::Normalizer& n, int dim, const char* what) {
                                 " (an untrained policy?)");
 }
 
-// Integrates x (A, B*Hc) from noise at t = 0 to t = 1 with m's velocity field for c.
-void integrate(nn::Model<float>& m, const nn::Condition<float>& c, Eigen::MatrixXf& x,
-               const nn::SampleOptions& opts) {
-  m.condition(c);
-  Eigen::MatrixXf v, v2;
-  const float dt = 1.0f / static_cast<float>(opts.steps);
-  Eigen::VectorXf t(c.B);
-  for (int k = 0; k < opts.steps; ++k) {
-    t.setConstant(static_cast<float>(k) * dt);
-    m.velocity(x, t, v);
-    if (!opts.heun) {
-      x += dt * v;
-      continue;
-    }
-    const Eigen::MatrixXf xp = x + dt * v;
-    t.setConstant(static_cast<float>(k + 1) * dt);
-    m.velocity(xp, t, v2);
-    x += (0.5f * dt) * (v + v2);
-  }
-}
-
 class PolicyAgent final : public Agent {
  public:
   PolicyAgent(const nn::Policy& p, const AgentOptions& options)
@@ -73,6 +52,8 @@ class PolicyAgent final : public Agent {
           "random patch features reads none");
     if (opts.steps < 1 || opts.threads < 1)
       throw std::invalid_argument("policy agent: sampling steps and threads must be >= 1");
+    if (!(opts.guidance >= 0) || !std::isfinite(opts.guidance))
+      throw std::invalid_argument("policy agent: guidance must be finite and >= 0");
     check_normalizer(p.norm.obs, cfg.obs_dim, "observation");
     check_normalizer(p.norm.proprio, cfg.proprio_dim, "proprio");
     check_normalizer(p.norm.action, cfg.action_dim, "action");
@@ -273,7 +254,7 @@ class PolicyAgent final : public Agent {
     // Shards of whole panels, so that sharding does not change the rounding either.
     const int panels = c.B / kPanel, T = std::min(panels, static_cast<int>(replicas_.size()) + 1),
               Hc = cfg.chunk;
-    if (T == 1) return integrate(*policy_.model, c, x, opts_);
+    if (T == 1) return nn::integrate_flow(*policy_.model, c, x, opts_);
     std::vector<std::exception_ptr> error(static_cast<std::size_t>(T));
 #pragma omp parallel for schedule(static, 1) num_threads(T)
     for (int s = 0; s < T; ++s) {
@@ -285,7 +266,7 @@ class PolicyAgent final : public Agent {
         Eigen::MatrixXf xs = x.middleCols(c0, cn);
         nn::Condition<float> cs;
         nn::slice_condition(c, cfg, b0, n, cs);
-        integrate(m, cs, xs, opts_);
+        nn::integrate_flow(m, cs, xs, opts_);
         x.middleCols(c0, cn) = xs;
       } catch (...) {
         error[static_cast<std::size_t>(s)] = std::current_exception();

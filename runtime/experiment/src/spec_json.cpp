@@ -17,7 +17,7 @@ namespace tess::data {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(DatasetInfo, env_args, key, attributes, attempts)
 }
 namespace tess::nn {
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SampleOptions, steps, heun, use_ema, threads)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SampleOptions, steps, heun, use_ema, threads, guidance)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PolicyConfig, obs_tokens, obs_dim, levels, proprio_dim,
                                    action_dim, chunk, width, heads, qformer_layers, head_layers,
                                    mlp_ratio, relative_positions)
