@@ -63,7 +63,7 @@ std::vector<Window> windows(const Dataset& data) {
   return w;
 }
 
-std::vector<int> stage_starts(const Demo& demo) {
+std::vector<int> stage_starts(const Demo& demo, bool grasps) {
   auto closed = [&](int t) { return demo.actions(6, t) > 0; };
   std::vector<int> starts{0};
   int last_grasp = -1;
@@ -71,16 +71,21 @@ std::vector<int> stage_starts(const Demo& demo) {
     if (closed(t) && !closed(t - 1)) last_grasp = t;
   for (int t = 1; t < last_grasp; ++t)
     if (closed(t - 1) && !closed(t)) starts.push_back(t);
+  if (grasps) {
+    for (int t = 1; t < demo.steps(); ++t)
+      if (closed(t) && !closed(t - 1)) starts.push_back(t);
+    std::sort(starts.begin(), starts.end());
+  }
   return starts;
 }
 
-std::vector<Window> stage_start_windows(const Dataset& data, int start_steps) {
+std::vector<Window> stage_start_windows(const Dataset& data, int start_steps, bool grasps) {
   std::vector<Window> w;
   for (size_t d = 0; d < data.demos.size(); ++d) {
     const int steps = data.demos[d].steps();
     std::vector<char> taken(static_cast<size_t>(steps),
                             0);  // stages closer than start_steps share windows
-    for (int s : stage_starts(data.demos[d]))
+    for (int s : stage_starts(data.demos[d], grasps))
       for (int t = s; t < std::min(s + start_steps, steps); ++t)
         if (!taken[static_cast<size_t>(t)]) {
           taken[static_cast<size_t>(t)] = 1;
@@ -90,13 +95,14 @@ std::vector<Window> stage_start_windows(const Dataset& data, int start_steps) {
   return w;
 }
 
-std::vector<Window> extra_start_windows(const Dataset& data, int start_steps, int start_repeat) {
+std::vector<Window> extra_start_windows(const Dataset& data, int start_steps, int start_repeat,
+                                        bool grasps) {
   std::vector<int> draws(data.demos.size());
   for (size_t d = 0; d < data.demos.size(); ++d) {
-    const double stages = static_cast<double>(stage_starts(data.demos[d]).size());
+    const double stages = static_cast<double>(stage_starts(data.demos[d], grasps).size());
     draws[d] = std::max(1, static_cast<int>(std::lround(start_repeat / stages)));
   }
-  const std::vector<Window> once = stage_start_windows(data, start_steps);
+  const std::vector<Window> once = stage_start_windows(data, start_steps, grasps);
   std::vector<Window> extra;
   for (int r = 1; r < start_repeat; ++r)
     for (const Window& w : once)

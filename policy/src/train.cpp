@@ -148,7 +148,8 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng,
   std::shared_ptr<PoseEncoder> encoder = trainable_encoder(policy, o);
   Model<float>& model = *policy.model;
   std::vector<Window> all = windows(data);
-  const std::vector<Window> extra = extra_start_windows(data, o.start_steps, o.start_repeat);
+  const std::vector<Window> extra =
+      extra_start_windows(data, o.start_steps, o.start_repeat, o.start_grasps);
   all.insert(all.end(), extra.begin(), extra.end());
   std::vector<size_t> order(all.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;

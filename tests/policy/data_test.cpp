@@ -42,7 +42,8 @@ TEST(Data, StageStartsAreTheFirstStepAndEveryReleaseBeforeAnotherGrasp) {
   const float grip[14] = {-1, -1, 1, 1, 1, -1, -1, 0.5f, 1, -0.5f, -1, -1, 1, -1};
   for (int t = 0; t < 14; ++t) d.actions(6, t) = grip[t];
   EXPECT_EQ(stage_starts(d), (std::vector<int>{0, 5, 9}));
-  d.actions.row(6).setConstant(1.0f);  // never lets go
+  EXPECT_EQ(stage_starts(d, true), (std::vector<int>{0, 2, 5, 7, 9, 12}));  // and every grasp
+  d.actions.row(6).setConstant(1.0f);                                       // never lets go
   EXPECT_EQ(stage_starts(d), (std::vector<int>{0}));
 }
 
@@ -73,6 +74,13 @@ TEST(Data, ADemosStagesShareTheStartWindowsDraws) {
                                                    {{0, 3}, 2}, {{1, 0}, 5}, {{1, 1}, 5}};
   EXPECT_EQ(draws, want);
   EXPECT_TRUE(extra_start_windows(data, 2, 1).empty());
+  // With the grasps (at 1 and 4) demo 0 has four starts, 0, 1, 2 and 4, drawn 2 times each.
+  draws.clear();
+  for (const Window& w : extra_start_windows(data, 2, 6, true)) ++draws[{w.demo, w.start}];
+  const std::map<std::pair<int, int>, int> with_grasps = {{{0, 0}, 1}, {{0, 1}, 1}, {{0, 2}, 1},
+                                                          {{0, 3}, 1}, {{0, 4}, 1}, {{0, 5}, 1},
+                                                          {{1, 0}, 5}, {{1, 1}, 5}};
+  EXPECT_EQ(draws, with_grasps);
 }
 
 TEST(Data, NormalisationStatistics) {

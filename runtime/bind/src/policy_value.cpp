@@ -81,6 +81,7 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   // drowned by the pose features.
   o.start_steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_steps", 16));
   o.start_repeat = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_repeat", 16));
+  o.start_grasps = a.get_bool(CallArgs::keyword_only, "start_grasps", false);
   o.identity_init = a.get_number(CallArgs::keyword_only, "identity_init", 1.0);
   // How often a training checkpoint is written: it changes only what a killed run redoes, not the
   // result, so it is not part of the key.
@@ -107,6 +108,7 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   describe["seed"] = o.seed;
   describe["time"] = time;
   describe["start"] = {o.start_steps, o.start_repeat, "shared by a demo's stages"};
+  if (o.start_grasps) describe["start"].push_back("and grasps");  // absent: the keys before it
   describe["identity_init"] = o.identity_init;
   return o;
 }
@@ -196,7 +198,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       in, calls, "experiments",
       "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
-      "start_repeat: 16, "
+      "start_repeat: 16, start_grasps: false, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
       "encoder_layouts: 8000, encoder_grasps: 0, encoder_lr: 0, encoder_supervision: 1.0, "
       "encoder_shift: 0, "
@@ -206,7 +208,9 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "train_on: \"poses\" trains a pose-encoder policy on the recorded poses, to act on the "
       "encoder's estimates. encoder_grasps: n adds n layouts in which a scripted hand grasps an "
       "object "
-      "to the encoder's pretraining frames.",
+      "to the encoder's pretraining frames. start_grasps: true draws the first start_steps steps "
+      "after every grasp as often as those of a stage (where a carried object's receptacle is "
+      "chosen).",
       [converted](Interpreter& in, CallArgs& a) {
         a.expect_count(1, 1);
         const DatasetValue& d = dataset_arg(a, 0, "data");
@@ -344,7 +348,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       in, calls, "experiments",
       "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: "
       "\"uniform\", "
-      "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16, "
+      "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16, start_grasps: false, "
       "checkpoint_every: 1000)",
       "Continues training a policy on new data from its weights, optimizer and normalisation "
       "(cached).",

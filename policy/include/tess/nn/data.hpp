@@ -41,16 +41,19 @@ std::vector<Window> windows(const Dataset& data);
 // The steps where a demo's next choice begins: step 0, and every step where the gripper command
 // (action dim 6, robosuite's sign: > 0 closes) opens after closing and closes again later, i.e. an
 // object was just let go and another stage (an object, a button) follows. The last release ends
-// the task, and the windows after it are mostly padding, so it is not one.
-std::vector<int> stage_starts(const Demo& demo);
+// the task, and the windows after it are mostly padding, so it is not one. With `grasps`, also
+// every step where the command turns to close: there the carried object's destination (a
+// receptacle) begins to decide.
+std::vector<int> stage_starts(const Demo& demo, bool grasps = false);
 
 // The windows starting in the first start_steps steps of every stage, each once, demo by demo.
-std::vector<Window> stage_start_windows(const Dataset& data, int start_steps);
+std::vector<Window> stage_start_windows(const Dataset& data, int start_steps, bool grasps = false);
 
 // The stage-start windows' extra draws per epoch, for start_repeat draws in all. A demo's k stage
 // starts share them: each of its start windows is drawn round(start_repeat / k) times (at least
 // once), so a demo's decisive windows weigh the same whatever its number of stages. In repeat
 // order, then demo order: for one-stage demos, stage_start_windows() start_repeat - 1 times.
-std::vector<Window> extra_start_windows(const Dataset& data, int start_steps, int start_repeat);
+std::vector<Window> extra_start_windows(const Dataset& data, int start_steps, int start_repeat,
+                                        bool grasps = false);
 
 }  // namespace tess::nn

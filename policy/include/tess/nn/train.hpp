@@ -38,6 +38,7 @@ struct TrainOptions {
   // decides where those chunks go, and they are a small share of all windows.
   int start_steps = 0;
   int start_repeat = 1;
+  bool start_grasps = false;  // every grasp starts such windows too (stage_starts' `grasps`)
   // Initial std of the entity-token and instruction embeddings (train_policy only). At 0.02 the
   // projected token content outweighs a token's identity ~30x and the instruction queries take
   // many thousands of steps to single out their entity; 1.0 starts them comparable.
