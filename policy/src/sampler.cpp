@@ -29,9 +29,7 @@ class EmaSwap {
   Policy& p_;
   bool on_;
 };
-}  // namespace
 
-namespace {
 // c's B items told their own instruction (block 0), then, block by block, each slot s of more
 // than one level told (own + shift) % levels_s for shift 1 .. levels_s - 1: item b of block k is
 // item k*B + b, its chunk columns k*B*Hc + b*Hc ...

@@ -257,11 +257,10 @@ void define_result_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "`execute` "
       "actions of each chunk; ensemble: k samples a chunk every step and averages them (ACT). "
       "obs_noise: m reads each entity's position m metres off (one offset per episode), "
-      "obs_jitter: m adds fresh noise at each chunk: how accurate must perception be? guidance: w "
-      "> 1 "
-      "pushes each sampled chunk away from its mean over each slot's levels (classifier-free "
-      "guidance without a null instruction), so the policy follows its instruction more firmly; "
-      "it costs 1 + sum of (levels - 1) evaluations of the network",
+      "obs_jitter: m adds fresh noise at each chunk: how accurate must perception be? "
+      "guidance: w pushes each sampled chunk away from its mean over each slot's levels by w - 1 "
+      "(classifier-free guidance without a null instruction; every w above 1 lowered every Q1 "
+      "policy tried, docs/results/seed_sweep.md)",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(3, 3);
         experiment::Evaluation r = eval_request(in, a);

@@ -15,8 +15,10 @@ struct SampleOptions {
   // Instruction guidance, w: classifier-free guidance with no null instruction to train. The
   // velocity v is pushed away from its mean over each slot's levels (the others kept):
   //   v + (w - 1) * sum over slots s of (v - mean over levels l of v[slot s told l]),
-  // so a policy whose velocity only loosely tells its instruction's targets apart follows them
-  // more firmly. 1 is the plain policy; w costs 1 + sum_s (levels_s - 1) evaluations a step.
+  // meant to make a policy that only loosely tells its instruction's targets apart follow them;
+  // on Q1's policies every w above 1 lowered ID success, as it extrapolates past the target
+  // (docs/results/seed_sweep.md). 1 is the plain policy; w costs 1 + sum_s (levels_s - 1)
+  // evaluations a step.
   double guidance = 1;
 };
 
