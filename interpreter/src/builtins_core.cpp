@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "tess/base/atomic_file.hpp"
@@ -18,6 +19,56 @@ namespace {
 
 void def(Interpreter& in, const char* group, const char* signature, const char* doc, NativeFn fn) {
   in.define(group, signature, doc, std::move(fn));
+}
+
+std::vector<std::string> split_on(const std::string& s, const std::string& sep) {
+  std::vector<std::string> out;
+  size_t start = 0, at;
+  while ((at = s.find(sep, start)) != std::string::npos) {
+    out.push_back(s.substr(start, at - start));
+    start = at + sep.size();
+  }
+  out.push_back(s.substr(start));
+  return out;
+}
+
+std::string trim_blanks(const std::string& s) {
+  size_t b = s.find_first_not_of(" \t\r\n"), e = s.find_last_not_of(" \t\r\n");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+// A --set value read as the type of `like` (int, float, bool; anything else is a string), or
+// nothing when it is not one.
+std::optional<Value> parse_param(const std::string& text, const Value& like) {
+  size_t used = 0;
+  try {
+    if (like.is_int()) {
+      const int64_t v = std::stoll(text, &used);
+      return used == text.size() ? std::optional<Value>(Value::integer(v)) : std::nullopt;
+    }
+    if (like.type() == Type::Float) {
+      const double v = std::stod(text, &used);
+      return used == text.size() ? std::optional<Value>(Value::number(v)) : std::nullopt;
+    }
+  } catch (const std::logic_error&) {  // no number at all, or out of range
+    return std::nullopt;
+  }
+  if (like.type() == Type::Bool) {
+    if (text != "true" && text != "false") return std::nullopt;
+    return Value::boolean(text == "true");
+  }
+  return make_string(text);
+}
+
+const char* param_kind(const Value& like) {
+  return like.is_int() ? "an int" : like.type() == Type::Float ? "a number" : "true or false";
+}
+
+// A list item whose type the default does not say: an int, else a number, else a string.
+Value guess_param(const std::string& text) {
+  for (const Value& like : {Value::integer(0), Value::number(0.0)})
+    if (std::optional<Value> v = parse_param(text, like)) return *v;
+  return make_string(text);
 }
 
 std::vector<Value> as_sequence(Interpreter& in, const CallArgs& a, size_t i,
@@ -460,12 +511,7 @@ void define_strings(Interpreter& in) {
         std::string sep = a.get_string(1, "sep", " ");
         if (sep.empty()) throw Error("split(): the separator is empty");
         std::vector<Value> out;
-        size_t start = 0, at;
-        while ((at = s.find(sep, start)) != std::string::npos) {
-          out.push_back(make_string(s.substr(start, at - start)));
-          start = at + sep.size();
-        }
-        out.push_back(make_string(s.substr(start)));
+        for (std::string& piece : split_on(s, sep)) out.push_back(make_string(std::move(piece)));
         return make_list(std::move(out));
       });
   def(in, "strings", "upper(s)", "s in upper case (ASCII).", [](Interpreter&, CallArgs& a) {
@@ -483,9 +529,7 @@ void define_strings(Interpreter& in) {
   def(in, "strings", "trim(s)", "s without leading and trailing blanks.",
       [](Interpreter&, CallArgs& a) {
         a.expect_count(1, 1);
-        const std::string& s = a.get_string(0, "s");
-        size_t b = s.find_first_not_of(" \t\r\n"), e = s.find_last_not_of(" \t\r\n");
-        return make_string(b == std::string::npos ? "" : s.substr(b, e - b + 1));
+        return make_string(trim_blanks(a.get_string(0, "s")));
       });
   def(in, "strings", "replace(s, old, new)", "s with every occurrence of old replaced by new.",
       [](Interpreter&, CallArgs& a) {
@@ -639,7 +683,8 @@ void define_files(Interpreter& in) {
       });
   def(in, "files", "param(name, default)",
       "The value given by `tessera run --set name=value`, read as the type of default; else "
-      "default.",
+      "default. A list default reads a comma-separated list (brackets optional), each item as the "
+      "type of the default's first.",
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(2, 2);
         const std::string& name = a.get_string(0, "name");
@@ -647,27 +692,32 @@ void define_files(Interpreter& in) {
         auto it = in.options().params.find(name);
         if (it == in.options().params.end()) return fallback;
         const std::string& text = it->second;
-        auto bad = [&](const char* what) -> Value {
-          throw Error("param(): --set " + name + "=" + text + " is not " + what +
-                      " (the default is " + repr(fallback) + ")");
+        auto bad = [&](const std::string& what) {
+          return Error("param(): --set " + name + "=" + text + what + " (the default is " +
+                       repr(fallback) + ")");
         };
-        try {
-          size_t used = 0;
-          if (fallback.is_int()) {
-            int64_t v = std::stoll(text, &used);
-            return used == text.size() ? Value::integer(v) : bad("an int");
-          }
-          if (fallback.type() == Type::Float) {
-            double v = std::stod(text, &used);
-            return used == text.size() ? Value::number(v) : bad("a number");
-          }
-        } catch (const std::logic_error&) {
-          return bad(fallback.is_int() ? "an int" : "a number");
+        if (fallback.type() != Type::List) {
+          if (std::optional<Value> v = parse_param(text, fallback)) return *v;
+          throw bad(std::string(" is not ") + param_kind(fallback));
         }
-        if (fallback.type() == Type::Bool)
-          return text == "true" || text == "false" ? Value::boolean(text == "true")
-                                                   : bad("true or false");
-        return make_string(text);
+        const std::vector<Value>& given = fallback.as<ListObj>()->items;
+        std::string inside = trim_blanks(text);
+        if (inside.size() >= 2 && inside.front() == '[' && inside.back() == ']')
+          inside = trim_blanks(inside.substr(1, inside.size() - 2));
+        std::vector<Value> items;
+        if (inside.empty()) return make_list();
+        for (const std::string& item : split_on(inside, ",")) {
+          const std::string t = trim_blanks(item);
+          // An empty default says nothing of its items' type: each reads as a number if it is one.
+          if (given.empty()) {
+            items.push_back(guess_param(t));
+          } else if (std::optional<Value> v = parse_param(t, given.front())) {
+            items.push_back(*v);
+          } else {
+            throw bad(": item '" + t + "' is not " + param_kind(given.front()));
+          }
+        }
+        return make_list(std::move(items));
       });
 }
 
