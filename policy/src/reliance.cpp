@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "tess/base/rng.hpp"
 #include "tess/nn/batch.hpp"
 #include "tess/nn/train.hpp"
 
@@ -51,10 +52,19 @@ std::vector<double> summed_losses(const Policy& p, Model<float>& model, const Da
   return sums;
 }
 
+// At most `n` of `windows`, evenly spaced, in their order.
+std::vector<Window> evenly_spaced(const std::vector<Window>& windows, size_t n) {
+  if (windows.size() <= n) return windows;
+  std::vector<Window> out;
+  for (size_t i = 0; i < n; ++i) out.push_back(windows[i * windows.size() / n]);
+  return out;
+}
+
 }  // namespace
 
 std::vector<StageReliance> instruction_reliance(const Policy& p, const Dataset& data,
-                                                int start_steps, uint64_t seed) {
+                                                int start_steps, uint64_t seed,
+                                                RelianceLimits limits) {
   validate(data, p.config);
   Model<float> model(p.config);  // the weights it acts with; loss() keeps its activations here
   model.params().value = p.ema.size() > 0 ? p.ema : p.model->params().value;
@@ -62,7 +72,9 @@ std::vector<StageReliance> instruction_reliance(const Policy& p, const Dataset& 
   for (const Demo& d : data.demos) tuples.insert(d.instruction);
   const size_t slots = static_cast<size_t>(p.config.slots());
   std::vector<StageReliance> out;
-  for (const auto& [stage, windows] : windows_by_stage(data, start_steps)) {
+  Rng draw(seed);
+  for (const auto& [stage, all_windows] : windows_by_stage(data, start_steps)) {
+    const std::vector<Window> windows = evenly_spaced(all_windows, limits.max_windows);
     std::map<std::vector<int>, std::vector<Window>> by_instruction;
     for (const Window& w : windows)
       by_instruction[data.demos[static_cast<size_t>(w.demo)].instruction].push_back(w);
@@ -71,10 +83,17 @@ std::vector<StageReliance> instruction_reliance(const Policy& p, const Dataset& 
     double told = 0, other_tuple = 0;
     std::vector<double> other_level(slots, 0.0);
     for (const auto& [instruction, ws] : by_instruction) {
-      // As trained, then each other tuple, then each slot's other levels, slot by slot.
-      std::vector<std::vector<int>> told_as{instruction};
+      // As trained, then each other tuple (or a sample of them), then each slot's other levels,
+      // slot by slot.
+      std::vector<std::vector<int>> others;
       for (const std::vector<int>& u : tuples)
-        if (u != instruction) told_as.push_back(u);
+        if (u != instruction) others.push_back(u);
+      if (others.size() > limits.max_other_tuples) {
+        draw.shuffle(others);
+        others.resize(limits.max_other_tuples);
+      }
+      std::vector<std::vector<int>> told_as{instruction};
+      told_as.insert(told_as.end(), others.begin(), others.end());
       for (size_t s = 0; s < slots; ++s)
         for (int shift = 1; shift < p.config.levels[s]; ++shift) {
           told_as.push_back(instruction);
@@ -83,8 +102,7 @@ std::vector<StageReliance> instruction_reliance(const Policy& p, const Dataset& 
       const std::vector<double> sums = summed_losses(p, model, data, ws, told_as, seed);
       size_t i = 0;
       told += sums[i++];
-      for (; i < tuples.size(); ++i)
-        other_tuple += sums[i] / static_cast<double>(tuples.size() - 1);
+      for (; i <= others.size(); ++i) other_tuple += sums[i] / static_cast<double>(others.size());
       for (size_t s = 0; s < slots; ++s)
         for (int shift = 1; shift < p.config.levels[s]; ++shift)
           other_level[s] += sums[i++] / (p.config.levels[s] - 1);

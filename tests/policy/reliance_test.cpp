@@ -34,6 +34,29 @@ TEST(Reliance, APolicyThatMustReadItsInstructionIsFarOffWhenToldAnother) {
   EXPECT_EQ(again[0].other_tuple, r[0].other_tuple);
 }
 
+TEST(Reliance, ALargeSetIsMeasuredOnASampleOfItsTuplesAndWindows) {
+  const PolicyConfig c = small_config(2, 4, {3});
+  Dataset data = smooth_demos(c, 3, 24, 1);  // instructions 0, 1 and 2
+  for (size_t d = 1; d < 3; ++d) {           // only the instruction tells them apart
+    data.demos[d].obs = data.demos[0].obs;
+    data.demos[d].proprio = data.demos[0].proprio;
+  }
+  const Policy p = train_policy(data, c, tiny_schedule(800));
+  const std::vector<StageReliance> whole = instruction_reliance(p, data);
+  const std::vector<StageReliance> sampled = instruction_reliance(p, data, 16, 7, {1, 12});
+  ASSERT_FALSE(sampled.empty());
+  EXPECT_GT(whole[0].windows, 12);
+  EXPECT_EQ(sampled[0].windows, 12);
+  EXPECT_GT(sampled[0].other_tuple, 10.0) << "loss " << sampled[0].loss;
+  EXPECT_NE(sampled[0].other_tuple, whole[0].other_tuple);
+  const std::vector<StageReliance> again = instruction_reliance(p, data, 16, 7, {1, 12});
+  EXPECT_EQ(again[0].other_tuple, sampled[0].other_tuple);
+  // Limits the set is within change nothing.
+  const std::vector<StageReliance> within = instruction_reliance(p, data, 16, 7, {2, 100000});
+  EXPECT_EQ(within[0].other_tuple, whole[0].other_tuple);
+  EXPECT_EQ(within[0].loss, whole[0].loss);
+}
+
 TEST(Reliance, AnInstructionThatSaysNothingNewBarelyMovesThePolicy) {
   const PolicyConfig c = small_config(2, 4, {2});
   Dataset data = smooth_demos(c, 2, 24, 1);  // the observations tell the two demos apart

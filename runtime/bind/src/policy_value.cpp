@@ -397,7 +397,9 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "how many have that stage start; a few, for a regrasp). tuple is how "
       "many times the flow-matching loss there grows when the policy is told another of data's "
       "instructions, slots the same when one slot names another level. A policy that reads its "
-      "instruction shows tens; one that blends the candidates, and misses its own tuples, near 1.",
+      "instruction shows tens; one that blends the candidates, and misses its own tuples, near 1. "
+      "A set of more than 16 tuples is told a sample of 15 others, and a stage of more than 32768 "
+      "windows (2048 demos) reads that many of them.",
       [converted](Interpreter&, CallArgs& a) {
         a.expect_count(2, 2);
         const PolicyValue& p = policy_arg(a, 0, "policy");

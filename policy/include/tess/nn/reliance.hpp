@@ -27,7 +27,16 @@ struct StageReliance {
 
 // Per stage start present in `data`, in stage order, with the weights the policy acts with (its
 // EMA when it has one); the flow noise and time come from `seed`. A slot of one level gets 0.
+// The cost grows with the windows times the tuples, so a large set is measured on a sample: each
+// instruction is told at most `max_other_tuples` of the others (drawn with `seed`), and a stage
+// reads at most `max_windows` of its windows (evenly spaced). The defaults leave every set up to
+// 16 tuples and 2048 demos whole.
+struct RelianceLimits {
+  size_t max_other_tuples = 15;
+  size_t max_windows = 32768;
+};
 std::vector<StageReliance> instruction_reliance(const Policy& policy, const Dataset& data,
-                                                int start_steps = 16, uint64_t seed = 7);
+                                                int start_steps = 16, uint64_t seed = 7,
+                                                RelianceLimits limits = {});
 
 }  // namespace tess::nn
