@@ -54,6 +54,8 @@ void check_options(const TrainOptions& o) {
     throw std::invalid_argument("train: start_steps must be >= 0 and start_repeat >= 1, got " +
                                 std::to_string(o.start_steps) + " and " +
                                 std::to_string(o.start_repeat));
+  if (o.starts_first < 0 || (o.starts_first > 0 && o.start_steps == 0))
+    throw std::invalid_argument("train: starts_first must be >= 0, and needs start_steps > 0");
 }
 
 // The windows' observations (`given`, or the demos' own) with every token's position moved by
@@ -151,6 +153,9 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng,
   const std::vector<Window> extra =
       extra_start_windows(data, o.start_steps, o.start_repeat, o.start_grasps);
   all.insert(all.end(), extra.begin(), extra.end());
+  const std::vector<Window> starts = o.starts_first > 0
+                                         ? stage_start_windows(data, o.start_steps, o.start_grasps)
+                                         : std::vector<Window>{};
   std::vector<size_t> order(all.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   size_t cursor = order.size();  // forces a shuffle before the first batch
@@ -182,6 +187,10 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng,
   for (int step = start; step < o.steps; ++step) {
     // Epochs of a fresh Fisher-Yates shuffle: every window once per epoch.
     for (int b = 0; b < o.batch; ++b) {
+      if (step < o.starts_first && !starts.empty()) {
+        picked[static_cast<size_t>(b)] = starts[data_rng.below(starts.size())];
+        continue;
+      }
       if (cursor == order.size()) {
         for (size_t i = order.size(); i > 1; --i)
           std::swap(order[i - 1], order[data_rng.below_modulo(i)]);

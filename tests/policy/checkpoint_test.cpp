@@ -238,6 +238,25 @@ TEST_F(Checkpoint, TrainingWithObsNoiseResumesToTheSameBits) {
   EXPECT_NE(train_policy(data, c, whole_options).losses, whole.losses);
 }
 
+// A run stopped during starts_first (a checkpoint at step 10, within its 15 steps) resumes to the
+// same bits: the draws of its batches come from the data stream the checkpoint keeps.
+TEST_F(Checkpoint, TrainingStoppedDuringStartsFirstResumesToTheSameBits) {
+  const PolicyConfig c = test::small_config(2, 4, {2, 3});
+  const Dataset data = test::smooth_demos(c, 3, 10, 5);
+  TrainOptions whole_options = resumable("");
+  whole_options.starts_first = 15;
+  const Policy whole = train_policy(data, c, whole_options);
+  TrainOptions o = whole_options;
+  o.checkpoint_path = path("s.tpol.partial");
+  o.progress = [](const TrainProgress& p) {
+    if (p.step == 15) throw Stopped();
+  };
+  EXPECT_THROW(train_policy(data, c, o), Stopped);
+  EXPECT_EQ(load_training(o.checkpoint_path).state.step, 10);
+  o.progress = nullptr;
+  expect_same_training(train_policy(data, c, o), whole);
+}
+
 TEST_F(Checkpoint, TrainingStoppedPartWayResumesToTheSameBits) {
   const PolicyConfig c = test::small_config(2, 4, {2, 3});
   const Dataset data = test::smooth_demos(c, 3, 10, 5);

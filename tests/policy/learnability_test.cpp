@@ -11,6 +11,7 @@
 #include "tess/nn/batch.hpp"
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/relative.hpp"
+#include "tess/nn/reliance.hpp"
 #include "tess/nn/train.hpp"
 #include "test_util.hpp"
 
@@ -127,6 +128,26 @@ TEST(StartWindows, RepeatedStartWindowsChangeTrainingAndBadValuesAreNamed) {
   EXPECT_NE(plain.losses, weighted.losses);
   o.start_repeat = 0;
   test::expect_error<std::invalid_argument>([&] { train_policy(data, c, o); }, "start_repeat");
+}
+
+// starts_first trains on the stage-start windows alone at first: where only the instruction
+// decides. A policy trained on nothing else fits those windows better than one that saw them
+// among all the others for the same steps.
+TEST(StartWindows, StartsFirstTrainsOnTheStageStartWindowsAlone) {
+  const PolicyConfig c = test::small_config(2, 4, {2});
+  const Dataset data = test::smooth_demos(c, 4, 40, 6);
+  TrainOptions o = test::tiny_schedule(300);
+  o.start_steps = 2;
+  o.start_repeat = 1;
+  const Policy plain = train_policy(data, c, o);
+  o.starts_first = o.steps;
+  const Policy first = train_policy(data, c, o);
+  EXPECT_NE(plain.losses, first.losses);
+  const double plain_loss = instruction_reliance(plain, data, 2).at(0).loss;
+  const double first_loss = instruction_reliance(first, data, 2).at(0).loss;
+  EXPECT_LT(first_loss, 0.5 * plain_loss) << plain_loss;
+  o.start_steps = 0;
+  test::expect_error<std::invalid_argument>([&] { train_policy(data, c, o); }, "starts_first");
 }
 
 TEST(IdentityInit, ScalesTheEntityAndInstructionEmbeddingsOnly) {

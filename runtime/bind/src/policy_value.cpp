@@ -82,6 +82,7 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   o.start_steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_steps", 16));
   o.start_repeat = static_cast<int>(a.get_int(CallArgs::keyword_only, "start_repeat", 16));
   o.start_grasps = a.get_bool(CallArgs::keyword_only, "start_grasps", false);
+  o.starts_first = static_cast<int>(a.get_int(CallArgs::keyword_only, "starts_first", 0));
   o.identity_init = a.get_number(CallArgs::keyword_only, "identity_init", 1.0);
   // How often a training checkpoint is written: it changes only what a killed run redoes, not the
   // result, so it is not part of the key.
@@ -94,11 +95,12 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
     throw lang::Error(a.function() + "(): time must be \"uniform\" or \"beta\"");
   if (o.steps < 1 || o.batch < 1 || o.threads < 1 || o.warmup < 0 || !(o.lr > 0) || o.ema < 0 ||
       o.ema >= 1 || o.start_steps < 0 || o.start_repeat < 1 || !(o.identity_init > 0) ||
-      o.checkpoint_every < 1)
+      o.checkpoint_every < 1 || o.starts_first < 0 || (o.starts_first > 0 && o.start_steps == 0))
     throw lang::Error(
         a.function() +
         "(): steps, batch, threads, start_repeat and checkpoint_every must be 1 or more, "
-        "start_steps 0 or more, lr and identity_init above 0, ema in [0, 1)");
+        "start_steps and starts_first 0 or more (starts_first needs start_steps), lr and "
+        "identity_init above 0, ema in [0, 1)");
   describe["steps"] = o.steps;
   describe["batch"] = o.batch;
   describe["lr"] = o.lr;
@@ -109,6 +111,7 @@ nn::TrainOptions train_options(Interpreter& in, const CallArgs& a, json& describ
   describe["time"] = time;
   describe["start"] = {o.start_steps, o.start_repeat, "shared by a demo's stages"};
   if (o.start_grasps) describe["start"].push_back("and grasps");  // absent: the keys before it
+  if (o.starts_first > 0) describe["starts_first"] = o.starts_first;
   describe["identity_init"] = o.identity_init;
   return o;
 }
@@ -198,7 +201,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       in, calls, "experiments",
       "train_policy(data, obs: \"state\", steps: 2000, batch: 64, lr: 0.0003, warmup: nil, ema: 0, "
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
-      "start_repeat: 16, start_grasps: false, "
+      "start_repeat: 16, start_grasps: false, starts_first: 0, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
       "encoder_layouts: 8000, encoder_grasps: 0, encoder_lr: 0, encoder_supervision: 1.0, "
       "encoder_shift: 0, "
@@ -210,7 +213,8 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "object "
       "to the encoder's pretraining frames. start_grasps: true draws the first start_steps steps "
       "after every grasp as often as those of a stage (where a carried object's receptacle is "
-      "chosen).",
+      "chosen). starts_first: k draws the first k steps' batches from those stage-start windows "
+      "alone, so that the instruction is read before the rest of the data is seen.",
       [converted](Interpreter& in, CallArgs& a) {
         a.expect_count(1, 1);
         const DatasetValue& d = dataset_arg(a, 0, "data");
@@ -349,7 +353,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "finetune(policy, data, steps: 1000, lr: 0.001, batch: 64, warmup: nil, ema: 0, time: "
       "\"uniform\", "
       "threads: 1, freeze: [], seed: nil, start_steps: 16, start_repeat: 16, start_grasps: false, "
-      "checkpoint_every: 1000)",
+      "starts_first: 0, checkpoint_every: 1000)",
       "Continues training a policy on new data from its weights, optimizer and normalisation "
       "(cached).",
       [converted](Interpreter& in, CallArgs& a) {

@@ -137,6 +137,7 @@ json options(const nn::TrainOptions& o) {
           {"start_steps", o.start_steps},
           {"start_repeat", o.start_repeat},
           {"start_grasps", o.start_grasps},
+          {"starts_first", o.starts_first},
           {"identity_init", o.identity_init},
           {"freeze", o.freeze},
           {"encoder_lr", o.encoder_lr},
@@ -166,6 +167,7 @@ nn::TrainOptions options(const json& j) {
   o.start_steps = j.at("start_steps");
   o.start_repeat = j.at("start_repeat");
   o.start_grasps = j.at("start_grasps");
+  o.starts_first = j.at("starts_first");
   o.identity_init = j.at("identity_init");
   o.freeze = j.at("freeze").get<std::vector<std::string>>();
   o.encoder_lr = j.at("encoder_lr");

@@ -39,6 +39,10 @@ struct TrainOptions {
   int start_steps = 0;
   int start_repeat = 1;
   bool start_grasps = false;  // every grasp starts such windows too (stage_starts' `grasps`)
+  // The first starts_first steps draw their batches from those windows alone (at random, with
+  // replacement), so that the instruction is read before the rest of the data teaches the policy
+  // to follow the motion; the epochs of all windows begin after them. Needs start_steps > 0.
+  int starts_first = 0;
   // Initial std of the entity-token and instruction embeddings (train_policy only). At 0.02 the
   // projected token content outweighs a token's identity ~30x and the instruction queries take
   // many thousands of steps to single out their entity; 1.0 starts them comparable.
