@@ -185,7 +185,8 @@ void run(Policy& policy, const Dataset& data, const TrainOptions& o, Rng& rng,
   std::vector<Window> picked(static_cast<size_t>(o.batch));
   Eigen::MatrixXf noisy;  // the batch's observations with obs_noise
   for (int step = start; step < o.steps; ++step) {
-    // Epochs of a fresh Fisher-Yates shuffle: every window once per epoch.
+    // starts_first's steps draw stage-start windows; then epochs of a fresh Fisher-Yates
+    // shuffle: every window once per epoch.
     for (int b = 0; b < o.batch; ++b) {
       if (step < o.starts_first && !starts.empty()) {
         picked[static_cast<size_t>(b)] = starts[data_rng.below(starts.size())];
