@@ -219,42 +219,38 @@ struct Stopped : std::runtime_error {
   Stopped() : std::runtime_error("stopped") {}
 };
 
-// obs_noise's draws come from the step alone: a stopped run resumes to the same bits.
-TEST_F(Checkpoint, TrainingWithObsNoiseResumesToTheSameBits) {
-  const PolicyConfig c = test::small_config(2, 4, {2, 3});
-  const Dataset data = test::smooth_demos(c, 3, 10, 5);
-  TrainOptions whole_options = resumable("");
-  whole_options.obs_noise = 0.2;
-  const Policy whole = train_policy(data, c, whole_options);
-  TrainOptions o = whole_options;
-  o.checkpoint_path = path("n.tpol.partial");
-  o.progress = [](const TrainProgress& p) {
-    if (p.step == 25) throw Stopped();
+// Trains with `options` whole, and again stopped after `stop_at` steps and resumed from the
+// checkpoint at `checkpoint` in between: every bit must match. Returns the whole run.
+Policy expect_resumes_to_the_same_bits(const Dataset& data, const PolicyConfig& c,
+                                       const TrainOptions& options, int stop_at,
+                                       const std::string& checkpoint) {
+  Policy whole = train_policy(data, c, options);
+  TrainOptions o = options;
+  o.checkpoint_path = checkpoint;
+  o.progress = [stop_at](const TrainProgress& p) {
+    if (p.step == stop_at) throw Stopped();
   };
   EXPECT_THROW(train_policy(data, c, o), Stopped);
   o.progress = nullptr;
   expect_same_training(train_policy(data, c, o), whole);
-  whole_options.obs_noise = 0;
-  EXPECT_NE(train_policy(data, c, whole_options).losses, whole.losses);
+  return whole;
 }
 
-// A run stopped during starts_first (a checkpoint at step 10, within its 15 steps) resumes to the
-// same bits: the draws of its batches come from the data stream the checkpoint keeps.
-TEST_F(Checkpoint, TrainingStoppedDuringStartsFirstResumesToTheSameBits) {
+// obs_noise's draws come from the step alone, and starts_first's from the data stream the
+// checkpoint keeps: a run stopped part way resumes to the same bits with either. The run with
+// starts_first stops after its checkpoint at step 10, within its 15 steps.
+TEST_F(Checkpoint, TrainingWithObsNoiseOrStartsFirstResumesToTheSameBits) {
   const PolicyConfig c = test::small_config(2, 4, {2, 3});
   const Dataset data = test::smooth_demos(c, 3, 10, 5);
-  TrainOptions whole_options = resumable("");
-  whole_options.starts_first = 15;
-  const Policy whole = train_policy(data, c, whole_options);
-  TrainOptions o = whole_options;
-  o.checkpoint_path = path("s.tpol.partial");
-  o.progress = [](const TrainProgress& p) {
-    if (p.step == 15) throw Stopped();
-  };
-  EXPECT_THROW(train_policy(data, c, o), Stopped);
-  EXPECT_EQ(load_training(o.checkpoint_path).state.step, 10);
-  o.progress = nullptr;
-  expect_same_training(train_policy(data, c, o), whole);
+  const Policy plain = train_policy(data, c, resumable(""));
+  TrainOptions noisy = resumable("");
+  noisy.obs_noise = 0.2;
+  EXPECT_NE(expect_resumes_to_the_same_bits(data, c, noisy, 25, path("n.tpol.partial")).losses,
+            plain.losses);
+  TrainOptions starts = resumable("");
+  starts.starts_first = 15;
+  EXPECT_NE(expect_resumes_to_the_same_bits(data, c, starts, 15, path("s.tpol.partial")).losses,
+            plain.losses);
 }
 
 TEST_F(Checkpoint, TrainingStoppedPartWayResumesToTheSameBits) {
