@@ -219,11 +219,12 @@ struct Stopped : std::runtime_error {
   Stopped() : std::runtime_error("stopped") {}
 };
 
-// Trains with `options` whole, and again stopped after `stop_at` steps and resumed from the
-// checkpoint at `checkpoint` in between: every bit must match. Returns the whole run.
+// Trains with `options` whole, and again stopped after `stop_at` steps (its last checkpoint,
+// at `checkpoint`, written at step `checkpointed`) and resumed from it: every bit must match.
+// Returns the whole run.
 Policy expect_resumes_to_the_same_bits(const Dataset& data, const PolicyConfig& c,
                                        const TrainOptions& options, int stop_at,
-                                       const std::string& checkpoint) {
+                                       const std::string& checkpoint, int checkpointed) {
   Policy whole = train_policy(data, c, options);
   TrainOptions o = options;
   o.checkpoint_path = checkpoint;
@@ -231,6 +232,7 @@ Policy expect_resumes_to_the_same_bits(const Dataset& data, const PolicyConfig& 
     if (p.step == stop_at) throw Stopped();
   };
   EXPECT_THROW(train_policy(data, c, o), Stopped);
+  EXPECT_EQ(load_training(checkpoint).state.step, checkpointed);
   o.progress = nullptr;
   expect_same_training(train_policy(data, c, o), whole);
   return whole;
@@ -245,11 +247,11 @@ TEST_F(Checkpoint, TrainingWithObsNoiseOrStartsFirstResumesToTheSameBits) {
   const Policy plain = train_policy(data, c, resumable(""));
   TrainOptions noisy = resumable("");
   noisy.obs_noise = 0.2;
-  EXPECT_NE(expect_resumes_to_the_same_bits(data, c, noisy, 25, path("n.tpol.partial")).losses,
+  EXPECT_NE(expect_resumes_to_the_same_bits(data, c, noisy, 25, path("n.tpol.partial"), 20).losses,
             plain.losses);
   TrainOptions starts = resumable("");
   starts.starts_first = 15;
-  EXPECT_NE(expect_resumes_to_the_same_bits(data, c, starts, 15, path("s.tpol.partial")).losses,
+  EXPECT_NE(expect_resumes_to_the_same_bits(data, c, starts, 15, path("s.tpol.partial"), 10).losses,
             plain.losses);
 }
 
