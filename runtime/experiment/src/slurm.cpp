@@ -176,21 +176,28 @@ std::optional<std::set<size_t>> queued_tasks(const std::string& job, std::string
   }
   std::set<size_t> tasks;
   std::stringstream lines(r.output);
-  for (std::string id; lines >> id;) {
-    const auto us = id.find('_');
-    if (us == std::string::npos) continue;
-    const std::string task = id.substr(us + 1);
-    if (!task.empty() && task[0] == '[') {  // a pending range "[0-7]" or "[2,4-5%2]"
-      std::stringstream parts(task.substr(1, task.find_first_of("]%") - 1));
-      for (std::string p; std::getline(parts, p, ',');) {
-        const auto dash = p.find('-');
-        const size_t lo = std::stoul(p),
-                     hi = dash == std::string::npos ? lo : std::stoul(p.substr(dash + 1));
-        for (size_t t = lo; t <= hi; ++t) tasks.insert(t);
+  try {
+    for (std::string id; lines >> id;) {
+      const auto us = id.find('_');
+      if (us == std::string::npos) continue;
+      const std::string task = id.substr(us + 1);
+      if (!task.empty() && task[0] == '[') {  // a pending range "[0-7]" or "[2,4-5%2]"
+        std::stringstream parts(task.substr(1, task.find_first_of("]%") - 1));
+        for (std::string p; std::getline(parts, p, ',');) {
+          const auto dash = p.find('-');
+          const size_t lo = std::stoul(p),
+                       hi = dash == std::string::npos ? lo : std::stoul(p.substr(dash + 1));
+          for (size_t t = lo; t <= hi; ++t) tasks.insert(t);
+        }
+      } else {
+        tasks.insert(std::stoul(task));
       }
-    } else {
-      tasks.insert(std::stoul(task));
     }
+  } catch (const std::logic_error&) {
+    // Not a list of job ids: a squeue that timed out on a silent controller can still exit 0
+    // with its complaint ("slurm_load_jobs error: ...") in the output.
+    error = r.output;
+    return std::nullopt;
   }
   return tasks;
 }
