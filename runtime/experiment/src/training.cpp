@@ -2,6 +2,8 @@
 #include "tess/experiment/training.hpp"
 
 #include <cstdio>
+#include <exception>
+#include <mutex>
 
 #include "tess/base/fnv1a.hpp"
 #include "tess/experiment/cache_lock.hpp"
@@ -12,6 +14,10 @@
 #include "tess/experiment/tokens.hpp"
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/observation.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace tess::experiment {
 
@@ -64,26 +70,66 @@ std::vector<std::uint8_t> interleaved_frames(const data::DemoRecord& d) {
   return out;
 }
 
+// Demo i of `d` converted for training.
+nn::Demo converted_demo(const data::Dataset& d, const DemosFacts& facts, int i,
+                        const std::string& obs, const nn::FrozenEncoder* encoder,
+                        const nn::PoseEncoder* pose, bool keypoints, bool frames,
+                        std::mutex& reading) {
+  data::DemoRecord demo;
+  {
+    const std::lock_guard<std::mutex> lock(reading);  // the HDF5 library is not thread-safe
+    demo = d.read(i, obs == "rgb");
+  }
+  if (obs == "rgb" && demo.image_height == 0)
+    throw data::DataError(d.path() +
+                          ": made with images: false, so obs: \"rgb\" cannot train on it");
+  nn::Demo nd = to_nn_demo(demo, obs, encoder, pose, keypoints, facts.entities());
+  nd.instruction = levels_of(facts, demo, d.path(), i);
+  if (frames) nd.frames = interleaved_frames(demo);
+  return nd;
+}
+
+// Every demo of `d` converted, on `threads` threads: each encodes with its own copy of the
+// encoder (encode() reuses its activations), and a demo's tokens do not depend on which thread
+// made them. The first bad demo's error is thrown, as a loop over the demos would.
 std::shared_ptr<const TrainingData> convert(const data::Dataset& d, const std::string& obs,
                                             const nn::PoseEncoder* pose, bool keypoints,
-                                            bool frames) {
+                                            bool frames, int threads) {
   auto td = std::make_shared<TrainingData>();
   td->facts = demos_facts(d);
-  std::unique_ptr<nn::FrozenEncoder> encoder;
-  if (obs == "rgb" && !pose) encoder = std::make_unique<nn::FrozenEncoder>(encoder_for(td->facts));
-  const int entities = td->facts.entities();
-  Progress progress(obs == "rgb" ? "encode frames" : "load demos", d.size(), "demos");
-  for (int i = 0; i < d.size(); ++i) {
-    data::DemoRecord demo = d.read(i, obs == "rgb");
-    if (obs == "rgb" && demo.image_height == 0)
-      throw data::DataError(d.path() +
-                            ": made with images: false, so obs: \"rgb\" cannot train on it");
-    nn::Demo nd = to_nn_demo(demo, obs, encoder.get(), pose, keypoints, entities);
-    nd.instruction = levels_of(td->facts, demo, d.path(), i);
-    if (frames) nd.frames = interleaved_frames(demo);
-    td->data.demos.push_back(std::move(nd));
-    progress.update(i + 1);
+  const int n = d.size(), T = std::max(1, threads);
+  std::vector<std::unique_ptr<nn::PoseEncoder>> poses;  // one per thread
+  std::vector<std::unique_ptr<nn::FrozenEncoder>> randoms;
+  for (int k = 0; k < T; ++k) {
+    if (pose)
+      poses.push_back(std::make_unique<nn::PoseEncoder>(*pose));
+    else if (obs == "rgb")
+      randoms.push_back(std::make_unique<nn::FrozenEncoder>(encoder_for(td->facts)));
   }
+  td->data.demos.resize(static_cast<std::size_t>(n));
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
+  Progress progress(obs == "rgb" ? "encode frames" : "load demos", n, "demos");
+  std::mutex reading, counting;
+  long done = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(T)
+  for (int i = 0; i < n; ++i) {
+#ifdef _OPENMP
+    const auto k = static_cast<std::size_t>(omp_get_thread_num());
+#else
+    const std::size_t k = 0;
+#endif
+    try {
+      td->data.demos[static_cast<std::size_t>(i)] =
+          converted_demo(d, td->facts, i, obs, randoms.empty() ? nullptr : randoms[k].get(),
+                         poses.empty() ? nullptr : poses[k].get(), keypoints, frames, reading);
+    } catch (...) {
+      errors[static_cast<std::size_t>(i)] = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(counting);
+    progress.update(++done);
+  }
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   progress.finish();
   return td;
 }
@@ -109,7 +155,7 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
   if (t.finetune) {
     std::shared_ptr<const TrainedPolicy> base = t.loaded_base;
     if (!base) base = std::make_shared<const TrainedPolicy>(load_trained_policy(t.base));
-    auto td = cache.get(*data, *base, opts.encoder_lr > 0);
+    auto td = cache.get(*data, *base, opts.encoder_lr > 0, opts.threads);
     const nn::Policy& src = *base->policy;
     auto copy = std::make_shared<nn::Policy>(src.config);
     copy->model->params().value = src.model->params().value;
@@ -128,9 +174,9 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
   std::shared_ptr<const nn::PoseEncoder> pose = t.loaded_encoder;
   if (!pose && !t.pose_encoder.empty())
     pose = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(t.pose_encoder));
-  auto td = t.true_poses ? cache.get(*data, "state", nullptr, false)
+  auto td = t.true_poses ? cache.get(*data, "state", nullptr, false, false, opts.threads)
                          : cache.get(*data, t.obs, pose.get(), nn::reads_keypoints(t.config),
-                                     opts.encoder_lr > 0);
+                                     opts.encoder_lr > 0, opts.threads);
   std::unique_ptr<const SupervisionFrames> supervision;
   if (opts.encoder_lr > 0 && pose && t.supervision_weight > 0)
     supervision =
@@ -150,7 +196,8 @@ TrainedPolicy train_once(const Training& t, const nn::TrainOptions& opts,
 std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& d,
                                                            const std::string& obs,
                                                            const nn::PoseEncoder* pose,
-                                                           bool keypoints, bool frames) {
+                                                           bool keypoints, bool frames,
+                                                           int threads) {
   std::string key = d.info().key + "/" + obs;
   if (pose) {
     key += "/pose-" + weights_key(*pose);  // one loaded again from the cache converts nothing twice
@@ -160,15 +207,16 @@ std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& 
   keypoints = keypoints && pose;
   frames = frames && pose;
   if (auto it = converted_.find(key); it != converted_.end()) return it->second;
-  auto td = convert(d, obs, pose, keypoints, frames);
+  auto td = convert(d, obs, pose, keypoints, frames, threads);
   converted_[key] = td;
   return td;
 }
 
 std::shared_ptr<const TrainingData> TrainingDataCache::get(const data::Dataset& d,
-                                                           const TrainedPolicy& p, bool frames) {
-  auto td =
-      get(d, p.obs, p.policy->pose_encoder.get(), nn::reads_keypoints(p.policy->config), frames);
+                                                           const TrainedPolicy& p, bool frames,
+                                                           int threads) {
+  auto td = get(d, p.obs, p.policy->pose_encoder.get(), nn::reads_keypoints(p.policy->config),
+                frames, threads);
   if (td->facts.vocab != p.vocab)
     throw std::runtime_error("the dataset's instruction levels differ from the policy's");
   return td;

@@ -13,6 +13,7 @@
 #include "agents.hpp"
 #include "policies.hpp"
 #include "tess/base/fnv1a.hpp"
+#include "tess/experiment/tokens.hpp"
 #include "tess/nn/checkpoint.hpp"
 #include "tess/nn/observation.hpp"
 
@@ -322,6 +323,34 @@ TEST_F(StageTest, GraspLayoutsShowTheHandAtAndHoldingAnObject) {
   EXPECT_GT(highest, rest + 0.03);  // lifted in the gripper
   const auto again = supervision_frames(d, cfg, 0, 12, 1.0f);
   EXPECT_EQ(again->pixels, grasps->pixels);
+}
+
+// Converting a camera dataset encodes its demos on the training's threads, each with its own
+// copy of the encoder: the tokens are those of one encoder reading the demos one by one.
+TEST_F(StageTest, FramesEncodedOnTwoThreadsGiveTheTokensOfOne) {
+  const data::Dataset d = data::Dataset::open(demos_file(true).string());
+  nn::PoseEncoderConfig cfg;
+  cfg.height = cfg.width = kPickPlace.scene().camera.height;
+  cfg.targets = 4 * nn::kPoseDim;
+  cfg.seed = 3;
+  const nn::PoseEncoder encoder(cfg);
+  for (const bool keypoints : {false, true}) {
+    TrainingDataCache one, two;
+    const auto serial = one.get(d, "rgb", &encoder, keypoints, false, 1);
+    const auto threaded = two.get(d, "rgb", &encoder, keypoints, false, 2);
+    ASSERT_EQ(threaded->data.demos.size(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      const data::DemoRecord r = d.read(i, true);
+      const Eigen::MatrixXf expected = pose_tokens(
+          encoder, r.agentview_image.data(), r.robot0_eye_in_hand_image.data(), r.steps, keypoints);
+      const nn::Demo& a = serial->data.demos[static_cast<std::size_t>(i)];
+      const nn::Demo& b = threaded->data.demos[static_cast<std::size_t>(i)];
+      EXPECT_TRUE(a.obs == expected) << "demo " << i;
+      EXPECT_TRUE(b.obs == expected) << "demo " << i << ", keypoints " << keypoints;
+      EXPECT_TRUE(b.proprio == a.proprio);
+      EXPECT_EQ(b.instruction, a.instruction);
+    }
+  }
 }
 
 }  // namespace

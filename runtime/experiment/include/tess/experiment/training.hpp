@@ -59,14 +59,14 @@ class TrainingDataCache {
  public:
   // `keypoints`: a pose-encoder policy's tokens carry the encoder's keypoints (ignored without
   // `pose`). `frames`: the demos keep their camera images, for an encoder trained with the
-  // policy (ignored without `pose`).
+  // policy (ignored without `pose`). `threads` encode the frames.
   std::shared_ptr<const TrainingData> get(const data::Dataset& d, const std::string& obs,
                                           const nn::PoseEncoder* pose, bool keypoints,
-                                          bool frames = false);
+                                          bool frames = false, int threads = 1);
   // `d` as trained policy `p` reads it (its observation mode, pose encoder and keypoints);
   // throws std::runtime_error when d's instruction levels are not the policy's.
   std::shared_ptr<const TrainingData> get(const data::Dataset& d, const TrainedPolicy& p,
-                                          bool frames = false);
+                                          bool frames = false, int threads = 1);
 
  private:
   std::map<std::string, std::shared_ptr<const TrainingData>> converted_;
