@@ -6,7 +6,8 @@
 // split into its mean over each demo (an offset for the whole episode, evaluate's obs_noise) and
 // what varies within the demo about it (obs_jitter); the squares of the two add up to its square.
 // Then the objects' error along each axis, and how well the keypoints that pretraining
-// supervised place the objects in each camera (keypoint_report).
+// supervised place the objects in each camera (keypoint_report), and what a readout that trusts
+// the eye-in-hand keypoint where it agrees with the regression would give (gated_ray_report).
 // Usage: encoder_errors DATASET.hdf5 ENCODER.tenc|POLICY.tpol...
 #include <algorithm>
 #include <cmath>
@@ -185,6 +186,57 @@ void keypoint_report(const std::vector<Seen>& seen, const nn::PoseEncoderConfig&
               bounds, 1000 * std::sqrt(bound_sq / bounds));
 }
 
+// A readout that trusts the eye-in-hand keypoint where it agrees with the regression: the ray
+// through it met with the regressed height replaces the regressed x and y when the two lie within
+// `gate` metres of each other. Its rms error over x and y, against the regression's, by the
+// hand's true distance from the object.
+void gated_ray_report(const std::vector<Seen>& seen, const nn::PoseEncoderConfig& cfg,
+                      int scene_objects, double gate) {
+  constexpr double kEdges[] = {0.03, 0.06, 0.12, 1e9};
+  const int F = cfg.features, objects = std::min(F, scene_objects);
+  double reg[4] = {}, gated[4] = {};
+  long n[4] = {}, used[4] = {};
+  for (const Seen& s : seen) {
+    const data::DemoRecord& r = *s.r;
+    for (int t = 0; t < r.steps; ++t) {
+      sim::Pose eef;
+      std::copy_n(r.robot0_eef_pos.begin() + 3 * t, 3, eef.pos.begin());
+      std::copy_n(r.robot0_eef_quat.begin() + 4 * t, 4, eef.quat.begin());
+      const Eigen::Vector3d hand(eef.pos[0], eef.pos[1], eef.pos[2]);
+      const sim::CameraView view = sim::camera_view(sim::CameraId::eye_in_hand, eef);
+      const Eigen::Vector3d eye(view.eye[0], view.eye[1], view.eye[2]);
+      for (int e = 0; e < objects; ++e) {
+        const Eigen::Vector3d at = s.truth.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
+        const Eigen::Vector3d guess = s.est.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
+        const auto [x, y] = nn::keypoint_pixel(cfg, s.points(2 * F + e, t), s.points(3 * F + e, t));
+        const std::array<double, 3> dir = sim::pixel_ray(view, x, y, cfg.width, cfg.height);
+        const Eigen::Vector3d ray(dir[0], dir[1], dir[2]);
+        Eigen::Vector3d out = guess;
+        bool use = false;
+        if (ray.z() < -1e-6) {
+          const Eigen::Vector3d p = eye + (guess.z() - eye.z()) / ray.z() * ray;
+          if ((p - guess).head<2>().norm() <= gate) {
+            out.head<2>() = p.head<2>();
+            use = true;
+          }
+        }
+        int b = 0;
+        while ((at - hand).norm() > kEdges[b]) ++b;
+        reg[b] += (guess - at).head<2>().squaredNorm() / 2;
+        gated[b] += (out - at).head<2>().squaredNorm() / 2;
+        used[b] += use;
+        ++n[b];
+      }
+    }
+  }
+  const char* bins[] = {"up to 3 cm", "3-6 cm", "6-12 cm", "farther"};
+  std::printf("  gated ray (gate %.0f mm), rms over x and y, regression -> gated (share used):",
+              1000 * gate);
+  for (int b = 0; b < 4; ++b)
+    std::printf(" %s %.1f -> %.1f (%.0f%%)%s", bins[b], 1000 * std::sqrt(reg[b] / n[b]),
+                1000 * std::sqrt(gated[b] / n[b]), 100.0 * used[b] / n[b], b < 3 ? "," : "\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -201,6 +253,8 @@ int main(int argc, char** argv) {
       const std::vector<Seen> seen = encode(demos, *enc);
       report(seen, enc->config().targets / nn::kPoseDim, objects, argv[k]);
       keypoint_report(seen, enc->config(), objects);
+      for (double gate : {0.02, 0.04, 0.06, 0.1})
+        gated_ray_report(seen, enc->config(), objects, gate);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "encoder_errors: %s\n", e.what());
