@@ -63,8 +63,36 @@ std::vector<Seen> encode(const std::vector<data::DemoRecord>& demos, const nn::P
   return out;
 }
 
+// The bins of the hand's distance from an object, as the pretraining's .json has them.
+constexpr double kEdges[] = {0.03, 0.06, 0.12, 1e9};  // m
+const char* const kBins[] = {"up to 3 cm", "3-6 cm", "6-12 cm", "farther"};
+
+int distance_bin(const Eigen::Vector3d& at, const Eigen::Vector3d& hand) {
+  int b = 0;
+  while ((at - hand).norm() > kEdges[b]) ++b;
+  return b;
+}
+
+// The hand's pose at step t of a demo.
+sim::Pose hand_pose(const data::DemoRecord& r, int t) {
+  sim::Pose eef;
+  std::copy_n(r.robot0_eef_pos.begin() + 3 * t, 3, eef.pos.begin());
+  std::copy_n(r.robot0_eef_quat.begin() + 4 * t, 4, eef.quat.begin());
+  return eef;
+}
+
+// The ray from a camera through image position (x, y) in pixels, and where it meets height z.
+struct Ray {
+  Eigen::Vector3d eye, dir;
+  Ray(const sim::CameraView& view, double x, double y, const nn::PoseEncoderConfig& cfg)
+      : eye(view.eye[0], view.eye[1], view.eye[2]) {
+    const std::array<double, 3> d = sim::pixel_ray(view, x, y, cfg.width, cfg.height);
+    dir = Eigen::Vector3d(d[0], d[1], d[2]);
+  }
+  Eigen::Vector3d at_height(double z) const { return eye + (z - eye.z()) / dir.z() * dir; }
+};
+
 void report(const std::vector<Seen>& seen, int entities, int objects, const std::string& file) {
-  constexpr double kEdges[] = {0.03, 0.06, 0.12, 1e9};  // m, as the pretraining's .json bins
   double near[4] = {}, all = 0, offsets = 0;
   Eigen::Vector3d axes = Eigen::Vector3d::Zero();  // the objects' squared error along x, y, z
   long n[4] = {}, cells = 0;
@@ -87,8 +115,7 @@ void report(const std::vector<Seen>& seen, int entities, int objects, const std:
         ++cells;
         if (e >= objects) continue;
         axes += (est.col(t).segment(e * nn::kPoseDim, 3).cast<double>() - at).cwiseAbs2();
-        int b = 0;
-        while ((at - hand).norm() > kEdges[b]) ++b;
+        const int b = distance_bin(at, hand);
         near[b] += sq;
         ++n[b];
       }
@@ -100,9 +127,8 @@ void report(const std::vector<Seen>& seen, int entities, int objects, const std:
       "  objects by the hand's distance:",
       file.c_str(), 1000 * std::sqrt(all / cells_d), 1000 * std::sqrt(offsets / cells_d),
       1000 * std::sqrt(std::max(0.0, all - offsets) / cells_d));
-  const char* bins[] = {"up to 3 cm", "3-6 cm", "6-12 cm", "farther"};
   for (int b = 0; b < 4; ++b)
-    std::printf(" %s %.1f (%ld)%s", bins[b], n[b] ? 1000 * std::sqrt(near[b] / n[b]) : NAN, n[b],
+    std::printf(" %s %.1f (%ld)%s", kBins[b], n[b] ? 1000 * std::sqrt(near[b] / n[b]) : NAN, n[b],
                 b < 3 ? "," : "\n");
   long objects_seen = 0;
   for (int b = 0; b < 4; ++b) objects_seen += n[b];
@@ -127,9 +153,7 @@ void keypoint_report(const std::vector<Seen>& seen, const nn::PoseEncoderConfig&
     const data::DemoRecord& r = *s.r;
     const Eigen::MatrixXf &truth = s.truth, &est = s.est, &points = s.points;
     for (int t = 0; t < r.steps; ++t) {
-      sim::Pose eef;
-      std::copy_n(r.robot0_eef_pos.begin() + 3 * t, 3, eef.pos.begin());
-      std::copy_n(r.robot0_eef_quat.begin() + 4 * t, 4, eef.quat.begin());
+      const sim::Pose eef = hand_pose(r, t);
       const Eigen::Vector3d hand(eef.pos[0], eef.pos[1], eef.pos[2]);
       for (int c = 0; c < 2; ++c) {
         const sim::CameraView view =
@@ -143,16 +167,14 @@ void keypoint_report(const std::vector<Seen>& seen, const nn::PoseEncoderConfig&
               nn::keypoint_pixel(cfg, points(c * 2 * F + e, t), points(c * 2 * F + F + e, t));
           const Eigen::Vector3d guess = est.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
           if (c == 1) {
-            const std::array<double, 3> dir = sim::pixel_ray(view, x, y, cfg.width, cfg.height);
-            const Eigen::Vector3d ray(dir[0], dir[1], dir[2]);
-            const auto at_height = [&](double z) { return eye + (z - eye.z()) / ray.z() * ray; };
+            const Ray ray(view, x, y, cfg);
             if ((guess - hand).norm() <= 0.12) {
-              ray_sq += (at_height(guess.z()) - at).head<2>().squaredNorm() / 2;
+              ray_sq += (ray.at_height(guess.z()) - at).head<2>().squaredNorm() / 2;
               regression_sq += (guess - at).head<2>().squaredNorm() / 2;
               ++rays;
             }
             if ((at - hand).norm() <= 0.12) {
-              bound_sq += (at_height(at.z()) - at).head<2>().squaredNorm() / 2;
+              bound_sq += (ray.at_height(at.z()) - at).head<2>().squaredNorm() / 2;
               ++bounds;
             }
           }
@@ -192,36 +214,30 @@ void keypoint_report(const std::vector<Seen>& seen, const nn::PoseEncoderConfig&
 // hand's true distance from the object.
 void gated_ray_report(const std::vector<Seen>& seen, const nn::PoseEncoderConfig& cfg,
                       int scene_objects, double gate) {
-  constexpr double kEdges[] = {0.03, 0.06, 0.12, 1e9};
   const int F = cfg.features, objects = std::min(F, scene_objects);
   double reg[4] = {}, gated[4] = {};
   long n[4] = {}, used[4] = {};
   for (const Seen& s : seen) {
     const data::DemoRecord& r = *s.r;
     for (int t = 0; t < r.steps; ++t) {
-      sim::Pose eef;
-      std::copy_n(r.robot0_eef_pos.begin() + 3 * t, 3, eef.pos.begin());
-      std::copy_n(r.robot0_eef_quat.begin() + 4 * t, 4, eef.quat.begin());
+      const sim::Pose eef = hand_pose(r, t);
       const Eigen::Vector3d hand(eef.pos[0], eef.pos[1], eef.pos[2]);
       const sim::CameraView view = sim::camera_view(sim::CameraId::eye_in_hand, eef);
-      const Eigen::Vector3d eye(view.eye[0], view.eye[1], view.eye[2]);
       for (int e = 0; e < objects; ++e) {
         const Eigen::Vector3d at = s.truth.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
         const Eigen::Vector3d guess = s.est.col(t).segment(e * nn::kPoseDim, 3).cast<double>();
         const auto [x, y] = nn::keypoint_pixel(cfg, s.points(2 * F + e, t), s.points(3 * F + e, t));
-        const std::array<double, 3> dir = sim::pixel_ray(view, x, y, cfg.width, cfg.height);
-        const Eigen::Vector3d ray(dir[0], dir[1], dir[2]);
+        const Ray ray(view, x, y, cfg);
         Eigen::Vector3d out = guess;
         bool use = false;
-        if (ray.z() < -1e-6) {
-          const Eigen::Vector3d p = eye + (guess.z() - eye.z()) / ray.z() * ray;
+        if (ray.dir.z() < -1e-6) {
+          const Eigen::Vector3d p = ray.at_height(guess.z());
           if ((p - guess).head<2>().norm() <= gate) {
             out.head<2>() = p.head<2>();
             use = true;
           }
         }
-        int b = 0;
-        while ((at - hand).norm() > kEdges[b]) ++b;
+        const int b = distance_bin(at, hand);
         reg[b] += (guess - at).head<2>().squaredNorm() / 2;
         gated[b] += (out - at).head<2>().squaredNorm() / 2;
         used[b] += use;
@@ -229,11 +245,10 @@ void gated_ray_report(const std::vector<Seen>& seen, const nn::PoseEncoderConfig
       }
     }
   }
-  const char* bins[] = {"up to 3 cm", "3-6 cm", "6-12 cm", "farther"};
   std::printf("  gated ray (gate %.0f mm), rms over x and y, regression -> gated (share used):",
               1000 * gate);
   for (int b = 0; b < 4; ++b)
-    std::printf(" %s %.1f -> %.1f (%.0f%%)%s", bins[b], 1000 * std::sqrt(reg[b] / n[b]),
+    std::printf(" %s %.1f -> %.1f (%.0f%%)%s", kBins[b], 1000 * std::sqrt(reg[b] / n[b]),
                 1000 * std::sqrt(gated[b] / n[b]), 100.0 * used[b] / n[b], b < 3 ? "," : "\n");
 }
 
