@@ -9,6 +9,7 @@
 #include "tess/report/report.hpp"
 #include "tess/runtime/advisor_results.hpp"
 #include "tess/runtime/result_value.hpp"
+#include "tess/runtime/stage_plan.hpp"
 #include "tess/runtime/task_value.hpp"
 
 namespace tess::runtime {
@@ -285,6 +286,12 @@ void define_report_builtins(Interpreter& in) {
       [](Interpreter& in, CallArgs& a) {
         a.expect_count(2, 2);
         const Value& list = a.get(0, "results");
+        // In a plan, results not made yet have nothing to report; the plan goes on past it.
+        auto planned_report = [&] {
+          return lang::make_string("<report " + a.get_string(1, "path") +
+                                   ": planned, not written>");
+        };
+        if (is_planned(list)) return planned_report();
         std::vector<const ResultData*> rs;
         if (list.type() == Type::Native &&
             dynamic_cast<ResultValue*>(list.as<lang::NativeObject>())) {
@@ -293,6 +300,7 @@ void define_report_builtins(Interpreter& in) {
           if (list.type() != Type::List) a.type_error("results", "a list of results", list);
           for (Value& v : list.as<lang::ListObj>()->items) {
             v = lang::settle(v);  // a handle of an evaluation still running
+            if (is_planned(v)) return planned_report();
             auto* r = v.type() == Type::Native
                           ? dynamic_cast<ResultValue*>(v.as<lang::NativeObject>())
                           : nullptr;

@@ -198,9 +198,15 @@ class StagePlan {
       return v;
     } catch (const experiment::StageNotMade& s) {
       state.planning = false;
-      stages_.push_back({call, what, s.kind, s.items, s.unit, s.cores, {}, false});
-      // A training run whose encoder is to be pretrained first: the run itself comes after.
-      if (s.kind == "pretrain") add_from_arguments(call, what, name, args, {stages_.size() - 1});
+      if (s.kind != "pretrain") {
+        stages_.push_back({call, what, s.kind, s.items, s.unit, s.cores, {}, false});
+        return planned_value();
+      }
+      // A training run whose encoder is to be pretrained first, once for every run that shares
+      // it: the run itself comes after.
+      auto [it, fresh] = encoders_.emplace(s.output, stages_.size());
+      if (fresh) stages_.push_back({call, what, s.kind, s.items, s.unit, s.cores, {}, false});
+      add_from_arguments(call, what, name, args, {it->second});
       return planned_value();
     } catch (...) {
       state.planning = false;
@@ -303,13 +309,16 @@ class StagePlan {
   void add_from_arguments(int call, const std::string& what, const std::string& name,
                           const CallArgs& a, std::vector<size_t> needs) {
     PlannedStage s{call, what, kind_of(name, a), 0, "", 1, std::move(needs), false};
-    if (name == "train_policy" && pretrains(a) && !s.needs.empty()) {
+    if (name == "train_policy" && pretrains(a) && !s.needs.empty() &&
+        stages_[s.needs.front()].kind != "pretrain") {
       // Camera policies read a pose encoder pretrained on their dataset's frames first; the
       // training runs of one dataset share it.
+      const Value* model = a.keyword("encoder_model");
       const std::string key = std::to_string(s.needs.front()) + " " +
                               std::to_string(keyword_int(a, "encoder_steps", 8000)) + " " +
                               std::to_string(keyword_int(a, "encoder_layouts", 8000)) + " " +
-                              std::to_string(keyword_int(a, "encoder_grasps", 0));
+                              std::to_string(keyword_int(a, "encoder_grasps", 0)) + " " +
+                              (model ? lang::repr(*model) : "nil");
       auto [it, fresh] = encoders_.emplace(key, stages_.size());
       if (fresh)
         stages_.push_back({call, what, "pretrain", keyword_int(a, "encoder_steps", 8000), "steps",
@@ -463,5 +472,7 @@ Value plan_call(StagePlan& plan, Interpreter& in, CallArgs& args, const lang::Na
 }
 
 void print_plan(StagePlan& plan) { plan.print(); }
+
+bool is_planned(const lang::Value& v) { return planned(v) != nullptr; }
 
 }  // namespace tess::runtime

@@ -325,7 +325,7 @@ PretrainedEncoder pretrained_pose_encoder(const StageContext& context, const Pos
   const fs::path& path = stage.output;
   const StageTimer timer(context, "pretrain", path);
   if (context.dry_run && !made(stage))
-    throw StageNotMade{"pretrain", p.steps, "steps", context.jobs};
+    throw StageNotMade{"pretrain", p.steps, "steps", context.jobs, path.string()};
   auto load = [&] {
     auto cached = std::make_shared<const nn::PoseEncoder>(nn::load_pose_encoder(path.string()));
     if (!(cached->config() == encoder_config(p)))

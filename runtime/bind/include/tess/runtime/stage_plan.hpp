@@ -29,5 +29,7 @@ std::shared_ptr<StagePlan> make_stage_plan(lang::Interpreter& in);
 lang::Value plan_call(StagePlan& plan, lang::Interpreter& in, lang::CallArgs& args,
                       const lang::NativeFn& fn);
 void print_plan(StagePlan& plan);
+// Whether v is the value of a stage call the plan has not made (report() writes nothing for it).
+bool is_planned(const lang::Value& v);
 
 }  // namespace tess::runtime

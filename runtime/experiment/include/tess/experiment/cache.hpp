@@ -51,6 +51,7 @@ struct StageNotMade {
   long items = 0;
   std::string unit;
   int cores = 1;
+  std::string output;  // the entry it would make, where stages of several calls share one
 };
 
 // Where a run's time went: started when a stage (demos, train, finetune, evaluate) begins, and
