@@ -29,6 +29,30 @@ namespace {
 const std::vector<std::string> kModelKeys = {"width",       "heads",     "qformer_layers",
                                              "head_layers", "mlp_ratio", "chunk"};
 
+// encoder_model: {channels, features, hidden}, the pose encoder's widths (pose_encoder.hpp).
+void apply_encoder_model(const CallArgs& a, experiment::PosePretraining& p) {
+  const Value* v = a.keyword("encoder_model");
+  if (!v || v->is_nil()) return;
+  if (v->type() != Type::Record)
+    a.type_error("encoder_model", "a record like {channels: 32, features: 64, hidden: 512}", *v);
+  for (const auto& [k, value] : v->as<lang::RecordObj>()->fields) {
+    if (!value.is_int()) a.type_error("encoder_model." + k, "an int", value);
+    const int x = static_cast<int>(value.as_int());
+    if (x < 1 || x > 1024)
+      throw lang::Error(a.function() + "(): encoder_model." + k + " must be 1 to 1024, got " +
+                        std::to_string(x));
+    if (k == "channels")
+      p.channels = x;
+    else if (k == "features")
+      p.features = x;
+    else if (k == "hidden")
+      p.hidden = x;
+    else
+      throw lang::Error(a.function() + "(): encoder_model has no setting '" + k + "'" +
+                        lang::suggest(k, {"channels", "features", "hidden"}));
+  }
+}
+
 void apply_model(const CallArgs& a, nn::PolicyConfig& cfg) {
   const Value* v = a.keyword("model");
   if (!v || v->is_nil()) return;
@@ -203,7 +227,8 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
       "start_repeat: 16, start_grasps: false, starts_first: 0, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
-      "encoder_layouts: 8000, encoder_grasps: 0, encoder_lr: 0, encoder_supervision: 1.0, "
+      "encoder_layouts: 8000, encoder_grasps: 0, encoder_model: nil, encoder_lr: 0, "
+      "encoder_supervision: 1.0, "
       "encoder_shift: 0, "
       "obs_noise: 0, train_on: \"estimates\")",
       "Trains a flow-matching policy from scratch on a dataset (cached); its losses are the loss "
@@ -211,7 +236,8 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "train_on: \"poses\" trains a pose-encoder policy on the recorded poses, to act on the "
       "encoder's estimates. encoder_grasps: n adds n layouts in which a scripted hand grasps an "
       "object "
-      "to the encoder's pretraining frames. start_grasps: true draws the first start_steps steps "
+      "to the encoder's pretraining frames; encoder_model: {channels: 16, features: 32, hidden: "
+      "256} sets its widths. start_grasps: true draws the first start_steps steps "
       "after every grasp as often as those of a stage (where a carried object's receptacle is "
       "chosen). starts_first: k draws the first k steps' batches from those stage-start windows "
       "alone, so that the instruction is read before the rest of the data is seen.",
@@ -246,6 +272,10 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
               "train_policy(): encoder_steps must be 1 or more, encoder_layouts and "
               "encoder_grasps 0 or more");
         const bool pose = obs == "rgb" && encoder != "random";
+        if (!pose && given("encoder_model"))
+          throw lang::Error(
+              "train_policy(): encoder_model sets the pose encoder's widths: it needs obs: "
+              "\"rgb\" and encoder: \"pose\" or \"pose_keypoints\"");
         if (pose)
           describe["encoder"] = {
               {"kind", encoder}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
@@ -316,11 +346,12 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           t.obs = obs;
           if (pose) {
             const nn::EncoderConfig camera = experiment::encoder_for(facts);
-            const experiment::PretrainedEncoder e = experiment::pretrained_pose_encoder(
-                context,
-                {d.path(), d.info().key, camera.height, camera.width, entities, encoder_steps,
-                 encoder_layouts, encoder_grasps},
-                d.data.get());
+            experiment::PosePretraining pretraining{d.path(),        d.info().key,  camera.height,
+                                                    camera.width,    entities,      encoder_steps,
+                                                    encoder_layouts, encoder_grasps};
+            apply_encoder_model(a, pretraining);
+            const experiment::PretrainedEncoder e =
+                experiment::pretrained_pose_encoder(context, pretraining, d.data.get());
             // The dataset is made now: a cluster job need not wait for it (nor could it, once
             // the controller has forgotten a job that ended minutes ago).
             context.slurm_after.clear();

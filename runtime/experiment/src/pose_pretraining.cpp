@@ -243,6 +243,9 @@ nn::PoseEncoderConfig encoder_config(const PosePretraining& p) {
   cfg.width = p.width;
   cfg.targets = p.entities * nn::kPoseDim;
   cfg.steps = p.steps;
+  cfg.channels = p.channels;
+  cfg.features = p.features;
+  cfg.hidden = p.hidden;
   return cfg;
 }
 

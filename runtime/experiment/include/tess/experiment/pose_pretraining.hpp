@@ -21,11 +21,14 @@ struct PretrainedEncoder {
 // A pretraining as a stage: the dataset it learns from, the frames' size, the entities of its
 // state tokens, its steps, how many new layouts of the scene it renders besides the demos, and
 // how many grasps of new layouts (frames near the hand and of a held object, where a policy needs
-// the estimates most and the wandering hand of the other layouts rarely goes).
+// the estimates most and the wandering hand of the other layouts rarely goes), and the network's
+// widths (nn::PoseEncoderConfig's by default).
 struct PosePretraining {
   std::string data;      // the dataset file
   std::string data_key;  // its cache key
   int height = 0, width = 0, entities = 0, steps = 0, layouts = 0, grasps = 0;
+  int channels = nn::PoseEncoderConfig{}.channels, features = nn::PoseEncoderConfig{}.features,
+      hidden = nn::PoseEncoderConfig{}.hidden;
 };
 
 // The description its cache key is made of.
