@@ -2,6 +2,7 @@
 // stages (experiment/training.hpp) and the key description of everything that makes the policy.
 #include "tess/runtime/policy_value.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -26,57 +27,44 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kModelKeys = {"width",       "heads",     "qformer_layers",
-                                             "head_layers", "mlp_ratio", "chunk"};
-
-// encoder_model: {channels, features, hidden}, the pose encoder's widths (pose_encoder.hpp).
-void apply_encoder_model(const CallArgs& a, experiment::PosePretraining& p) {
-  const Value* v = a.keyword("encoder_model");
+// The int settings of the record keyword `name` (nil: none), each written where `fields` says
+// its name goes; a setting not among them is an error naming the nearest.
+void set_int_fields(const CallArgs& a, const std::string& name, const char* example,
+                    const std::vector<std::pair<std::string, int*>>& fields) {
+  const Value* v = a.keyword(name);
   if (!v || v->is_nil()) return;
-  if (v->type() != Type::Record)
-    a.type_error("encoder_model", "a record like {channels: 32, features: 64, hidden: 512}", *v);
+  if (v->type() != Type::Record) a.type_error(name, example, *v);
+  std::vector<std::string> names;
+  for (const auto& f : fields) names.push_back(f.first);
   for (const auto& [k, value] : v->as<lang::RecordObj>()->fields) {
-    if (!value.is_int()) a.type_error("encoder_model." + k, "an int", value);
-    const int x = static_cast<int>(value.as_int());
-    if (x < 1 || x > 1024)
-      throw lang::Error(a.function() + "(): encoder_model." + k + " must be 1 to 1024, got " +
-                        std::to_string(x));
-    if (k == "channels")
-      p.channels = x;
-    else if (k == "features")
-      p.features = x;
-    else if (k == "hidden")
-      p.hidden = x;
-    else
-      throw lang::Error(a.function() + "(): encoder_model has no setting '" + k + "'" +
-                        lang::suggest(k, {"channels", "features", "hidden"}));
+    if (!value.is_int()) a.type_error(name + "." + k, "an int", value);
+    const auto f =
+        std::find_if(fields.begin(), fields.end(), [&](const auto& f) { return f.first == k; });
+    if (f == fields.end())
+      throw lang::Error(a.function() + "(): " + name + " has no setting '" + k + "'" +
+                        lang::suggest(k, names));
+    *f->second = static_cast<int>(value.as_int());
   }
 }
 
+// encoder_model: {channels, features, hidden}, the pose encoder's widths (pose_encoder.hpp).
+void apply_encoder_model(const CallArgs& a, experiment::PosePretraining& p) {
+  set_int_fields(a, "encoder_model", "a record like {channels: 32, features: 64, hidden: 512}",
+                 {{"channels", &p.channels}, {"features", &p.features}, {"hidden", &p.hidden}});
+  for (const int x : {p.channels, p.features, p.hidden})
+    if (x < 1 || x > 1024)
+      throw lang::Error(a.function() + "(): encoder_model's widths must be 1 to 1024, got " +
+                        std::to_string(x));
+}
+
 void apply_model(const CallArgs& a, nn::PolicyConfig& cfg) {
-  const Value* v = a.keyword("model");
-  if (!v || v->is_nil()) return;
-  if (v->type() != Type::Record)
-    a.type_error("model", "a record like {width: 128, head_layers: 4}", *v);
-  for (const auto& [k, value] : v->as<lang::RecordObj>()->fields) {
-    if (!value.is_int()) a.type_error("model." + k, "an int", value);
-    int x = static_cast<int>(value.as_int());
-    if (k == "width")
-      cfg.width = x;
-    else if (k == "heads")
-      cfg.heads = x;
-    else if (k == "qformer_layers")
-      cfg.qformer_layers = x;
-    else if (k == "head_layers")
-      cfg.head_layers = x;
-    else if (k == "mlp_ratio")
-      cfg.mlp_ratio = x;
-    else if (k == "chunk")
-      cfg.chunk = x;
-    else
-      throw lang::Error(a.function() + "(): model has no setting '" + k + "'" +
-                        lang::suggest(k, kModelKeys));
-  }
+  set_int_fields(a, "model", "a record like {width: 128, head_layers: 4}",
+                 {{"width", &cfg.width},
+                  {"heads", &cfg.heads},
+                  {"qformer_layers", &cfg.qformer_layers},
+                  {"head_layers", &cfg.head_layers},
+                  {"mlp_ratio", &cfg.mlp_ratio},
+                  {"chunk", &cfg.chunk}});
   try {
     cfg.validate();
   } catch (const std::invalid_argument& e) {
