@@ -250,20 +250,21 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
               "train_policy(): encoder must be \"pose\", \"pose_keypoints\" or \"random\"" +
               lang::suggest(encoder, {"pose", "pose_keypoints", "random"}));
         auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
-        if (obs != "rgb" && (given("encoder") || given("encoder_steps") ||
-                             given("encoder_layouts") || given("encoder_grasps")))
+        if (obs != "rgb" && given("encoder"))
           throw lang::Error(
-              "train_policy(): encoder, encoder_steps, encoder_layouts and encoder_grasps apply "
-              "to obs: \"rgb\" only");
+              "train_policy(): encoder chooses a camera policy's image encoder: it "
+              "needs obs: \"rgb\"");
+        const bool pose = obs == "rgb" && encoder != "random";
+        for (const char* k :
+             {"encoder_steps", "encoder_layouts", "encoder_grasps", "encoder_model"})
+          if (!pose && given(k))
+            throw lang::Error(std::string("train_policy(): ") + k +
+                              " sets the pose encoder's pretraining: it needs obs: \"rgb\" and "
+                              "encoder: \"pose\" or \"pose_keypoints\"");
         if (encoder_steps < 1 || encoder_layouts < 0 || encoder_grasps < 0)
           throw lang::Error(
               "train_policy(): encoder_steps must be 1 or more, encoder_layouts and "
               "encoder_grasps 0 or more");
-        const bool pose = obs == "rgb" && encoder != "random";
-        if (!pose && given("encoder_model"))
-          throw lang::Error(
-              "train_policy(): encoder_model sets the pose encoder's widths: it needs obs: "
-              "\"rgb\" and encoder: \"pose\" or \"pose_keypoints\"");
         if (pose)
           describe["encoder"] = {
               {"kind", encoder}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
