@@ -7,7 +7,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "tess/experiment/pose_pretraining.hpp"
 #include "tess/experiment/stage.hpp"
 #include "tess/experiment/training.hpp"
 #include "tess/nn/observation.hpp"
@@ -45,16 +44,6 @@ void set_int_fields(const CallArgs& a, const std::string& name, const char* exam
                         lang::suggest(k, names));
     *f->second = static_cast<int>(value.as_int());
   }
-}
-
-// encoder_model: {channels, features, hidden}, the pose encoder's widths (pose_encoder.hpp).
-void apply_encoder_model(const CallArgs& a, experiment::PosePretraining& p) {
-  set_int_fields(a, "encoder_model", "a record like {channels: 32, features: 64, hidden: 512}",
-                 {{"channels", &p.channels}, {"features", &p.features}, {"hidden", &p.hidden}});
-  for (const int x : {p.channels, p.features, p.hidden})
-    if (x < 1 || x > 1024)
-      throw lang::Error(a.function() + "(): encoder_model's widths must be 1 to 1024, got " +
-                        std::to_string(x));
 }
 
 void apply_model(const CallArgs& a, nn::PolicyConfig& cfg) {
@@ -168,6 +157,25 @@ void check_vocab(Interpreter& in, const PolicyValue& p, const TaskValue& t, cons
                       t.name + " gives");
 }
 
+experiment::PosePretraining pose_pretraining_settings(const CallArgs& a) {
+  experiment::PosePretraining p;
+  p.steps = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 8000));
+  p.layouts = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 8000));
+  p.grasps = static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_grasps", 0));
+  if (p.steps < 1 || p.layouts < 0 || p.grasps < 0)
+    throw lang::Error(a.function() +
+                      "(): encoder_steps must be 1 or more, encoder_layouts and encoder_grasps 0 "
+                      "or more");
+  // encoder_model: {channels, features, hidden}, the pose encoder's widths (pose_encoder.hpp).
+  set_int_fields(a, "encoder_model", "a record like {channels: 32, features: 64, hidden: 512}",
+                 {{"channels", &p.channels}, {"features", &p.features}, {"hidden", &p.hidden}});
+  for (const int x : {p.channels, p.features, p.hidden})
+    if (x < 1 || x > 1024)
+      throw lang::Error(a.function() + "(): encoder_model's widths must be 1 to 1024, got " +
+                        std::to_string(x));
+  return p;
+}
+
 const PolicyValue& policy_arg(const CallArgs& a, size_t i, std::string_view name) {
   const Value& v = a.get(i, name);
   if (v.type() == Type::Native)
@@ -239,12 +247,6 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
         // rgb: the pose encoder pretrained on the dataset's frames (its keypoints read beside its
         // estimates with "pose_keypoints"), or the frozen random one.
         const std::string encoder = a.get_string(CallArgs::keyword_only, "encoder", "pose");
-        const int encoder_steps =
-            static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_steps", 8000));
-        const int encoder_layouts =
-            static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_layouts", 8000));
-        const int encoder_grasps =
-            static_cast<int>(a.get_int(CallArgs::keyword_only, "encoder_grasps", 0));
         if (encoder != "pose" && encoder != "pose_keypoints" && encoder != "random")
           throw lang::Error(
               "train_policy(): encoder must be \"pose\", \"pose_keypoints\" or \"random\"" +
@@ -261,14 +263,11 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             throw lang::Error(std::string("train_policy(): ") + k +
                               " sets the pose encoder's pretraining: it needs obs: \"rgb\" and "
                               "encoder: \"pose\" or \"pose_keypoints\"");
-        if (encoder_steps < 1 || encoder_layouts < 0 || encoder_grasps < 0)
-          throw lang::Error(
-              "train_policy(): encoder_steps must be 1 or more, encoder_layouts and "
-              "encoder_grasps 0 or more");
+        experiment::PosePretraining pretraining = pose_pretraining_settings(a);
         if (pose)
           describe["encoder"] = {
-              {"kind", encoder}, {"steps", encoder_steps}, {"layouts", encoder_layouts}};
-        if (pose && encoder_grasps > 0) describe["encoder"]["grasps"] = encoder_grasps;
+              {"kind", encoder}, {"steps", pretraining.steps}, {"layouts", pretraining.layouts}};
+        if (pose && pretraining.grasps > 0) describe["encoder"]["grasps"] = pretraining.grasps;
         nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
         // The pose encoder trained with the policy, end to end, from its pretrained weights.
         opts.encoder_lr = a.get_number(CallArgs::keyword_only, "encoder_lr", 0.0);
@@ -335,10 +334,11 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           t.obs = obs;
           if (pose) {
             const nn::EncoderConfig camera = experiment::encoder_for(facts);
-            experiment::PosePretraining pretraining{d.path(),        d.info().key,  camera.height,
-                                                    camera.width,    entities,      encoder_steps,
-                                                    encoder_layouts, encoder_grasps};
-            apply_encoder_model(a, pretraining);
+            pretraining.data = d.path();
+            pretraining.data_key = d.info().key;
+            pretraining.height = camera.height;
+            pretraining.width = camera.width;
+            pretraining.entities = entities;
             const experiment::PretrainedEncoder e =
                 experiment::pretrained_pose_encoder(context, pretraining, d.data.get());
             // The dataset is made now: a cluster job need not wait for it (nor could it, once
@@ -347,8 +347,8 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
             t.pose_encoder = e.path;
             t.loaded_encoder = e.encoder;
             t.supervision_weight = opts.encoder_lr > 0 ? supervision : 0;
-            t.supervision_layouts = encoder_layouts;
-            t.supervision_grasps = encoder_grasps;
+            t.supervision_layouts = pretraining.layouts;
+            t.supervision_grasps = pretraining.grasps;
             t.true_poses = true_poses;
             describe["encoder"]["weights"] = experiment::weights_key(*e.encoder);
           }

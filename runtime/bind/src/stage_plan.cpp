@@ -15,6 +15,7 @@
 #include "tess/experiment/training.hpp"
 #include "tess/experiment/workers.hpp"
 #include "tess/runtime/design_value.hpp"
+#include "tess/runtime/policy_value.hpp"
 #include "tess/runtime/stage_jobs.hpp"
 
 namespace tess::runtime {
@@ -313,16 +314,10 @@ class StagePlan {
         stages_[s.needs.front()].kind != "pretrain") {
       // Camera policies read a pose encoder pretrained on their dataset's frames first; the
       // training runs of one dataset share it.
-      const Value* model = a.keyword("encoder_model");
-      const std::string key = std::to_string(s.needs.front()) + " " +
-                              std::to_string(keyword_int(a, "encoder_steps", 8000)) + " " +
-                              std::to_string(keyword_int(a, "encoder_layouts", 8000)) + " " +
-                              std::to_string(keyword_int(a, "encoder_grasps", 0)) + " " +
-                              (model ? lang::repr(*model) : "nil");
-      auto [it, fresh] = encoders_.emplace(key, stages_.size());
-      if (fresh)
-        stages_.push_back({call, what, "pretrain", keyword_int(a, "encoder_steps", 8000), "steps",
-                           1, s.needs, false});
+      experiment::PosePretraining p = pose_pretraining_settings(a);
+      p.data_key = "planned stage " + std::to_string(s.needs.front());
+      auto [it, fresh] = encoders_.emplace(experiment::describe(p), stages_.size());
+      if (fresh) stages_.push_back({call, what, "pretrain", p.steps, "steps", 1, s.needs, false});
       s.needs.push_back(it->second);
     }
     if (name == "train_policy" || name == "finetune") {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "tess/experiment/policy_file.hpp"
+#include "tess/experiment/pose_pretraining.hpp"
 #include "tess/lang/interpreter.hpp"
 #include "tess/runtime/stage_jobs.hpp"
 
@@ -28,6 +29,11 @@ class PolicyValue : public lang::NativeObject, public experiment::TrainedPolicy 
 };
 
 const PolicyValue& policy_arg(const lang::CallArgs& a, size_t i, std::string_view name);
+
+// train_policy's settings of the pose encoder's pretraining (encoder_steps, encoder_layouts,
+// encoder_grasps, encoder_model), checked; the dataset's and camera's fields are left unset.
+// tessera plan keys the pretrainings it plans by them.
+experiment::PosePretraining pose_pretraining_settings(const lang::CallArgs& a);
 
 // Errors naming the builtin `fn` unless the policy was trained with the instruction levels task
 // `t` gives.
