@@ -454,8 +454,10 @@ class StagePlan {
   std::vector<int> cores_;
   int calls_ = 0;
   std::vector<PlannedStage> stages_;
-  std::map<std::string, size_t> encoders_;  // planned pretraining stages by dataset and size
-  std::map<std::string, int> calibrated_;   // calls calibrated, by builtin
+  // Planned pretraining stages by the encoder's cache file, or on a planned dataset its
+  // description.
+  std::map<std::string, size_t> encoders_;
+  std::map<std::string, int> calibrated_;  // calls calibrated, by builtin
 };
 
 std::shared_ptr<StagePlan> make_stage_plan(Interpreter& in) {
