@@ -277,6 +277,11 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           throw lang::Error(
               "train_policy(): encoder_lr trains the pose encoder with the policy; it needs obs: "
               "\"rgb\" and encoder: \"pose\"");
+        for (const char* k : {"encoder_supervision", "encoder_shift"})
+          if (opts.encoder_lr == 0 && given(k))
+            throw lang::Error(std::string("train_policy(): ") + k +
+                              " sets how the pose encoder trains with the policy: it needs "
+                              "encoder_lr above 0 (the encoder is frozen without it)");
         // And, so that it does not learn the demos' few layouts by heart, the pretraining's
         // regression on its frames of many layouts beside the flow loss, at this weight.
         const double supervision = a.get_number(CallArgs::keyword_only, "encoder_supervision", 1.0);
