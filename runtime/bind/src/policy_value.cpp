@@ -176,6 +176,10 @@ experiment::PosePretraining pose_pretraining_settings(const CallArgs& a) {
   return p;
 }
 
+bool pretrains_pose_encoder(std::string_view obs, std::string_view encoder) {
+  return obs == "rgb" && encoder != "random";
+}
+
 const PolicyValue& policy_arg(const CallArgs& a, size_t i, std::string_view name) {
   const Value& v = a.get(i, name);
   if (v.type() == Type::Native)
@@ -256,7 +260,7 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           throw lang::Error(
               "train_policy(): encoder chooses a camera policy's image encoder: it "
               "needs obs: \"rgb\"");
-        const bool pose = obs == "rgb" && encoder != "random";
+        const bool pose = pretrains_pose_encoder(obs, encoder);
         for (const char* k :
              {"encoder_steps", "encoder_layouts", "encoder_grasps", "encoder_model"})
           if (!pose && given(k))

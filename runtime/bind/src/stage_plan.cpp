@@ -310,8 +310,10 @@ class StagePlan {
   void add_from_arguments(int call, const std::string& what, const std::string& name,
                           const CallArgs& a, std::vector<size_t> needs) {
     PlannedStage s{call, what, kind_of(name, a), 0, "", 1, std::move(needs), false};
-    if (name == "train_policy" && pretrains(a) && !s.needs.empty() &&
-        stages_[s.needs.front()].kind != "pretrain") {
+    if (name == "train_policy" &&
+        pretrains_pose_encoder(keyword_string(a, "obs", "state"),
+                               keyword_string(a, "encoder", "pose")) &&
+        !s.needs.empty() && stages_[s.needs.front()].kind != "pretrain") {
       // Camera policies read a pose encoder pretrained on their dataset's frames first; the
       // training runs of one dataset share it.
       experiment::PosePretraining p = pose_pretraining_settings(a);
@@ -336,11 +338,6 @@ class StagePlan {
       s.cores = in_.options().jobs > 0 ? in_.options().jobs : 1;
     }
     stages_.push_back(std::move(s));
-  }
-
-  static bool pretrains(const CallArgs& a) {
-    return keyword_string(a, "obs", "state") == "rgb" &&
-           keyword_string(a, "encoder", "pose") != "random";
   }
 
   // The wall time on n cores of the stages not made, in call order as cores free up: a training

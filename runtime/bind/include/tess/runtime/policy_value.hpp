@@ -2,6 +2,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tess/experiment/policy_file.hpp"
@@ -34,6 +35,10 @@ const PolicyValue& policy_arg(const lang::CallArgs& a, size_t i, std::string_vie
 // encoder_grasps, encoder_model), checked; the dataset's and camera's fields are left unset.
 // tessera plan keys the pretrainings it plans by them.
 experiment::PosePretraining pose_pretraining_settings(const lang::CallArgs& a);
+
+// Whether train_policy with these obs and encoder pretrains a pose encoder on its dataset's
+// frames first: every camera policy but the random patch encoder's.
+bool pretrains_pose_encoder(std::string_view obs, std::string_view encoder);
 
 // Errors naming the builtin `fn` unless the policy was trained with the instruction levels task
 // `t` gives.
