@@ -273,7 +273,8 @@ Eigen::MatrixXf PoseEncoder::encode(const std::vector<const uint8_t*>& frames, i
 PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames,
                            const Eigen::MatrixXf& targets, const std::vector<char>& heldout,
                            const std::function<void(int)>& progress,
-                           const KeypointSupervision* keypoints) {
+                           const KeypointSupervision* keypoints,
+                           const std::vector<double>& draw_weights) {
   const PoseEncoderConfig& cfg = enc.config();
   const size_t per_frame = keypoints ? static_cast<size_t>(cfg.cameras * keypoints->channels) : 0;
   if (keypoints && keypoints->targets.size() != frames.size() * per_frame)
@@ -290,9 +291,32 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
                                 " (configured for " + std::to_string(cfg.targets) + "), " +
                                 std::to_string(heldout.size()) + " held-out flags");
   if (!targets.allFinite()) throw std::invalid_argument("pose encoder training: non-finite target");
+  if (!draw_weights.empty() && draw_weights.size() != frames.size())
+    throw std::invalid_argument("pose encoder training: " + std::to_string(draw_weights.size()) +
+                                " draw weights for " + std::to_string(frames.size()) + " frames");
   std::vector<size_t> train, test;
   for (size_t i = 0; i < frames.size(); ++i) (heldout[i] ? test : train).push_back(i);
   if (train.empty()) throw std::invalid_argument("pose encoder training: no training frames");
+  // The training frames' cumulative draw weights, for drawing by inverse transform.
+  std::vector<double> cumulative;
+  for (size_t i : train) {
+    const double w = draw_weights.empty() ? 1.0 : draw_weights[i];
+    if (!(w >= 0) || !std::isfinite(w))
+      throw std::invalid_argument("pose encoder training: draw weight " + std::to_string(w) +
+                                  " of frame " + std::to_string(i) +
+                                  " is not finite and non-negative");
+    cumulative.push_back((cumulative.empty() ? 0.0 : cumulative.back()) + w);
+  }
+  if (!(cumulative.back() > 0))
+    throw std::invalid_argument("pose encoder training: every training frame has draw weight 0");
+  // The unweighted draw is the one every cached encoder was trained with.
+  const auto draw = [&](Rng& rng) {
+    if (draw_weights.empty()) return train[rng.below_modulo(train.size())];
+    const double u = rng.uniform() * cumulative.back();
+    const size_t j = static_cast<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) -
+                                         cumulative.begin());
+    return train[std::min(j, train.size() - 1)];
+  };
 
   // Target statistics from the training frames; constant targets keep a unit scale.
   Eigen::MatrixXd t(cfg.targets, static_cast<Eigen::Index>(train.size()));
@@ -316,7 +340,7 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
   std::vector<KeypointTarget> batch_keypoints(static_cast<size_t>(cfg.batch) * per_frame);
   for (int step = 0; step < cfg.steps; ++step) {
     for (int j = 0; j < cfg.batch; ++j) {
-      const size_t i = train[rng.below_modulo(train.size())];
+      const size_t i = draw(rng);
       batch[static_cast<size_t>(j)] = i;
       want.col(j) = targets.col(static_cast<Eigen::Index>(i));
       if (keypoints)

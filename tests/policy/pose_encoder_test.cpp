@@ -235,6 +235,54 @@ TEST(PoseEncoder, PretrainingLocatesAnObjectInHeldOutFrames) {
                std::invalid_argument);
 }
 
+// Draw weights choose the frames of every batch: with all of it on one frame, the encoder fits
+// that frame alone and does not learn to find the square elsewhere.
+TEST(PoseEncoder, DrawWeightsChooseTheTrainingFrames) {
+  PoseEncoderConfig cfg;
+  cfg.height = cfg.width = 24, cfg.cameras = 1, cfg.channels = 8, cfg.features = 8, cfg.hidden = 32,
+  cfg.targets = 2;
+  cfg.steps = 300, cfg.batch = 16, cfg.lr = 3e-3;
+  const int frames = 40;
+  std::vector<std::vector<uint8_t>> images;
+  Eigen::MatrixXf targets(2, frames);
+  std::vector<char> heldout(frames);
+  for (int i = 0; i < frames; ++i) {
+    std::vector<uint8_t> img(static_cast<size_t>(cfg.height * cfg.width * 3), 128);
+    const int x0 = i % 20, y0 = (7 * i) % 20;
+    for (int y = y0; y < y0 + 4; ++y)
+      for (int x = x0; x < x0 + 4; ++x) img[static_cast<size_t>((y * cfg.width + x) * 3)] = 230;
+    images.push_back(std::move(img));
+    targets(0, i) = x0 + 2.0f, targets(1, i) = y0 + 2.0f;
+    heldout[static_cast<size_t>(i)] = i % 5 == 0;
+  }
+  std::vector<CameraFrame> fr;
+  for (const auto& img : images) fr.push_back({img.data()});
+  std::vector<double> weights(frames, 0.0);
+  weights[3] = 1;
+  PoseEncoder one(cfg), all(cfg);
+  const PoseFit fit = train_pose_encoder(one, fr, targets, heldout, {}, nullptr, weights);
+  const PoseFit even = train_pose_encoder(all, fr, targets, heldout);
+  EXPECT_LT(fit.losses.back(), 1e-3 * fit.losses.front());
+  EXPECT_GT(fit.heldout_rms.maxCoeff(), 2 * even.heldout_rms.maxCoeff())
+      << fit.heldout_rms.transpose() << " against " << even.heldout_rms.transpose();
+  // Uniform weights draw every frame alike, though not the unweighted draw's stream.
+  PoseEncoder uniform(cfg);
+  const PoseFit ufit = train_pose_encoder(uniform, fr, targets, heldout, {}, nullptr,
+                                          std::vector<double>(frames, 2.0));
+  EXPECT_LT(ufit.heldout_rms.maxCoeff(), 0.5 * fit.heldout_rms.maxCoeff());
+
+  weights.pop_back();  // one short
+  EXPECT_THROW(train_pose_encoder(one, fr, targets, heldout, {}, nullptr, weights),
+               std::invalid_argument);
+  weights.assign(frames, 0.0);
+  weights[0] = 1;  // held out, so no training frame can be drawn
+  EXPECT_THROW(train_pose_encoder(one, fr, targets, heldout, {}, nullptr, weights),
+               std::invalid_argument);
+  weights[1] = -1;
+  EXPECT_THROW(train_pose_encoder(one, fr, targets, heldout, {}, nullptr, weights),
+               std::invalid_argument);
+}
+
 TEST(PoseEncoder, RejectsBadConfigAndInputs) {
   PoseEncoderConfig cfg;
   EXPECT_THROW(PoseEncoder{cfg}, std::invalid_argument);  // targets 0

@@ -166,6 +166,9 @@ experiment::PosePretraining pose_pretraining_settings(const CallArgs& a) {
     throw lang::Error(a.function() +
                       "(): encoder_steps must be 1 or more, encoder_layouts and encoder_grasps 0 "
                       "or more");
+  p.near_weight = a.get_number(CallArgs::keyword_only, "encoder_near_weight", 1.0);
+  if (!(p.near_weight > 0) || !std::isfinite(p.near_weight))
+    throw lang::Error(a.function() + "(): encoder_near_weight must be a positive number");
   // encoder_model: {channels, features, hidden}, the pose encoder's widths (pose_encoder.hpp).
   set_int_fields(a, "encoder_model", "a record like {channels: 32, features: 64, hidden: 512}",
                  {{"channels", &p.channels}, {"features", &p.features}, {"hidden", &p.hidden}});
@@ -227,7 +230,8 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "time: \"uniform\", threads: 1, seed: nil, model: nil, relative: nil, start_steps: 16, "
       "start_repeat: 16, start_grasps: false, starts_first: 0, "
       "identity_init: 1.0, checkpoint_every: 1000, encoder: \"pose\", encoder_steps: 8000, "
-      "encoder_layouts: 8000, encoder_grasps: 0, encoder_model: nil, encoder_lr: 0, "
+      "encoder_layouts: 8000, encoder_grasps: 0, encoder_near_weight: 1, encoder_model: nil, "
+      "encoder_lr: 0, "
       "encoder_supervision: 1.0, "
       "encoder_shift: 0, "
       "obs_noise: 0, train_on: \"estimates\")",
@@ -236,7 +240,9 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
       "train_on: \"poses\" trains a pose-encoder policy on the recorded poses, to act on the "
       "encoder's estimates. encoder_grasps: n adds n layouts in which a scripted hand grasps an "
       "object "
-      "to the encoder's pretraining frames; encoder_model: {channels: 16, features: 32, hidden: "
+      "to the encoder's pretraining frames; encoder_near_weight: k draws its frames with an object "
+      "within 12 cm of the hand k times as often as the others; encoder_model: {channels: 16, "
+      "features: 32, hidden: "
       "256} sets its widths. start_grasps: true draws the first start_steps steps "
       "after every grasp as often as those of a stage (where a carried object's receptacle is "
       "chosen). starts_first: k draws the first k steps' batches from those stage-start windows "
@@ -261,8 +267,8 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
               "train_policy(): encoder chooses a camera policy's image encoder: it "
               "needs obs: \"rgb\"");
         const bool pose = pretrains_pose_encoder(obs, encoder);
-        for (const char* k :
-             {"encoder_steps", "encoder_layouts", "encoder_grasps", "encoder_model"})
+        for (const char* k : {"encoder_steps", "encoder_layouts", "encoder_grasps",
+                              "encoder_near_weight", "encoder_model"})
           if (!pose && given(k))
             throw lang::Error(std::string("train_policy(): ") + k +
                               " sets the pose encoder's pretraining: it needs obs: \"rgb\" and "
@@ -272,6 +278,8 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           describe["encoder"] = {
               {"kind", encoder}, {"steps", pretraining.steps}, {"layouts", pretraining.layouts}};
         if (pose && pretraining.grasps > 0) describe["encoder"]["grasps"] = pretraining.grasps;
+        if (pose && pretraining.near_weight != 1)
+          describe["encoder"]["near_weight"] = pretraining.near_weight;
         nn::TrainOptions opts = train_options(in, a, describe, 2000, 3e-4);
         // The pose encoder trained with the policy, end to end, from its pretrained weights.
         opts.encoder_lr = a.get_number(CallArgs::keyword_only, "encoder_lr", 0.0);

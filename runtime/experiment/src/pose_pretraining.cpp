@@ -124,7 +124,7 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
 // policy grasps from, which the other layouts' hand, stopping 3-20 cm above things, never shows.
 void add_grasp_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& spec, int grasps,
                       int entities, Frames& f, std::vector<Eigen::VectorXf>& targets) {
-  constexpr double kNear = 0.12;   // m
+  constexpr double kNear = kNearHand;
   constexpr int kGraspFrames = 4;  // frames a grasp, on average
   constexpr int kNearSteps = 60;   // about how many steps of a grasp are that near
   constexpr int kMaxSteps = 160;   // the pick and most of the carry
@@ -208,6 +208,29 @@ json position_errors(const Eigen::VectorXf& rms, int entities) {
           {"mean_position_rms_mm", std::round(sum / entities * 10) / 10}};
 }
 
+// The distance from the hand to object `o` in frame `j`.
+double hand_distance(const Frames& f, std::size_t j, int o) {
+  const Eigen::Vector3d hand(f.hands[3 * j], f.hands[3 * j + 1], f.hands[3 * j + 2]);
+  return (f.targets.col(static_cast<Eigen::Index>(j)).segment(o * nn::kPoseDim, 3).cast<double>() -
+          hand)
+      .norm();
+}
+
+// Each frame's draw weight: `near_weight` where an object is within kNearHand of the hand, else
+// 1. Counts those frames into `near`.
+std::vector<double> draw_weights(const Frames& f, int objects, double near_weight, long& near) {
+  std::vector<double> w(f.heldout.size(), 1.0);
+  near = 0;
+  for (std::size_t j = 0; j < w.size(); ++j)
+    for (int o = 0; o < objects; ++o)
+      if (hand_distance(f, j, o) < kNearHand) {
+        w[j] = near_weight;
+        ++near;
+        break;
+      }
+  return w;
+}
+
 // The held-out objects' position error (rms over x, y, z, mm) by the hand's distance from them:
 // a policy grasps where the hand is close, so that is where the encoder must be accurate.
 json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::CameraFrame>& frames,
@@ -218,12 +241,11 @@ json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::C
   for (std::size_t j = 0; j < frames.size(); ++j) {
     if (!f.heldout[j]) continue;
     const Eigen::VectorXf est = enc.encode(frames[j], 1).col(0);
-    const Eigen::Vector3d hand(f.hands[3 * j], f.hands[3 * j + 1], f.hands[3 * j + 2]);
     for (int o = 0; o < objects; ++o) {
       const Eigen::Vector3d truth =
           f.targets.col(static_cast<Eigen::Index>(j)).segment(o * nn::kPoseDim, 3).cast<double>();
       int b = 0;
-      while ((truth - hand).norm() > kEdges[b]) ++b;
+      while (hand_distance(f, j, o) > kEdges[b]) ++b;
       sq[b] += (est.segment(o * nn::kPoseDim, 3).cast<double>() - truth).squaredNorm() / 3;
       ++n[b];
     }
@@ -259,6 +281,9 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
   std::vector<nn::CameraFrame> frames;
   for (std::size_t j = 0; j < f.heldout.size(); ++j)
     frames.push_back({f.pixels.data() + 2 * j * frame, f.pixels.data() + (2 * j + 1) * frame});
+  const int objects = static_cast<int>(scene.objects.size());
+  long near = 0;
+  const std::vector<double> weights = draw_weights(f, objects, p.near_weight, near);
   auto enc = std::make_shared<nn::PoseEncoder>(cfg);
   Progress progress("pretrain encoder", p.steps, "steps");
   const nn::PoseFit fit = nn::train_pose_encoder(
@@ -266,14 +291,15 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
       [&](int s) {
         if (s % 20 == 0 || s == p.steps) progress.update(s);
       },
-      &f.keypoints);
+      &f.keypoints, p.near_weight == 1 ? std::vector<double>{} : weights);  // unweighted: as before
   progress.finish();
   json info = position_errors(fit.heldout_rms, p.entities);
   info["frames"] = frames.size();
+  info["near_hand_frames"] = near;
+  info["near_hand_weight"] = p.near_weight;
   info["final_loss"] = fit.losses.back();
   info["final_keypoint_loss"] = fit.keypoint_losses.back();
-  info["object_errors_by_hand_distance"] =
-      errors_by_hand_distance(*enc, frames, f, static_cast<int>(scene.objects.size()));
+  info["object_errors_by_hand_distance"] = errors_by_hand_distance(*enc, frames, f, objects);
   design::write_text_file(output.string() + ".json", info.dump(1) + "\n");
   nn::save_pose_encoder(*enc, output.string());  // last: its presence says the entry is finished
   return enc;
@@ -315,6 +341,7 @@ std::string describe(const PosePretraining& p) {
          {"lr", cfg.lr},
          {"seed", cfg.seed}};
   if (p.grasps > 0) j["grasps"] = p.grasps;  // the keys of encoders without them stay
+  if (p.near_weight != 1) j["near_weight"] = p.near_weight;
   return j.dump();
 }
 

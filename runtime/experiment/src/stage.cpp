@@ -74,13 +74,13 @@ json inputs_json(const PosePretraining& p) {
   return {{"data", p.data},         {"data_key", p.data_key}, {"height", p.height},
           {"width", p.width},       {"entities", p.entities}, {"steps", p.steps},
           {"layouts", p.layouts},   {"grasps", p.grasps},     {"channels", p.channels},
-          {"features", p.features}, {"hidden", p.hidden}};
+          {"features", p.features}, {"hidden", p.hidden},     {"near_weight", p.near_weight}};
 }
 
 PosePretraining pretraining_from(const json& j) {
   return {j.at("data"),     j.at("data_key"), j.at("height"),  j.at("width"),
           j.at("entities"), j.at("steps"),    j.at("layouts"), j.at("grasps"),
-          j.at("channels"), j.at("features"), j.at("hidden")};
+          j.at("channels"), j.at("features"), j.at("hidden"),  j.at("near_weight")};
 }
 
 json inputs_json(const Training& t) {

@@ -156,10 +156,13 @@ struct PoseFit {
 
 // Pretrains `enc` on frames[i] -> targets.col(i); frames with heldout[i] set are only measured.
 // Sets enc.targets from the training frames. `keypoints`, when given, adds its cross-entropy to
-// the loss. `progress(step)` is called after every step.
+// the loss. `draw_weights`, when not empty, draws training frame i into a batch in proportion to
+// draw_weights[i] (which weights its loss by as much); empty draws every frame alike.
+// `progress(step)` is called after every step.
 PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& frames,
                            const Eigen::MatrixXf& targets, const std::vector<char>& heldout,
                            const std::function<void(int)>& progress = {},
-                           const KeypointSupervision* keypoints = nullptr);
+                           const KeypointSupervision* keypoints = nullptr,
+                           const std::vector<double>& draw_weights = {});
 
 }  // namespace tess::nn

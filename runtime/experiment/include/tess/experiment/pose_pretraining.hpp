@@ -21,15 +21,20 @@ struct PretrainedEncoder {
 // A pretraining as a stage: the dataset it learns from, the frames' size, the entities of its
 // state tokens, its steps, how many new layouts of the scene it renders besides the demos, and
 // how many grasps of new layouts (frames near the hand and of a held object, where a policy needs
-// the estimates most and the wandering hand of the other layouts rarely goes), and the network's
-// widths (nn::PoseEncoderConfig's by default).
+// the estimates most and the wandering hand of the other layouts rarely goes), the network's
+// widths (nn::PoseEncoderConfig's by default), and how many times as often as the others the
+// frames with an object near the hand are drawn into its batches.
 struct PosePretraining {
   std::string data;      // the dataset file
   std::string data_key;  // its cache key
   int height = 0, width = 0, entities = 0, steps = 0, layouts = 0, grasps = 0;
   int channels = nn::PoseEncoderConfig{}.channels, features = nn::PoseEncoderConfig{}.features,
       hidden = nn::PoseEncoderConfig{}.hidden;
+  double near_weight = 1;  // of frames with an object within kNearHand of the hand
 };
+
+// How near the hand an object must be for its frame to count as one a policy grasps from (m).
+constexpr double kNearHand = 0.12;
 
 // The description its cache key is made of.
 std::string describe(const PosePretraining& p);
