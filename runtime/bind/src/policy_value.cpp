@@ -261,18 +261,21 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           throw lang::Error(
               "train_policy(): encoder must be \"pose\", \"pose_keypoints\" or \"random\"" +
               lang::suggest(encoder, {"pose", "pose_keypoints", "random"}));
-        auto given = [&](const char* k) { return a.keyword(k) && !a.keyword(k)->is_nil(); };
-        if (obs != "rgb" && given("encoder"))
-          throw lang::Error(
-              "train_policy(): encoder chooses a camera policy's image encoder: it "
-              "needs obs: \"rgb\"");
+        // A keyword of `keys` given where it has no effect (`applies` false) is an error naming it.
+        auto only_where = [&](std::initializer_list<const char*> keys, bool applies,
+                              const char* what) {
+          for (const char* k : keys)
+            if (!applies && a.keyword(k) && !a.keyword(k)->is_nil())
+              throw lang::Error(std::string("train_policy(): ") + k + what);
+        };
+        only_where({"encoder"}, obs == "rgb",
+                   " chooses a camera policy's image encoder: it needs obs: \"rgb\"");
         const bool pose = pretrains_pose_encoder(obs, encoder);
-        for (const char* k : {"encoder_steps", "encoder_layouts", "encoder_grasps",
-                              "encoder_near_weight", "encoder_model"})
-          if (!pose && given(k))
-            throw lang::Error(std::string("train_policy(): ") + k +
-                              " sets the pose encoder's pretraining: it needs obs: \"rgb\" and "
-                              "encoder: \"pose\" or \"pose_keypoints\"");
+        only_where({"encoder_steps", "encoder_layouts", "encoder_grasps", "encoder_near_weight",
+                    "encoder_model"},
+                   pose,
+                   " sets the pose encoder's pretraining: it needs obs: \"rgb\" and encoder: "
+                   "\"pose\" or \"pose_keypoints\"");
         experiment::PosePretraining pretraining = pose_pretraining_settings(a);
         if (pose)
           describe["encoder"] = {
@@ -289,11 +292,9 @@ void define_policy_builtins(Interpreter& in, const std::shared_ptr<StageCalls>& 
           throw lang::Error(
               "train_policy(): encoder_lr trains the pose encoder with the policy; it needs obs: "
               "\"rgb\" and encoder: \"pose\"");
-        for (const char* k : {"encoder_supervision", "encoder_shift"})
-          if (opts.encoder_lr == 0 && given(k))
-            throw lang::Error(std::string("train_policy(): ") + k +
-                              " sets how the pose encoder trains with the policy: it needs "
-                              "encoder_lr above 0 (the encoder is frozen without it)");
+        only_where({"encoder_supervision", "encoder_shift"}, opts.encoder_lr > 0,
+                   " sets how the pose encoder trains with the policy: it needs encoder_lr above 0 "
+                   "(the encoder is frozen without it)");
         // And, so that it does not learn the demos' few layouts by heart, the pretraining's
         // regression on its frames of many layouts beside the flow loss, at this weight.
         const double supervision = a.get_number(CallArgs::keyword_only, "encoder_supervision", 1.0);
