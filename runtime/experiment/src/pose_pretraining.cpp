@@ -119,12 +119,11 @@ void add_layout_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& s
 }
 
 // `grasps` new layouts in which the oracle picks a random object and carries it towards a random
-// receptacle. Of the steps where the hand is within kNear of that object (coming down to it,
+// receptacle. Of the steps where the hand is within kNearHand of that object (coming down to it,
 // closing on it, holding it), about kGraspFrames a grasp are rendered, at random: the frames a
 // policy grasps from, which the other layouts' hand, stopping 3-20 cm above things, never shows.
 void add_grasp_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& spec, int grasps,
                       int entities, Frames& f, std::vector<Eigen::VectorXf>& targets) {
-  constexpr double kNear = kNearHand;
   constexpr int kGraspFrames = 4;  // frames a grasp, on average
   constexpr int kNearSteps = 60;   // about how many steps of a grasp are that near
   constexpr int kMaxSteps = 160;   // the pick and most of the carry
@@ -151,7 +150,8 @@ void add_grasp_frames(const nn::PoseEncoderConfig& cfg, const sim::SceneSpec& sp
       for (int k = 0; k < 3; ++k)
         d2 +=
             std::pow(at.pos[static_cast<size_t>(k)] - o.robot0_eef_pos[static_cast<size_t>(k)], 2);
-      if (d2 < kNear * kNear && rng.uniform(0, 1) < static_cast<double>(kGraspFrames) / kNearSteps)
+      if (d2 < kNearHand * kNearHand &&
+          rng.uniform(0, 1) < static_cast<double>(kGraspFrames) / kNearSteps)
         add_frame(cfg, sim::observe(world, &renderer), entities, f, targets);
       world.step(oracle.act(o));
     }
