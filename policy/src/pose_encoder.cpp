@@ -299,15 +299,15 @@ PoseFit train_pose_encoder(PoseEncoder& enc, const std::vector<CameraFrame>& fra
   if (train.empty()) throw std::invalid_argument("pose encoder training: no training frames");
   // The training frames' cumulative draw weights, for drawing by inverse transform.
   std::vector<double> cumulative;
-  for (size_t i : train) {
-    const double w = draw_weights.empty() ? 1.0 : draw_weights[i];
+  for (size_t i = 0; i < train.size() && !draw_weights.empty(); ++i) {
+    const double w = draw_weights[train[i]];
     if (!(w >= 0) || !std::isfinite(w))
       throw std::invalid_argument("pose encoder training: draw weight " + std::to_string(w) +
-                                  " of frame " + std::to_string(i) +
+                                  " of frame " + std::to_string(train[i]) +
                                   " is not finite and non-negative");
-    cumulative.push_back((cumulative.empty() ? 0.0 : cumulative.back()) + w);
+    cumulative.push_back((i == 0 ? 0.0 : cumulative.back()) + w);
   }
-  if (!(cumulative.back() > 0))
+  if (!draw_weights.empty() && !(cumulative.back() > 0))
     throw std::invalid_argument("pose encoder training: every training frame has draw weight 0");
   // The unweighted draw is the one every cached encoder was trained with.
   const auto draw = [&](Rng& rng) {

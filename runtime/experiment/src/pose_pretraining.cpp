@@ -8,6 +8,7 @@
 // trains one keypoint channel per entity directly.
 #include "tess/experiment/pose_pretraining.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -216,19 +217,12 @@ double hand_distance(const Frames& f, std::size_t j, int o) {
       .norm();
 }
 
-// Each frame's draw weight: `near_weight` where an object is within kNearHand of the hand, else
-// 1. Counts those frames into `near`.
-std::vector<double> draw_weights(const Frames& f, int objects, double near_weight, long& near) {
-  std::vector<double> w(f.heldout.size(), 1.0);
-  near = 0;
-  for (std::size_t j = 0; j < w.size(); ++j)
-    for (int o = 0; o < objects; ++o)
-      if (hand_distance(f, j, o) < kNearHand) {
-        w[j] = near_weight;
-        ++near;
-        break;
-      }
-  return w;
+// Whether each frame has an object within kNearHand of the hand.
+std::vector<char> near_hand(const Frames& f, int objects) {
+  std::vector<char> near(f.heldout.size(), 0);
+  for (std::size_t j = 0; j < near.size(); ++j)
+    for (int o = 0; o < objects && !near[j]; ++o) near[j] = hand_distance(f, j, o) < kNearHand;
+  return near;
 }
 
 // The held-out objects' position error (rms over x, y, z, mm) by the hand's distance from them:
@@ -244,8 +238,9 @@ json errors_by_hand_distance(const nn::PoseEncoder& enc, const std::vector<nn::C
     for (int o = 0; o < objects; ++o) {
       const Eigen::Vector3d truth =
           f.targets.col(static_cast<Eigen::Index>(j)).segment(o * nn::kPoseDim, 3).cast<double>();
+      const double d = hand_distance(f, j, o);
       int b = 0;
-      while (hand_distance(f, j, o) > kEdges[b]) ++b;
+      while (d > kEdges[b]) ++b;
       sq[b] += (est.segment(o * nn::kPoseDim, 3).cast<double>() - truth).squaredNorm() / 3;
       ++n[b];
     }
@@ -282,8 +277,11 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
   for (std::size_t j = 0; j < f.heldout.size(); ++j)
     frames.push_back({f.pixels.data() + 2 * j * frame, f.pixels.data() + (2 * j + 1) * frame});
   const int objects = static_cast<int>(scene.objects.size());
-  long near = 0;
-  const std::vector<double> weights = draw_weights(f, objects, p.near_weight, near);
+  const std::vector<char> near = near_hand(f, objects);
+  // Unweighted, no weights at all: the draws every encoder before the option was made with.
+  std::vector<double> weights;
+  if (p.near_weight != 1)
+    for (char n : near) weights.push_back(n ? p.near_weight : 1.0);
   auto enc = std::make_shared<nn::PoseEncoder>(cfg);
   Progress progress("pretrain encoder", p.steps, "steps");
   const nn::PoseFit fit = nn::train_pose_encoder(
@@ -291,11 +289,11 @@ std::shared_ptr<nn::PoseEncoder> pretrain(const PosePretraining& p, const data::
       [&](int s) {
         if (s % 20 == 0 || s == p.steps) progress.update(s);
       },
-      &f.keypoints, p.near_weight == 1 ? std::vector<double>{} : weights);  // unweighted: as before
+      &f.keypoints, weights);
   progress.finish();
   json info = position_errors(fit.heldout_rms, p.entities);
   info["frames"] = frames.size();
-  info["near_hand_frames"] = near;
+  info["near_hand_frames"] = std::count(near.begin(), near.end(), 1);
   info["near_hand_weight"] = p.near_weight;
   info["final_loss"] = fit.losses.back();
   info["final_keypoint_loss"] = fit.keypoint_losses.back();
